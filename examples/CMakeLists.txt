@@ -1,0 +1,21 @@
+# The pqrl command line: every .cpp in examples/pqrl/ is part of it. Each command
+# group lives in its own <group>_commands.cpp and registers itself from main.cpp.
+file(GLOB pqrl_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pqrl/*.cpp)
+add_executable(pqrl ${pqrl_cli_sources})
+target_link_libraries(pqrl PRIVATE pqrl::learners CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+pqrl_apply_build_flags(pqrl)
+target_compile_definitions(pqrl PRIVATE PQRL_VERSION="${PROJECT_VERSION}")
+install(TARGETS pqrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Benchmarks: one executable per examples/benchmarks/<name>_benchmark.cpp, named bench_<name>.
+if(PQRL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB pqrl_benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*_benchmark.cpp)
+  foreach(source ${pqrl_benchmark_sources})
+    get_filename_component(name ${source} NAME_WE)
+    string(REGEX REPLACE "_benchmark$" "" name ${name})
+    add_executable(bench_${name} ${source})
+    target_link_libraries(bench_${name} PRIVATE pqrl::learners benchmark::benchmark)
+    pqrl_apply_build_flags(bench_${name})
+  endforeach()
+endif()
