@@ -1,18 +1,34 @@
-# One GoogleTest executable per module, from every tests/<module>/**/*_test.cpp,
-# with the module's name as ctest label (ctest -L dlp runs the dlp tests).
-function(pqrl_add_test_suite module)
-  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
-  if(NOT sources)
-    return()
-  endif()
-  set(target pqrl_${module}_tests)
-  add_executable(${target} ${sources})
+# One GoogleTest executable per folder: tests/<module>/*_test.cpp make
+# pqrl_<module>_tests and tests/<module>/<sub>/**/*_test.cpp make
+# pqrl_<module>_<sub>_tests (so a module's topics build and fail independently).
+# The module's name is the ctest label: ctest -L dlp runs every dlp test.
+function(pqrl_add_test_executable target label)
+  add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE pqrl::learners GTest::gtest GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
   pqrl_apply_build_flags(${target})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  gtest_discover_tests(${target} PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
-  set(pqrl_last_test_target ${target} PARENT_SCOPE)
+  gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+function(pqrl_add_test_suite module)
+  file(GLOB top_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(top_sources)
+    pqrl_add_test_executable(pqrl_${module}_tests ${module} ${top_sources})
+    list(APPEND targets pqrl_${module}_tests)
+  endif()
+  file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${child})
+      get_filename_component(sub ${child} NAME)
+      file(GLOB_RECURSE sub_sources CONFIGURE_DEPENDS ${child}/*_test.cpp)
+      if(sub_sources)
+        pqrl_add_test_executable(pqrl_${module}_${sub}_tests ${module} ${sub_sources})
+        list(APPEND targets pqrl_${module}_${sub}_tests)
+      endif()
+    endif()
+  endforeach()
+  set(pqrl_${module}_test_targets ${targets} PARENT_SCOPE)
 endfunction()
 
 pqrl_add_test_suite(dlp)
@@ -21,12 +37,12 @@ pqrl_add_test_suite(learners)
 
 if(PQRL_BUILD_EXAMPLES)
   pqrl_add_test_suite(examples)
-  if(TARGET pqrl_examples_tests)
-    target_compile_definitions(pqrl_examples_tests PRIVATE
+  foreach(target ${pqrl_examples_test_targets})
+    target_compile_definitions(${target} PRIVATE
       PQRL_CLI_PATH="$<TARGET_FILE:pqrl>"
       PQRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(pqrl_examples_tests pqrl)
-  endif()
+    add_dependencies(${target} pqrl)
+  endforeach()
 endif()
 
 # The installed package works for a downstream project: install into a scratch

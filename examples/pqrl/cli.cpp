@@ -2,12 +2,34 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 namespace pqrl::cli {
+
+namespace {
+// Filled during static initialisation of the command files, read once by main().
+std::vector<std::pair<int, CommandGroup>>& command_table() {
+  static std::vector<std::pair<int, CommandGroup>> table;
+  return table;
+}
+}  // namespace
+
+CommandRegistration::CommandRegistration(int order, CommandGroup add) {
+  command_table().emplace_back(order, add);
+}
+
+std::vector<CommandGroup> registered_command_groups() {
+  auto table = command_table();
+  std::stable_sort(table.begin(), table.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<CommandGroup> groups;
+  for (const auto& entry : table) groups.push_back(entry.second);
+  return groups;
+}
 
 void print_json(const nlohmann::json& value) { std::cout << value.dump() << '\n'; }
 

@@ -11,6 +11,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pqrl::cli {
@@ -30,7 +31,18 @@ std::vector<double> parse_double_list(const std::string& text, const std::string
 /// Parses "a,b,c" into integers; throws UsageError naming `what` and the bad item.
 std::vector<long long> parse_int_list(const std::string& text, const std::string& what);
 
-// Command groups; each is defined in its own <group>_commands.cpp.
-void add_dlp_commands(CLI::App& app);
+/// Adds one group of subcommands to the application.
+using CommandGroup = void (*)(CLI::App& app);
+
+/// Registers a command group. Each <group>_commands.cpp holds one namespace-scope
+///   const CommandRegistration registration{order, add_group};
+/// so command groups can be added without editing main.cpp; `order` fixes the
+/// order in --help (dlp 10, pqc 20, env 30, train 40, qsvm/theorem2 50, separation 60).
+struct CommandRegistration {
+  CommandRegistration(int order, CommandGroup add);
+};
+
+/// Every registered group, sorted by order (then by registration).
+std::vector<CommandGroup> registered_command_groups();
 
 }  // namespace pqrl::cli

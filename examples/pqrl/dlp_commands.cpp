@@ -8,6 +8,8 @@
 
 namespace pqrl::cli {
 
+namespace {
+
 void add_dlp_commands(CLI::App& app) {
   auto* isprime = app.add_subcommand("isprime", "Print 'prime' or 'composite' for a decimal integer N");
   auto n_text = std::make_shared<std::string>();
@@ -24,5 +26,9 @@ void add_dlp_commands(CLI::App& app) {
     }
   });
 }
+
+const CommandRegistration registration{10, add_dlp_commands};
+
+}  // namespace
 
 }  // namespace pqrl::cli

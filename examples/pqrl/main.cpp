@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pqrl ") + PQRL_VERSION);
   app.require_subcommand(1);
 
-  pqrl::cli::add_dlp_commands(app);
+  for (auto add_group : pqrl::cli::registered_command_groups()) add_group(app);
 
   try {
     // CLI11 reports a misspelt command as "a subcommand is required"; name it instead.
