@@ -1,0 +1,140 @@
+#include "dlp/primes.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "dlp/primality.hpp"
+
+namespace pqrl::dlp {
+
+namespace {
+
+constexpr long max_bits = 16384;
+// Below this size our own search is as fast as NTL's sieve and needs no global state.
+constexpr long ntl_safe_prime_min_bits = 128;
+
+long bits_of(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
+
+// A prime in [low, high] (2 ≤ low ≤ high < 2^64): a uniform start, then the next
+// prime upwards, wrapping to `low`; nullopt when the interval holds none.
+std::optional<std::uint64_t> random_prime_in(std::uint64_t low, std::uint64_t high, Rng& rng) {
+  const std::uint64_t start = low + uniform_below(rng, high - low + 1);
+  for (std::uint64_t c = start; c <= high; ++c) {
+    if (is_prime_u64(c)) return c;
+  }
+  for (std::uint64_t c = low; c < start; ++c) {
+    if (is_prime_u64(c)) return c;
+  }
+  return std::nullopt;
+}
+
+// Our own safe-prime search for small sizes: uniform q of bits − 1 bits.
+PrimeWithFactorization small_safe_prime(long bits, Rng& rng) {
+  while (true) {
+    BigInt q = random_bits_exact(rng, bits - 1);
+    if (bits - 1 > 2) NTL::SetBit(q, 0);  // q odd (q = 2 only for p = 5)
+    // Cheap sieve: for p = 2q + 1 > 7 both q and 2q + 1 must avoid 3, so q ≡ 2 (mod 3).
+    if (bits > 4 && NTL::rem(q, 3L) != 2) continue;
+    const BigInt p = 2 * q + 1;
+    if (is_prime(q) && is_prime(p)) return {p, {{BigInt(2), 1}, {q, 1}}};
+  }
+}
+
+}  // namespace
+
+BigInt random_prime(long bits, Rng& rng) {
+  if (bits < 2 || bits > max_bits) {
+    throw std::invalid_argument(fmt::format("pqrl::dlp::random_prime: bits {} outside [2, {}]", bits, max_bits));
+  }
+  while (true) {
+    BigInt candidate = random_bits_exact(rng, bits);
+    if (bits > 2) NTL::SetBit(candidate, 0);
+    if (is_prime(candidate)) return candidate;
+  }
+}
+
+PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
+  if (bits < 3 || bits > max_bits) {
+    throw std::invalid_argument(fmt::format("pqrl::dlp::random_safe_prime: bits {} outside [3, {}]", bits, max_bits));
+  }
+  if (bits < ntl_safe_prime_min_bits) return small_safe_prime(bits, rng);
+  while (true) {
+    // NTL draws from its own global stream: seed it from ours first, so the prime
+    // is determined by `rng` alone.
+    std::array<unsigned char, 32> seed{};
+    for (std::size_t w = 0; w < 4; ++w) {
+      const std::uint64_t word = rng();
+      for (std::size_t i = 0; i < 8; ++i) seed[w * 8 + i] = static_cast<unsigned char>(word >> (8 * i));
+    }
+    NTL::SetSeed(seed.data(), static_cast<long>(seed.size()));
+    BigInt q;
+    NTL::GenGermainPrime(q, bits - 1, 80);
+    const BigInt p = 2 * q + 1;
+    // NTL's error bound is 2^-80; BPSW on both closes it to "no known counterexample".
+    if (NTL::NumBits(p) == bits && is_prime(q) && is_prime(p)) return {p, {{BigInt(2), 1}, {q, 1}}};
+  }
+}
+
+PrimeWithFactorization random_smooth_prime(long bits, std::uint64_t smoothness_bound, Rng& rng) {
+  if (smoothness_bound < 16 || smoothness_bound >= (std::uint64_t{1} << 63)) {
+    throw std::invalid_argument(fmt::format(
+        "pqrl::dlp::random_smooth_prime: smoothness bound {} outside [16, 2^63)", smoothness_bound));
+  }
+  const long bound_bits = bits_of(smoothness_bound);
+  if (bits < bound_bits + 2 || bits > 4096) {
+    throw std::invalid_argument(fmt::format(
+        "pqrl::dlp::random_smooth_prime: bits {} outside [{}, 4096] for smoothness bound {}", bits, bound_bits + 2,
+        smoothness_bound));
+  }
+  const std::uint64_t largest = smoothness_bound - 1;  // prime factors are < bound
+  const BigInt p_low = NTL::power2_ZZ(bits - 1);       // p ∈ [2^(bits−1), 2^bits − 1]
+  const BigInt p_high = NTL::power2_ZZ(bits) - 1;
+  while (true) {
+    std::vector<std::uint64_t> factors;
+    BigInt m(2);
+    while (NTL::NumBits(m) + bound_bits < bits) {
+      const std::uint64_t q = *random_prime_in(2, largest, rng);
+      m *= from_u64(q);
+      factors.push_back(q);
+    }
+    // The last factor r: p = m·r + 1 must have exactly `bits` bits and r < bound.
+    BigInt low;
+    BigInt high;
+    bool feasible = true;
+    while (true) {
+      low = (p_low - 1 + m - 1) / m;  // ⌈(2^(bits−1) − 1)/m⌉
+      high = (p_high - 1) / m;
+      if (low < 2) low = 2;
+      if (high > from_u64(largest)) high = from_u64(largest);
+      if (low <= high) break;
+      if (low <= from_u64(largest)) {  // m is too large for any last factor: start again
+        feasible = false;
+        break;
+      }
+      // m is too small for one more factor below the bound: add a smaller one
+      // (q < low keeps m·q·r + 1 below 2^bits for some r ≥ 2).
+      const std::uint64_t q = *random_prime_in(2, std::min<std::uint64_t>(largest, to_u64(low) - 1), rng);
+      m *= from_u64(q);
+      factors.push_back(q);
+    }
+    if (!feasible) continue;
+    const auto r = random_prime_in(to_u64(low), to_u64(high), rng);
+    if (!r) continue;
+    const BigInt p = m * from_u64(*r) + 1;
+    if (!is_prime(p)) continue;
+    factors.push_back(*r);
+    std::map<std::uint64_t, long> counts;
+    counts[2] = 1;
+    for (const std::uint64_t q : factors) ++counts[q];
+    Factorization p_minus_1;
+    for (const auto& [q, e] : counts) p_minus_1.push_back({from_u64(q), e});
+    return {p, p_minus_1};
+  }
+}
+
+}  // namespace pqrl::dlp
