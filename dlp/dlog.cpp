@@ -176,11 +176,15 @@ std::uint64_t bsgs(const Arith& ar, const typename Arith::Elem& gamma, const typ
 
 // ---------------------------------------------------------------------------
 // Pollard rho in <gamma> of order n: Teske's r-adding walk with r = 32 (close to a
-// random walk, one multiplication and two exponent additions per step) and
-// distinguished points (about one in 2^k), so a collision is detected about 2^k
-// steps after it happens, with only ~√n/2^k points stored. The walk never ends
-// without an answer: a useless collision (equal b) or a walk caught in a cycle
-// without distinguished points restarts from a fresh random point.
+// random walk: one multiplication per step) and distinguished points (about one
+// in 2^k), so a collision is detected about 2^k steps after it happens, with
+// only ~√n/2^k points stored. Several independent walks advance in lockstep: one
+// walk is a chain of dependent multiplications (latency-bound), interleaved walks
+// keep the multiplier busy. A walk does not track its exponents per step; it
+// counts how often each multiplier was used and folds the counts into (a, b) at
+// distinguished points only. Never ends without an answer: a useless collision
+// (equal b) or a walk caught in a cycle without distinguished points restarts
+// that walk from a fresh random point.
 
 inline std::uint64_t walk_hash(std::uint64_t key) { return key * hash_multiplier; }
 
@@ -195,12 +199,20 @@ std::vector<BigInt> solve_linear_congruence(const BigInt& db, const BigInt& da, 
   return result;
 }
 
+// a += c·m (mod n) for a count c.
+inline void add_multiple(std::uint64_t& a, std::uint32_t c, std::uint64_t m, std::uint64_t n) {
+  add_mod(a, static_cast<std::uint64_t>(static_cast<uint128>(c) * m % n), n);
+}
+inline void add_multiple(BigInt& a, std::uint32_t c, const BigInt& m, const BigInt& n) {
+  add_mod(a, NTL::MulMod(BigInt(c) % n, m, n), n);
+}
+
 template <class Arith, class E>
 E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::Elem& h, const E& n, Rng& rng,
       OpCounter& ops) {
   using Elem = typename Arith::Elem;
-  // Tiny groups: exhaustive search is cheaper than setting up a walk.
-  if (exponent_bits(n) <= 6) {
+  // Tiny groups: exhaustive search is cheaper than setting up walks.
+  if (exponent_bits(n) <= 8) {
     Elem cur = ar.one();
     for (E k = E(0); k < n; ++k) {
       if (cur == h) return k;
@@ -209,10 +221,11 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
     }
     throw std::logic_error("pqrl::dlp::dlog: exhaustive search found no log of an element of <g>");
   }
-  constexpr int r = 32;
-  const int dp_bits = static_cast<int>(exponent_bits(n) / 4);
+  constexpr int r = 32;      // multipliers (index: the top 5 bits of the hash)
+  constexpr int walks = 4;   // interleaved walks
+  const int dp_bits = static_cast<int>(std::min<long>(exponent_bits(n) / 4, 20));
   const std::uint64_t dp_mask = (std::uint64_t{1} << dp_bits) - 1;
-  const std::uint64_t max_without_dp = std::uint64_t{32} << dp_bits;
+  const std::uint64_t max_without_dp = std::uint64_t{32} << dp_bits;  // < 2^32: counts fit 32 bits
   std::array<Elem, r> multiplier;
   std::array<E, r> mul_a;
   std::array<E, r> mul_b;
@@ -221,6 +234,24 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
     mul_b[k] = random_exponent(rng, n);
     multiplier[k] = ar.mul(counted_pow(ar, gamma, mul_a[k], ops), counted_pow(ar, h, mul_b[k], ops));
   }
+  struct Walk {
+    E a;  // x = gamma^(a + Σ counts·mul_a) · h^(b + Σ counts·mul_b)
+    E b;
+    std::array<std::uint32_t, r> counts{};
+    std::uint64_t since_dp = 0;
+  };
+  std::array<Walk, walks> walk;
+  std::array<Elem, walks> x;
+  std::array<std::uint64_t, walks> hv{};
+  auto start = [&](int w) {
+    walk[w].a = random_exponent(rng, n);
+    walk[w].b = random_exponent(rng, n);
+    walk[w].counts.fill(0);
+    walk[w].since_dp = 0;
+    x[w] = ar.mul(counted_pow(ar, gamma, walk[w].a, ops), counted_pow(ar, h, walk[w].b, ops));
+    hv[w] = walk_hash(Arith::key(x[w]));
+  };
+  for (int w = 0; w < walks; ++w) start(w);
   struct Point {
     Elem x;
     E a;
@@ -229,43 +260,47 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
   std::unordered_map<std::uint64_t, Point> distinguished;
   const BigInt n_big = to_big_exponent(n);
   while (true) {
-    // A fresh walk from gamma^a h^b.
-    E a = random_exponent(rng, n);
-    E b = random_exponent(rng, n);
-    Elem x = ar.mul(counted_pow(ar, gamma, a, ops), counted_pow(ar, h, b, ops));
-    std::uint64_t since_dp = 0;
-    bool restart = false;
-    while (!restart) {
-      // Inner loop: step until a distinguished point, charging the budget in blocks.
-      // One step more than the budget allows, so running out is detected by spend().
-      const std::uint64_t remaining = ops.remaining();
-      const std::uint64_t allowed = remaining == std::numeric_limits<std::uint64_t>::max() ? remaining : remaining + 1;
-      const std::uint64_t block = std::min<std::uint64_t>(max_without_dp - since_dp, allowed);
-      std::uint64_t steps = 0;
-      std::uint64_t hv = walk_hash(Arith::key(x));
-      do {
-        const int k = static_cast<int>(hv >> 59);
-        x = ar.mul(x, multiplier[k]);
-        add_mod(a, mul_a[k], n);
-        add_mod(b, mul_b[k], n);
-        hv = walk_hash(Arith::key(x));
-        ++steps;
-      } while ((hv & dp_mask) != 0 && steps < block);
-      ops.spend(steps);
-      since_dp += steps;
-      if ((hv & dp_mask) != 0) {
-        restart = true;  // cycling without distinguished points: start afresh
-        break;
+    // Rounds (one step of every walk) until some walk is at a distinguished point,
+    // capped so that no walk passes max_without_dp and the budget is charged exactly.
+    std::uint64_t cap = max_without_dp;
+    for (const Walk& wk : walk) cap = std::min(cap, max_without_dp - wk.since_dp);
+    const std::uint64_t rounds_left = ops.remaining() / walks + 1;  // one round past the budget
+    cap = std::min(cap, rounds_left);
+    std::uint64_t rounds = 0;
+    bool any_dp = false;
+    do {
+      for (int w = 0; w < walks; ++w) {
+        const int k = static_cast<int>(hv[w] >> 59);
+        x[w] = ar.mul(x[w], multiplier[k]);
+        ++walk[w].counts[k];
+        hv[w] = walk_hash(Arith::key(x[w]));
+        any_dp |= (hv[w] & dp_mask) == 0;
       }
-      since_dp = 0;
-      auto [it, inserted] = distinguished.try_emplace(Arith::key(x), Point{x, a, b});
+      ++rounds;
+    } while (!any_dp && rounds < cap);
+    ops.spend(rounds * walks);
+    for (int w = 0; w < walks; ++w) {
+      Walk& wk = walk[w];
+      wk.since_dp += rounds;
+      if ((hv[w] & dp_mask) != 0) {
+        if (wk.since_dp >= max_without_dp) start(w);  // cycling without distinguished points
+        continue;
+      }
+      for (int k = 0; k < r; ++k) {
+        if (wk.counts[k] == 0) continue;
+        add_multiple(wk.a, wk.counts[k], mul_a[k], n);
+        add_multiple(wk.b, wk.counts[k], mul_b[k], n);
+        wk.counts[k] = 0;
+      }
+      wk.since_dp = 0;
+      auto [it, inserted] = distinguished.try_emplace(Arith::key(x[w]), Point{x[w], wk.a, wk.b});
       if (inserted) continue;
-      if (!(it->second.x == x)) continue;  // a hash clash of two distinct elements (generic path only)
-      // x = gamma^a h^b = gamma^a' h^b', so (b − b')·log h ≡ a' − a (mod n).
       const Point& other = it->second;
-      if (!(other.b == b)) {
-        const BigInt db = (to_big_exponent(b) - to_big_exponent(other.b)) % n_big;
-        const BigInt da = (to_big_exponent(other.a) - to_big_exponent(a)) % n_big;
+      if (!(other.x == x[w])) continue;  // two distinct elements with one hash (generic path only)
+      // x = gamma^a h^b = gamma^a' h^b', so (b − b')·log h ≡ a' − a (mod n).
+      if (!(other.b == wk.b)) {
+        const BigInt db = (to_big_exponent(wk.b) - to_big_exponent(other.b)) % n_big;
+        const BigInt da = (to_big_exponent(other.a) - to_big_exponent(wk.a)) % n_big;
         for (const BigInt& y : solve_linear_congruence(db, da, n_big)) {
           if (counted_pow(ar, gamma, y, ops) == h) {
             if constexpr (std::is_same_v<E, std::uint64_t>) {
@@ -276,7 +311,7 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
           }
         }
       }
-      restart = true;  // a useless collision: the same point with the same b
+      start(w);  // a useless collision (same b, or too many candidates): walk afresh
     }
   }
 }
@@ -290,14 +325,22 @@ BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma, const
   if (h == ar.one()) return BigInt(0);
   const bool use_bsgs =
       method == DlogMethod::bsgs || (method != DlogMethod::rho && NTL::NumBits(q) <= static_cast<long>(ph_bsgs_prime_bits));
-  if (use_bsgs) return from_u64(bsgs(ar, gamma, h, to_u64(q), ops));
+  if (use_bsgs) {
+    if (NTL::NumBits(q) > static_cast<long>(bsgs_max_order_bits)) {
+      throw std::domain_error(fmt::format(
+          "pqrl::dlp::dlog: baby-step giant-step on the prime order {} needs more than 2^22 table entries "
+          "(order limit 2^44); use rho",
+          to_string(q)));
+    }
+    return from_u64(bsgs(ar, gamma, h, to_u64(q), ops));
+  }
   if (NTL::NumBits(q) <= 64) return from_u64(rho(ar, gamma, h, to_u64(q), rng, ops));
   return rho(ar, gamma, h, q, rng, ops);
 }
 
 template <class Arith>
 BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const typename Arith::Elem& x,
-                      const Factorization& order_factorization, Rng& rng, OpCounter& ops) {
+                      const Factorization& order_factorization, DlogMethod part_method, Rng& rng, OpCounter& ops) {
   using Elem = typename Arith::Elem;
   const BigInt n = product(order_factorization);
   BigInt y(0);
@@ -314,7 +357,7 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
     for (long k = 0; k < pp.exponent; ++k) {
       const Elem shifted = ar.mul(x_q, counted_pow(ar, g_q, (qe - digits_value) % qe, ops));
       const Elem h_k = counted_pow(ar, shifted, qe / (q_k * q), ops);
-      const BigInt d = prime_order_log(ar, gamma, h_k, q, DlogMethod::automatic, rng, ops);
+      const BigInt d = prime_order_log(ar, gamma, h_k, q, part_method, rng, ops);
       digits_value += d * q_k;
       q_k *= q;
     }
@@ -328,7 +371,7 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
 
 template <class Arith>
 BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x, const Factorization& order_factorization,
-             DlogMethod method, std::uint64_t seed, OpCounter& ops) {
+             DlogMethod method, DlogMethod part_method, std::uint64_t seed, OpCounter& ops) {
   Rng rng(seed);
   const auto ge = ar.from_big(g);
   const auto xe = ar.from_big(x);
@@ -347,13 +390,13 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x, const Factorizat
       return rho(ar, ge, xe, n, rng, ops);
     case DlogMethod::automatic:
     case DlogMethod::pohlig_hellman:
-      return pohlig_hellman(ar, ge, xe, order_factorization, rng, ops);
+      return pohlig_hellman(ar, ge, xe, order_factorization, part_method, rng, ops);
   }
   throw std::invalid_argument("pqrl::dlp::dlog: unknown method");
 }
 
-BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method, std::uint64_t seed,
-                    OpCounter& ops) {
+BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method, DlogMethod part_method,
+                    std::uint64_t seed, OpCounter& ops) {
   group.check_element(g, "pqrl::dlp::dlog", "g");
   group.check_element(x, "pqrl::dlp::dlog", "x");
   const Factorization order_factorization = group.element_order_factorization(g);
@@ -365,9 +408,9 @@ BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMe
   BigInt y;
   const auto p_word = group.p_u64();
   if (p_word && *p_word > 2) {
-    y = solve(MontArith(*p_word), g, x, order_factorization, method, seed, ops);
+    y = solve(MontArith(*p_word), g, x, order_factorization, method, part_method, seed, ops);
   } else {
-    y = solve(BigArith(group.p()), g, x, order_factorization, method, seed, ops);
+    y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, seed, ops);
   }
   if (group.pow(g, y) != x) {
     throw std::logic_error(fmt::format("pqrl::dlp::dlog: internal error, {}^{} != {} mod {}", to_string(g),
@@ -402,14 +445,23 @@ DlogMethod parse_dlog_method(std::string_view text) {
 
 BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method, std::uint64_t seed) {
   OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
-  return checked_dlog(group, g, x, method, seed, unlimited);
+  return checked_dlog(group, g, x, method, DlogMethod::automatic, seed, unlimited);
+}
+
+BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x, DlogMethod part_method,
+                           std::uint64_t seed) {
+  if (part_method == DlogMethod::pohlig_hellman) {
+    throw std::invalid_argument("pqrl::dlp::dlog_pohlig_hellman: part method must be auto, bsgs or rho");
+  }
+  OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
+  return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, seed, unlimited);
 }
 
 std::optional<BigInt> dlog_with_budget(const Group& group, const BigInt& g, const BigInt& x,
                                        std::uint64_t max_group_operations, std::uint64_t seed) {
   OpCounter budget(max_group_operations);
   try {
-    return checked_dlog(group, g, x, DlogMethod::automatic, seed, budget);
+    return checked_dlog(group, g, x, DlogMethod::automatic, DlogMethod::automatic, seed, budget);
   } catch (const BudgetExhausted&) {
     return std::nullopt;
   }

@@ -41,7 +41,9 @@ PrimeWithFactorization small_safe_prime(long bits, Rng& rng) {
     // Cheap sieve: for p = 2q + 1 > 7 both q and 2q + 1 must avoid 3, so q ≡ 2 (mod 3).
     if (bits > 4 && NTL::rem(q, 3L) != 2) continue;
     const BigInt p = 2 * q + 1;
-    if (is_prime(q) && is_prime(p)) return {p, {{BigInt(2), 1}, {q, 1}}};
+    if (!is_prime(q) || !is_prime(p)) continue;
+    if (q == 2) return {p, {{BigInt(2), 2}}};  // p = 5: p − 1 = 2^2
+    return {p, {{BigInt(2), 1}, {q, 1}}};
   }
 }
 
