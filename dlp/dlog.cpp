@@ -222,7 +222,7 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
     throw std::logic_error("pqrl::dlp::dlog: exhaustive search found no log of an element of <g>");
   }
   constexpr int r = 32;      // multipliers (index: the top 5 bits of the hash)
-  constexpr int walks = 4;   // interleaved walks
+  constexpr int walks = 8;   // interleaved walks
   const int dp_bits = static_cast<int>(std::min<long>(exponent_bits(n) / 4, 20));
   const std::uint64_t dp_mask = (std::uint64_t{1} << dp_bits) - 1;
   const std::uint64_t max_without_dp = std::uint64_t{32} << dp_bits;  // < 2^32: counts fit 32 bits

@@ -1,0 +1,87 @@
+// Benchmarks of dlp/: safe-prime generation against NTL's GenGermainPrime called
+// directly, discrete logs on safe primes of 32–56 bits, and Pohlig–Hellman at 256
+// bits with 2^20-smooth p − 1. Each iteration solves a fresh instance (new seed or
+// new x), so the medians average over the randomness of prime search and rho.
+// Run: build/examples/bench_dlp --benchmark_filter=... (see dlp/README.md).
+#include <benchmark/benchmark.h>
+
+#include <NTL/ZZ.h>
+
+#include <cstdint>
+
+#include "dlp/dlog.hpp"
+#include "dlp/group.hpp"
+#include "dlp/primes.hpp"
+
+namespace {
+
+using pqrl::dlp::BigInt;
+
+void BM_SafePrime(benchmark::State& state) {
+  const long bits = state.range(0);
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    pqrl::Rng rng(seed++);
+    benchmark::DoNotOptimize(pqrl::dlp::random_safe_prime(bits, rng));
+  }
+}
+
+void BM_NtlGenGermainPrime(benchmark::State& state) {
+  const long bits = state.range(0);
+  long seed = 0;
+  for (auto _ : state) {
+    NTL::SetSeed(BigInt(seed++));
+    BigInt q;
+    NTL::GenGermainPrime(q, bits - 1, 80);  // p = 2q + 1 has `bits` bits
+    benchmark::DoNotOptimize(q);
+  }
+}
+
+// A fresh instance per iteration: a new safe prime of `bits` bits, its smallest
+// generator and a planted log (set-up untimed). The seed counter runs across
+// repetitions, so every repetition measures different instances.
+void BM_DlogSafePrime(benchmark::State& state) {
+  const long bits = state.range(0);
+  static std::uint64_t instance = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    pqrl::Rng rng(pqrl::derive_seed(static_cast<std::uint64_t>(bits), instance++));
+    const auto safe = pqrl::dlp::random_safe_prime(bits, rng);
+    const pqrl::dlp::Group group(safe.p, safe.p_minus_1);
+    const BigInt g = group.smallest_generator();
+    const BigInt x = group.pow(g, pqrl::dlp::random_below(rng, group.order()));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(pqrl::dlp::dlog(group, g, x, pqrl::dlp::DlogMethod::automatic, instance));
+  }
+}
+
+void BM_PohligHellman256Smooth(benchmark::State& state) {
+  static std::uint64_t instance = 0;
+  pqrl::Rng rng(pqrl::derive_seed(256, instance++));
+  const auto smooth = pqrl::dlp::random_smooth_prime(256, std::uint64_t{1} << 20, rng);
+  const pqrl::dlp::Group group(smooth.p, smooth.p_minus_1);
+  const BigInt g = group.smallest_generator();
+  for (auto _ : state) {
+    state.PauseTiming();
+    const BigInt x = group.pow(g, pqrl::dlp::random_below(rng, group.order()));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(pqrl::dlp::dlog(group, g, x));
+  }
+}
+
+BENCHMARK(BM_SafePrime)->Arg(512)->Iterations(10)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)->Arg(512)->Iterations(10)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafePrime)->Arg(1024)->Iterations(4)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)->Arg(1024)->Iterations(4)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafePrime)->Arg(2048)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)->Arg(2048)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DlogSafePrime)->Arg(32)->Iterations(50)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DlogSafePrime)->Arg(40)->Iterations(20)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DlogSafePrime)->Arg(48)->Iterations(5)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DlogSafePrime)->Arg(50)->Iterations(3)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DlogSafePrime)->Arg(56)->Iterations(1)->Repetitions(9)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PohligHellman256Smooth)->Iterations(50)->Repetitions(5)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,134 @@
+// The dlp command group's contract: plain output is only the value, --json one
+// object, bad input exit 2 with one stderr line naming the value. Answers are
+// checked with the library (primality, powers), not against recorded output.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <string>
+
+#include "dlp/concept.hpp"
+#include "dlp/group.hpp"
+#include "dlp/primality.hpp"
+#include "tests/examples/cli_runner.hpp"
+
+namespace {
+
+using pqrl::dlp::BigInt;
+using pqrl::dlp::parse_bigint;
+using pqrl::testing::run_pqrl;
+using ::testing::HasSubstr;
+
+// The single line of plain output, without its newline.
+std::string value_of(const pqrl::testing::CliResult& r) {
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  return r.out.substr(0, r.out.find('\n'));
+}
+
+void expect_bad_input(const std::string& args, const std::string& named) {
+  const auto r = run_pqrl(args);
+  EXPECT_EQ(r.exit_code, 2) << args;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(named)) << args;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(DlpCommands, IsprimeAnswersPrimeOrComposite) {
+  EXPECT_EQ(value_of(run_pqrl("isprime 170141183460469231731687303715884105727")), "prime");  // 2^127 − 1
+  EXPECT_EQ(value_of(run_pqrl("isprime 18446744073709551557")), "prime");                     // 2^64 − 59
+  EXPECT_EQ(value_of(run_pqrl("isprime 3317044064679887385961981")), "composite");
+  EXPECT_EQ(value_of(run_pqrl("isprime 561")), "composite");
+  EXPECT_EQ(value_of(run_pqrl("isprime 1")), "composite");
+  const auto j = nlohmann::json::parse(run_pqrl("isprime 2305843009213693951 --json").out);
+  EXPECT_EQ(j.at("n"), "2305843009213693951");
+  EXPECT_EQ(j.at("prime"), true);
+  expect_bad_input("isprime 12a", "'12a'");
+}
+
+TEST(DlpCommands, PrimeHasTheRequestedKindAndBits) {
+  const BigInt p = parse_bigint(value_of(run_pqrl("prime --bits 64 --safe --seed 1")));
+  EXPECT_EQ(NTL::NumBits(p), 64);
+  EXPECT_TRUE(pqrl::dlp::is_prime(p));
+  EXPECT_TRUE(pqrl::dlp::is_prime((p - 1) / 2));
+  EXPECT_EQ(run_pqrl("prime --bits 64 --safe --seed 1").out, run_pqrl("prime --bits 64 --safe --seed 1").out);
+  EXPECT_NE(run_pqrl("prime --bits 64 --safe --seed 2").out, run_pqrl("prime --bits 64 --safe --seed 1").out);
+
+  const BigInt q = parse_bigint(value_of(run_pqrl("prime --bits 200 --seed 4")));
+  EXPECT_EQ(NTL::NumBits(q), 200);
+  EXPECT_TRUE(NTL::ProbPrime(q, 40));
+
+  const auto j = nlohmann::json::parse(run_pqrl("prime --bits 128 --smooth 1000 --seed 3 --json").out);
+  const BigInt s = parse_bigint(j.at("p").get<std::string>());
+  EXPECT_EQ(j.at("bits"), 128);
+  EXPECT_EQ(j.at("kind"), "smooth");
+  BigInt product(1);
+  for (const auto& pp : j.at("p_minus_1")) {
+    const BigInt prime = parse_bigint(pp.at("prime").get<std::string>());
+    EXPECT_LT(prime, 1000);
+    EXPECT_TRUE(NTL::ProbPrime(prime, 40));
+    product *= NTL::power(prime, pp.at("exponent").get<long>());
+  }
+  EXPECT_EQ(product, s - 1);
+  EXPECT_TRUE(NTL::ProbPrime(s, 40));
+
+  const auto safe = nlohmann::json::parse(run_pqrl("prime --bits 100 --safe --json").out);
+  EXPECT_EQ(safe.at("kind"), "safe");
+  EXPECT_EQ(safe.at("p_minus_1").size(), 2U);
+  EXPECT_EQ(safe.at("p_minus_1")[0].at("prime"), "2");
+
+  expect_bad_input("prime --bits 1", "bits 1 outside");
+  expect_bad_input("prime --bits 64 --safe --smooth 1000", "--smooth");
+  expect_bad_input("prime --bits 64 --smooth 7", "smoothness bound 7");
+  expect_bad_input("prime --bits x", "x");
+}
+
+TEST(DlpCommands, GeneratorIsTheSmallestOrARandomOne) {
+  EXPECT_EQ(value_of(run_pqrl("generator --p 1000000007")), "5");
+  EXPECT_EQ(value_of(run_pqrl("generator --p 2305843009213693951")), "37");
+  const pqrl::dlp::Group group(BigInt(1000000007));
+  const BigInt g = parse_bigint(value_of(run_pqrl("generator --p 1000000007 --random --seed 3")));
+  EXPECT_TRUE(group.is_generator(g));
+  const auto j = nlohmann::json::parse(run_pqrl("generator --p 1000000007 --random --seed 3 --json").out);
+  EXPECT_EQ(j.at("g"), pqrl::dlp::to_string(g));
+  EXPECT_EQ(j.at("random"), true);
+  expect_bad_input("generator --p 15", "p = 15 is not prime");
+  expect_bad_input("generator --p 1000000007 --seed 3", "--seed");  // --seed needs --random
+}
+
+TEST(DlpCommands, DlogReturnsTheLogWithEveryMethod) {
+  const pqrl::dlp::Group group(BigInt(1000000007));
+  const BigInt y = parse_bigint("123456789");
+  const BigInt x = group.pow(BigInt(5), y);
+  const std::string base = "dlog --p 1000000007 --g 5 --x " + pqrl::dlp::to_string(x);
+  for (const char* method : {"auto", "bsgs", "rho", "pohlig-hellman"}) {
+    EXPECT_EQ(value_of(run_pqrl(base + " --method " + method)), "123456789") << method;
+  }
+  const auto j = nlohmann::json::parse(run_pqrl(base + " --json").out);
+  EXPECT_EQ(j.at("y"), "123456789");
+  EXPECT_EQ(j.at("method"), "auto");
+  expect_bad_input("dlog --p 1000000007 --g 5 --x 0", "x = 0 outside [1, p-1]");
+  expect_bad_input("dlog --p 1000000007 --g 5 --x 1000000007", "x = 1000000007 outside");
+  expect_bad_input("dlog --p 1000000007 --g 1000000006 --x 5", "x = 5 is not a power of g = 1000000006");
+  expect_bad_input(base + " --method shor", "'shor'");
+  expect_bad_input("dlog --p 1000000008 --g 5 --x 3", "p = 1000000008 is not prime");
+}
+
+TEST(DlpCommands, LabelIsTheConceptOfLiuEtAl) {
+  const pqrl::dlp::Group group(BigInt(1019));
+  const pqrl::dlp::Concept f(group, BigInt(2), BigInt(700));
+  for (long y : {0L, 1L, 199L, 200L, 700L, 1017L}) {
+    const BigInt x = group.pow(BigInt(2), BigInt(y));
+    const std::string args = "label --p 1019 --g 2 --s 700 --x " + pqrl::dlp::to_string(x);
+    const int expected = f.label_of_log(BigInt(y));
+    EXPECT_EQ(value_of(run_pqrl(args)), expected > 0 ? "+1" : "-1") << y;
+    EXPECT_EQ(nlohmann::json::parse(run_pqrl(args + " --json").out).at("label"), expected);
+  }
+  // +1 exactly on logs 700..1208 mod 1018, i.e. 700..1017 and 0..190.
+  EXPECT_EQ(value_of(run_pqrl("label --p 1019 --g 2 --s 700 --x 1")), "+1");  // log 0
+  expect_bad_input("label --p 1019 --g 4 --s 0 --x 3", "g = 4 does not generate");
+  expect_bad_input("label --p 1019 --g 2 --s 1018 --x 3", "s = 1018 outside [0, p-2]");
+}
+
+}  // namespace
