@@ -6,8 +6,10 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <vector>
 #include <stdexcept>
 
+#include "dlp/montgomery.hpp"
 #include "dlp/primality.hpp"
 
 namespace pqrl::dlp {
@@ -15,8 +17,27 @@ namespace pqrl::dlp {
 namespace {
 
 constexpr long max_bits = 16384;
-// Below this size our own search is as fast as NTL's sieve and needs no global state.
-constexpr long ntl_safe_prime_min_bits = 128;
+// From this size on safe primes come from the windowed sieve (q ≥ 2^38 is then far
+// above every sieving prime, so the sieve never strikes q itself).
+constexpr long sieve_min_bits = 40;
+
+// A sieving prime ℓ ≥ 5 and 6^{-1} mod ℓ.
+struct SievePrime {
+  std::uint64_t prime;
+  std::uint64_t inverse_of_6;
+};
+
+// The primes in [5, bound) with the inverse of 6 modulo each (Eratosthenes).
+std::vector<SievePrime> sieving_primes(std::uint64_t bound) {
+  std::vector<unsigned char> composite(bound, 0);
+  std::vector<SievePrime> result;
+  for (std::uint64_t i = 2; i < bound; ++i) {
+    if (composite[i]) continue;
+    for (std::uint64_t j = i * i; j < bound; j += i) composite[j] = 1;
+    if (i >= 5) result.push_back({i, detail::pow_mod_u64(6, i - 2, i)});  // Fermat: 6^(ℓ−2) = 6^{-1}
+  }
+  return result;
+}
 
 long bits_of(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
 
@@ -64,21 +85,42 @@ PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
   if (bits < 3 || bits > max_bits) {
     throw std::invalid_argument(fmt::format("pqrl::dlp::random_safe_prime: bits {} outside [3, {}]", bits, max_bits));
   }
-  if (bits < ntl_safe_prime_min_bits) return small_safe_prime(bits, rng);
+  if (bits < sieve_min_bits) return small_safe_prime(bits, rng);
+  // Candidates q ≡ 5 (mod 6) (q odd, and q ≢ 1 mod 3 so that 3 ∤ 2q + 1) in a window
+  // q_i = q0 + 6i after a random start q0 of bits − 1 bits. One remainder per
+  // sieving prime ℓ per window strikes every i with ℓ | q_i or ℓ | 2q_i + 1: much
+  // deeper sieving than per-candidate trial division, so far fewer candidates
+  // reach the modular exponentiations.
+  const long q_bits = bits - 1;
+  const std::uint64_t sieve_bound = std::clamp<std::uint64_t>(static_cast<std::uint64_t>(bits * bits), 1U << 10, 1U << 20);
+  const std::uint64_t window = std::clamp<std::uint64_t>(static_cast<std::uint64_t>(bits * bits / 16), 1U << 12, 1U << 18);
+  const std::vector<SievePrime> sieve = sieving_primes(sieve_bound);
+  std::vector<unsigned char> struck(window);
+  const BigInt two(2);
   while (true) {
-    // NTL draws from its own global stream: seed it from ours first, so the prime
-    // is determined by `rng` alone.
-    std::array<unsigned char, 32> seed{};
-    for (std::size_t w = 0; w < 4; ++w) {
-      const std::uint64_t word = rng();
-      for (std::size_t i = 0; i < 8; ++i) seed[w * 8 + i] = static_cast<unsigned char>(word >> (8 * i));
+    BigInt q0 = random_bits_exact(rng, q_bits);
+    q0 += (5 - NTL::rem(q0, 6L) + 6) % 6;
+    if (NTL::NumBits(q0 + 6 * static_cast<long>(window)) != q_bits) continue;  // stay within bits − 1 bits
+    std::fill(struck.begin(), struck.end(), 0);
+    for (const SievePrime& sp : sieve) {
+      const std::uint64_t l = sp.prime;
+      const std::uint64_t r = static_cast<std::uint64_t>(NTL::rem(q0, static_cast<long>(l)));
+      // q_i ≡ r + 6i (mod ℓ): ℓ | q_i at i ≡ −r/6, ℓ | 2q_i + 1 at i ≡ ((ℓ−1)/2 − r)/6.
+      const std::uint64_t first[2] = {(l - r) % l * sp.inverse_of_6 % l,
+                                      ((l - 1) / 2 + l - r) % l * sp.inverse_of_6 % l};
+      for (const std::uint64_t start : first) {
+        for (std::uint64_t i = start; i < window; i += l) struck[i] = 1;
+      }
     }
-    NTL::SetSeed(seed.data(), static_cast<long>(seed.size()));
-    BigInt q;
-    NTL::GenGermainPrime(q, bits - 1, 80);
-    const BigInt p = 2 * q + 1;
-    // NTL's error bound is 2^-80; BPSW on both closes it to "no known counterexample".
-    if (NTL::NumBits(p) == bits && is_prime(q) && is_prime(p)) return {p, {{BigInt(2), 1}, {q, 1}}};
+    for (std::uint64_t i = 0; i < window; ++i) {
+      if (struck[i]) continue;
+      const BigInt q = q0 + 6 * static_cast<long>(i);
+      if (!is_strong_probable_prime(q, two)) continue;
+      const BigInt p = 2 * q + 1;
+      if (NTL::PowerMod(two, p - 1, p) != 1) continue;  // Fermat to base 2
+      // Both pass base 2; BPSW on both settles it.
+      if (is_prime(q) && is_prime(p)) return {p, {{BigInt(2), 1}, {q, 1}}};
+    }
   }
 }
 

@@ -25,12 +25,13 @@ struct PrimeWithFactorization {
 BigInt random_prime(long bits, Rng& rng);
 
 /// A safe prime p = 2q + 1 (q prime) of exactly `bits` bits, 3 ≤ bits ≤ 16384
-/// (else std::invalid_argument), with p − 1 = 2·q. Below 128 bits: our own
-/// search over random q. From 128 bits on: NTL's GenGermainPrime (sieving, fast),
-/// with NTL's global generator re-seeded from 256 bits of `rng` immediately before
-/// the call, so the result is a function of our seed only (for a given NTL
-/// version), never of NTL's prior state; the answer is re-checked with is_prime
-/// (BPSW) on both p and q. NTL's generator is left in a state derived from `rng`.
+/// (else std::invalid_argument), with p − 1 = 2·q. Below 40 bits: uniform random q
+/// until q and 2q + 1 are prime. From 40 bits on: the first survivor in a window
+/// q0, q0 + 6, ... after a uniform random start q0 (q ≡ 5 mod 6), sieved at once
+/// for ℓ | q and ℓ | 2q + 1 with every prime ℓ < min(bits², 2^20), then strong base-2
+/// tests on q and p, and finally BPSW on both. Random, not uniform over safe primes
+/// (a safe prime after a long gap is likelier); entirely our own code, so NTL's
+/// global generator plays no part.
 PrimeWithFactorization random_safe_prime(long bits, Rng& rng);
 
 /// A prime p of exactly `bits` bits whose p − 1 has every prime factor below

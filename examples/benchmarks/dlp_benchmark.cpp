@@ -69,10 +69,10 @@ void BM_PohligHellman256Smooth(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_SafePrime)->Arg(512)->Iterations(10)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NtlGenGermainPrime)->Arg(512)->Iterations(10)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SafePrime)->Arg(1024)->Iterations(4)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NtlGenGermainPrime)->Arg(1024)->Iterations(4)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafePrime)->Arg(512)->Iterations(20)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)->Arg(512)->Iterations(20)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafePrime)->Arg(1024)->Iterations(8)->Repetitions(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)->Arg(1024)->Iterations(8)->Repetitions(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SafePrime)->Arg(2048)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NtlGenGermainPrime)->Arg(2048)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DlogSafePrime)->Arg(32)->Iterations(50)->Repetitions(5)->Unit(benchmark::kMillisecond);
