@@ -37,8 +37,8 @@ class OpCounter {
 };
 
 constexpr std::uint64_t hash_multiplier = 0x9E3779B97F4A7C15ULL;
-constexpr std::uint64_t bsgs_max_order_bits = 44;     // ⌈√n⌉ ≤ 2^22 table entries
-constexpr std::uint64_t ph_bsgs_prime_bits = 36;      // prime parts below 2^36 go to BSGS
+constexpr std::uint64_t bsgs_max_order_bits = 44;  // ⌈√n⌉ ≤ 2^22 table entries
+constexpr std::uint64_t ph_bsgs_prime_bits = 36;   // prime parts below 2^36 go to BSGS
 
 long bits_of(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
 
@@ -73,7 +73,9 @@ class BigArith {
   Elem pow(const Elem& a, std::uint64_t e) const { return NTL::PowerMod(a, from_u64(e), p_); }
   Elem pow(const Elem& a, const BigInt& e) const { return NTL::PowerMod(a, e, p_); }
   // The low 64 bits: a hash, not an identity, so matches are confirmed by comparison.
-  static std::uint64_t key(const Elem& a) { return static_cast<std::uint64_t>(NTL::trunc_long(a, 64)); }
+  static std::uint64_t key(const Elem& a) {
+    return static_cast<std::uint64_t>(NTL::trunc_long(a, 64));
+  }
   static constexpr bool exact_key = false;
   Elem from_big(const BigInt& x) const { return x; }
   BigInt to_big(const Elem& a) const { return a; }
@@ -96,7 +98,8 @@ inline long exponent_bits(std::uint64_t e) { return bits_of(e); }
 inline long exponent_bits(const BigInt& e) { return NTL::NumBits(e); }
 
 template <class Arith, class E>
-typename Arith::Elem counted_pow(const Arith& ar, const typename Arith::Elem& a, const E& e, OpCounter& ops) {
+typename Arith::Elem counted_pow(const Arith& ar, const typename Arith::Elem& a, const E& e,
+                                 OpCounter& ops) {
   ops.spend(2 * static_cast<std::uint64_t>(exponent_bits(e)));
   return ar.pow(a, e);
 }
@@ -124,7 +127,8 @@ class BabyTable {
   // Calls visit(j) for every j stored under `key` until visit returns true.
   template <class Visit>
   bool find(std::uint64_t key, Visit&& visit) const {
-    for (std::uint64_t slot = (key * hash_multiplier) >> shift_; values_[slot] != 0; slot = (slot + 1) & mask_) {
+    for (std::uint64_t slot = (key * hash_multiplier) >> shift_; values_[slot] != 0;
+         slot = (slot + 1) & mask_) {
       if (keys_[slot] == key && visit(values_[slot] - 1)) return true;
     }
     return false;
@@ -138,8 +142,8 @@ class BabyTable {
 };
 
 template <class Arith>
-std::uint64_t bsgs(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::Elem& h,
-                   std::uint64_t n, OpCounter& ops) {
+std::uint64_t bsgs(const Arith& ar, const typename Arith::Elem& gamma,
+                   const typename Arith::Elem& h, std::uint64_t n, OpCounter& ops) {
   using Elem = typename Arith::Elem;
   std::uint64_t m = 1;
   while (static_cast<uint128>(m) * m < n) ++m;  // ⌈√n⌉ (n ≤ 2^44, so at most 2^22 steps)
@@ -157,7 +161,8 @@ std::uint64_t bsgs(const Arith& ar, const typename Arith::Elem& gamma, const typ
   for (std::uint64_t i = 0; i <= m; ++i) {
     std::uint64_t answer = 0;
     const bool found = table.find(Arith::key(y), [&](std::uint32_t j) {
-      const std::uint64_t candidate = static_cast<std::uint64_t>((static_cast<uint128>(i) * m + j) % n);
+      const std::uint64_t candidate =
+          static_cast<std::uint64_t>((static_cast<uint128>(i) * m + j) % n);
       if constexpr (Arith::exact_key) {
         answer = candidate;
         return true;
@@ -208,8 +213,8 @@ inline void add_multiple(BigInt& a, std::uint32_t c, const BigInt& m, const BigI
 }
 
 template <class Arith, class E>
-E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::Elem& h, const E& n, Rng& rng,
-      OpCounter& ops) {
+E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::Elem& h, const E& n,
+      Rng& rng, OpCounter& ops) {
   using Elem = typename Arith::Elem;
   // Tiny groups: exhaustive search is cheaper than setting up walks.
   if (exponent_bits(n) <= 8) {
@@ -221,8 +226,8 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
     }
     throw std::logic_error("pqrl::dlp::dlog: exhaustive search found no log of an element of <g>");
   }
-  constexpr int r = 32;      // multipliers (index: the top 5 bits of the hash)
-  constexpr int walks = 8;   // interleaved walks
+  constexpr int r = 32;     // multipliers (index: the top 5 bits of the hash)
+  constexpr int walks = 8;  // interleaved walks
   const int dp_bits = static_cast<int>(std::min<long>(exponent_bits(n) / 4, 20));
   const std::uint64_t dp_mask = (std::uint64_t{1} << dp_bits) - 1;
   const std::uint64_t max_without_dp = std::uint64_t{32} << dp_bits;  // < 2^32: counts fit 32 bits
@@ -232,7 +237,8 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
   for (int k = 0; k < r; ++k) {
     mul_a[k] = random_exponent(rng, n);
     mul_b[k] = random_exponent(rng, n);
-    multiplier[k] = ar.mul(counted_pow(ar, gamma, mul_a[k], ops), counted_pow(ar, h, mul_b[k], ops));
+    multiplier[k] =
+        ar.mul(counted_pow(ar, gamma, mul_a[k], ops), counted_pow(ar, h, mul_b[k], ops));
   }
   struct Walk {
     E a;  // x = gamma^(a + Σ counts·mul_a) · h^(b + Σ counts·mul_b)
@@ -320,17 +326,20 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
 // Pohlig–Hellman over the factorization of n = ord(g).
 
 template <class Arith>
-BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::Elem& h,
-                       const BigInt& q, DlogMethod method, Rng& rng, OpCounter& ops) {
+BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma,
+                       const typename Arith::Elem& h, const BigInt& q, DlogMethod method, Rng& rng,
+                       OpCounter& ops) {
   if (h == ar.one()) return BigInt(0);
   const bool use_bsgs =
-      method == DlogMethod::bsgs || (method != DlogMethod::rho && NTL::NumBits(q) <= static_cast<long>(ph_bsgs_prime_bits));
+      method == DlogMethod::bsgs ||
+      (method != DlogMethod::rho && NTL::NumBits(q) <= static_cast<long>(ph_bsgs_prime_bits));
   if (use_bsgs) {
     if (NTL::NumBits(q) > static_cast<long>(bsgs_max_order_bits)) {
-      throw std::domain_error(fmt::format(
-          "pqrl::dlp::dlog: baby-step giant-step on the prime order {} needs more than 2^22 table entries "
-          "(order limit 2^44); use rho",
-          to_string(q)));
+      throw std::domain_error(
+          fmt::format("pqrl::dlp::dlog: baby-step giant-step on the prime order {} needs more than "
+                      "2^22 table entries "
+                      "(order limit 2^44); use rho",
+                      to_string(q)));
     }
     return from_u64(bsgs(ar, gamma, h, to_u64(q), ops));
   }
@@ -340,7 +349,8 @@ BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma, const
 
 template <class Arith>
 BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const typename Arith::Elem& x,
-                      const Factorization& order_factorization, DlogMethod part_method, Rng& rng, OpCounter& ops) {
+                      const Factorization& order_factorization, DlogMethod part_method, Rng& rng,
+                      OpCounter& ops) {
   using Elem = typename Arith::Elem;
   const BigInt n = product(order_factorization);
   BigInt y(0);
@@ -370,8 +380,9 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
 }
 
 template <class Arith>
-BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x, const Factorization& order_factorization,
-             DlogMethod method, DlogMethod part_method, std::uint64_t seed, OpCounter& ops) {
+BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
+             const Factorization& order_factorization, DlogMethod method, DlogMethod part_method,
+             std::uint64_t seed, OpCounter& ops) {
   Rng rng(seed);
   const auto ge = ar.from_big(g);
   const auto xe = ar.from_big(x);
@@ -379,10 +390,11 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x, const Factorizat
   switch (method) {
     case DlogMethod::bsgs:
       if (NTL::NumBits(n) > static_cast<long>(bsgs_max_order_bits)) {
-        throw std::domain_error(fmt::format(
-            "pqrl::dlp::dlog: baby-step giant-step on the order {} of g needs more than 2^22 table entries "
-            "(order limit 2^44); use rho or pohlig-hellman",
-            to_string(n)));
+        throw std::domain_error(
+            fmt::format("pqrl::dlp::dlog: baby-step giant-step on the order {} of g needs more "
+                        "than 2^22 table entries "
+                        "(order limit 2^44); use rho or pohlig-hellman",
+                        to_string(n)));
       }
       return from_u64(bsgs(ar, ge, xe, to_u64(n), ops));
     case DlogMethod::rho:
@@ -395,15 +407,16 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x, const Factorizat
   throw std::invalid_argument("pqrl::dlp::dlog: unknown method");
 }
 
-BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method, DlogMethod part_method,
-                    std::uint64_t seed, OpCounter& ops) {
+BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
+                    DlogMethod part_method, std::uint64_t seed, OpCounter& ops) {
   group.check_element(g, "pqrl::dlp::dlog", "g");
   group.check_element(x, "pqrl::dlp::dlog", "x");
   const Factorization order_factorization = group.element_order_factorization(g);
   const BigInt n = product(order_factorization);
   if (group.pow(x, n) != 1) {
-    throw std::domain_error(fmt::format("pqrl::dlp::dlog: x = {} is not a power of g = {} (order {}) mod p = {}",
-                                        to_string(x), to_string(g), to_string(n), to_string(group.p())));
+    throw std::domain_error(
+        fmt::format("pqrl::dlp::dlog: x = {} is not a power of g = {} (order {}) mod p = {}",
+                    to_string(x), to_string(g), to_string(n), to_string(group.p())));
   }
   BigInt y;
   const auto p_word = group.p_u64();
@@ -413,8 +426,9 @@ BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMe
     y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, seed, ops);
   }
   if (group.pow(g, y) != x) {
-    throw std::logic_error(fmt::format("pqrl::dlp::dlog: internal error, {}^{} != {} mod {}", to_string(g),
-                                       to_string(y), to_string(x), to_string(group.p())));
+    throw std::logic_error(fmt::format("pqrl::dlp::dlog: internal error, {}^{} != {} mod {}",
+                                       to_string(g), to_string(y), to_string(x),
+                                       to_string(group.p())));
   }
   return y;
 }
@@ -436,22 +450,26 @@ std::string_view to_string(DlogMethod method) {
 }
 
 DlogMethod parse_dlog_method(std::string_view text) {
-  for (DlogMethod m : {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho, DlogMethod::pohlig_hellman}) {
+  for (DlogMethod m :
+       {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho, DlogMethod::pohlig_hellman}) {
     if (text == to_string(m)) return m;
   }
   throw std::invalid_argument(fmt::format(
-      "pqrl::dlp::parse_dlog_method: method '{}' is not one of auto, bsgs, rho, pohlig-hellman", std::string(text)));
+      "pqrl::dlp::parse_dlog_method: method '{}' is not one of auto, bsgs, rho, pohlig-hellman",
+      std::string(text)));
 }
 
-BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method, std::uint64_t seed) {
+BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
+            std::uint64_t seed) {
   OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
   return checked_dlog(group, g, x, method, DlogMethod::automatic, seed, unlimited);
 }
 
-BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x, DlogMethod part_method,
-                           std::uint64_t seed) {
+BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x,
+                           DlogMethod part_method, std::uint64_t seed) {
   if (part_method == DlogMethod::pohlig_hellman) {
-    throw std::invalid_argument("pqrl::dlp::dlog_pohlig_hellman: part method must be auto, bsgs or rho");
+    throw std::invalid_argument(
+        "pqrl::dlp::dlog_pohlig_hellman: part method must be auto, bsgs or rho");
   }
   OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
   return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, seed, unlimited);

@@ -45,15 +45,15 @@ DlogMethod parse_dlog_method(std::string_view text);
 
 /// y ∈ [0, ord(g) − 1] with g^y = x mod p (see the file comment). Throws
 /// std::domain_error for g or x outside [1, p−1], x ∉ <g>, or a BSGS table too large.
-BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method = DlogMethod::automatic,
-            std::uint64_t seed = 0);
+BigInt dlog(const Group& group, const BigInt& g, const BigInt& x,
+            DlogMethod method = DlogMethod::automatic, std::uint64_t seed = 0);
 
 /// Pohlig–Hellman with every prime-order part solved by `part_method` (bsgs or
 /// rho; automatic picks as pohlig_hellman does), so the two part solvers can be
 /// checked against each other on large smooth orders. Throws
 /// std::invalid_argument for part_method = pohlig_hellman; else as dlog().
-BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x, DlogMethod part_method,
-                           std::uint64_t seed = 0);
+BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x,
+                           DlogMethod part_method, std::uint64_t seed = 0);
 
 /// dlog() for a classical agent with a budget of work: Pohlig–Hellman as in
 /// `automatic`, returning nullopt as soon as more than max_group_operations group

@@ -68,7 +68,8 @@ std::optional<std::uint64_t> brent_u64(std::uint64_t n, std::uint64_t c, std::ui
 }
 
 // The same for big n, on NTL integers.
-std::optional<BigInt> brent_big(const BigInt& n, long c, std::uint64_t& iterations, std::uint64_t max_iterations) {
+std::optional<BigInt> brent_big(const BigInt& n, long c, std::uint64_t& iterations,
+                                std::uint64_t max_iterations) {
   auto f = [&](BigInt& x) {
     NTL::SqrMod(x, x, n);
     NTL::AddMod(x, x, BigInt(c), n);
@@ -119,13 +120,15 @@ BigInt split(const BigInt& n, const FactorLimits& limits, const BigInt& original
       return *d;
     }
   }
-  throw std::domain_error(fmt::format(
-      "pqrl::dlp::factor: cannot split the composite cofactor {} of {} within {} Pollard-Brent iterations; "
-      "pass the factorization instead",
-      to_string(n), to_string(original), limits.rho_iterations_per_cofactor));
+  throw std::domain_error(
+      fmt::format("pqrl::dlp::factor: cannot split the composite cofactor {} of {} within {} "
+                  "Pollard-Brent iterations; "
+                  "pass the factorization instead",
+                  to_string(n), to_string(original), limits.rho_iterations_per_cofactor));
 }
 
-void add_factor(std::vector<BigInt>& primes, const BigInt& n, const FactorLimits& limits, const BigInt& original) {
+void add_factor(std::vector<BigInt>& primes, const BigInt& n, const FactorLimits& limits,
+                const BigInt& original) {
   if (n == 1) return;
   if (is_prime(n)) {
     primes.push_back(n);
@@ -139,7 +142,9 @@ void add_factor(std::vector<BigInt>& primes, const BigInt& n, const FactorLimits
 }  // namespace
 
 Factorization factor(const BigInt& n, const FactorLimits& limits) {
-  if (n < 1) throw std::domain_error(fmt::format("pqrl::dlp::factor: n = {} must be at least 1", to_string(n)));
+  if (n < 1)
+    throw std::domain_error(
+        fmt::format("pqrl::dlp::factor: n = {} must be at least 1", to_string(n)));
   Factorization result;
   BigInt rest = n;
   auto divide_out = [&](std::uint64_t d) {
@@ -152,7 +157,8 @@ Factorization factor(const BigInt& n, const FactorLimits& limits) {
   };
   divide_out(2);
   divide_out(3);
-  const std::uint64_t bound = std::min<std::uint64_t>(limits.trial_division_bound, std::uint64_t{1} << 40);
+  const std::uint64_t bound =
+      std::min<std::uint64_t>(limits.trial_division_bound, std::uint64_t{1} << 40);
   for (std::uint64_t d = 5; d < bound; d += 6) {
     if (static_cast<std::uint64_t>(NTL::NumBits(rest)) <= 64 && d * d > to_u64(rest)) break;
     divide_out(d);
@@ -178,16 +184,17 @@ BigInt product(const Factorization& factorization) {
   return result;
 }
 
-void check_factorization(const BigInt& n, const Factorization& factorization, const std::string& who) {
+void check_factorization(const BigInt& n, const Factorization& factorization,
+                         const std::string& who) {
   for (std::size_t i = 0; i < factorization.size(); ++i) {
     const PrimePower& pp = factorization[i];
     if (pp.exponent < 1) {
-      throw std::domain_error(
-          fmt::format("{}: exponent {} of prime {} must be at least 1", who, pp.exponent, to_string(pp.prime)));
+      throw std::domain_error(fmt::format("{}: exponent {} of prime {} must be at least 1", who,
+                                          pp.exponent, to_string(pp.prime)));
     }
     if (i > 0 && !(factorization[i - 1].prime < pp.prime)) {
-      throw std::domain_error(fmt::format("{}: factorization {} is not sorted by distinct primes", who,
-                                          to_string(factorization)));
+      throw std::domain_error(fmt::format("{}: factorization {} is not sorted by distinct primes",
+                                          who, to_string(factorization)));
     }
     if (!is_prime(pp.prime)) {
       throw std::domain_error(fmt::format("{}: factor {} is not prime", who, to_string(pp.prime)));

@@ -47,7 +47,8 @@ BigInt product(const Factorization& factorization);
 /// Throws std::domain_error unless `factorization` is a valid factorization of n:
 /// sorted distinct primes (checked with is_prime), exponents ≥ 1, product n.
 /// `who` names the caller in the message.
-void check_factorization(const BigInt& n, const Factorization& factorization, const std::string& who);
+void check_factorization(const BigInt& n, const Factorization& factorization,
+                         const std::string& who);
 
 /// "2^3 * 5 * 7" (or "1" for the empty factorization).
 std::string to_string(const Factorization& factorization);

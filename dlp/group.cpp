@@ -13,7 +13,8 @@ namespace pqrl::dlp {
 namespace {
 
 BigInt validated_prime(BigInt p, const char* who) {
-  if (!is_prime(p)) throw std::domain_error(fmt::format("{}: p = {} is not prime", who, to_string(p)));
+  if (!is_prime(p))
+    throw std::domain_error(fmt::format("{}: p = {} is not prime", who, to_string(p)));
   return p;
 }
 
@@ -26,15 +27,16 @@ Group::Group(BigInt p) : p_(validated_prime(std::move(p), "pqrl::dlp::Group")) {
 
 Group::Group(BigInt p, Factorization p_minus_1)
     : p_(validated_prime(std::move(p), "pqrl::dlp::Group")), factorization_(std::move(p_minus_1)) {
-  check_factorization(p_ - 1, factorization_,
-                      fmt::format("pqrl::dlp::Group: the factorization of p - 1 for p = {}", to_string(p_)));
+  check_factorization(
+      p_ - 1, factorization_,
+      fmt::format("pqrl::dlp::Group: the factorization of p - 1 for p = {}", to_string(p_)));
   if (NTL::NumBits(p_) <= 64) p_u64_ = to_u64(p_);
 }
 
 void Group::check_element(const BigInt& x, const char* who, const char* what) const {
   if (x < 1 || x >= p_) {
-    throw std::domain_error(
-        fmt::format("{}: {} = {} outside [1, p-1] (p = {})", who, what, to_string(x), to_string(p_)));
+    throw std::domain_error(fmt::format("{}: {} = {} outside [1, p-1] (p = {})", who, what,
+                                        to_string(x), to_string(p_)));
   }
 }
 
@@ -44,8 +46,9 @@ BigInt Group::pow(const BigInt& base, const BigInt& exponent) const {
   BigInt b = base % p_;  // NTL's % is in [0, p)
   if (exponent < 0) {
     if (NTL::IsZero(b)) {
-      throw std::domain_error(fmt::format("pqrl::dlp::Group::pow: base {} is not invertible mod p = {}",
-                                          to_string(base), to_string(p_)));
+      throw std::domain_error(
+          fmt::format("pqrl::dlp::Group::pow: base {} is not invertible mod p = {}",
+                      to_string(base), to_string(p_)));
     }
     b = NTL::InvMod(b, p_);
     return pow(b, -exponent);
@@ -70,7 +73,8 @@ BigInt Group::smallest_generator() const {
     if (is_generator(g)) return g;
   }
   // Z_p^* is cyclic, so the loop always returns.
-  throw std::logic_error(fmt::format("pqrl::dlp::Group::smallest_generator: none found for p = {}", to_string(p_)));
+  throw std::logic_error(
+      fmt::format("pqrl::dlp::Group::smallest_generator: none found for p = {}", to_string(p_)));
 }
 
 BigInt Group::random_generator(Rng& rng) const {
@@ -98,6 +102,8 @@ Factorization Group::element_order_factorization(const BigInt& x) const {
   return result;
 }
 
-BigInt Group::element_order(const BigInt& x) const { return product(element_order_factorization(x)); }
+BigInt Group::element_order(const BigInt& x) const {
+  return product(element_order_factorization(x));
+}
 
 }  // namespace pqrl::dlp

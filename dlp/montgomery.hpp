@@ -16,7 +16,8 @@ inline std::uint64_t mul_mod_u64(std::uint64_t a, std::uint64_t b, std::uint64_t
 }
 
 /// base^exponent mod n for any n ≥ 1 (square-and-multiply on 128-bit products).
-inline std::uint64_t pow_mod_u64(std::uint64_t base, std::uint64_t exponent, std::uint64_t n) noexcept {
+inline std::uint64_t pow_mod_u64(std::uint64_t base, std::uint64_t exponent,
+                                 std::uint64_t n) noexcept {
   std::uint64_t result = 1 % n;
   base %= n;
   while (exponent != 0) {
@@ -40,7 +41,7 @@ class Montgomery {
     for (int i = 0; i < 5; ++i) inv *= 2 - n * inv;
     n_inv_ = inv;
     r2_ = static_cast<std::uint64_t>((static_cast<uint128>(1) << 64) % n);  // R mod n
-    r2_ = mul_mod_u64(r2_, r2_, n);                                          // R^2 mod n
+    r2_ = mul_mod_u64(r2_, r2_, n);                                         // R^2 mod n
     one_ = to_mont(1);
   }
 

@@ -11,7 +11,8 @@ namespace pqrl::dlp {
 
 namespace {
 
-constexpr std::array<std::uint64_t, 12> deterministic_bases{2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37};
+constexpr std::array<std::uint64_t, 12> deterministic_bases{2,  3,  5,  7,  11, 13,
+                                                            17, 19, 23, 29, 31, 37};
 
 // The 168 primes below 1000, for trial division (a constexpr sieve).
 constexpr auto small_primes = [] {
@@ -27,7 +28,8 @@ constexpr auto small_primes = [] {
 }();
 
 // Strong probable prime to base a (Montgomery form), odd n ≥ 3, n−1 = d·2^s.
-bool strong_probable_prime_u64(const detail::Montgomery& mont, std::uint64_t d, int s, std::uint64_t a) {
+bool strong_probable_prime_u64(const detail::Montgomery& mont, std::uint64_t d, int s,
+                               std::uint64_t a) {
   const std::uint64_t n = mont.modulus();
   a %= n;
   if (a == 0) return true;  // base ≡ 0: not a witness (only happens for n ≤ 37)
@@ -71,11 +73,13 @@ bool is_prime_u64(std::uint64_t n) noexcept {
 
 bool is_strong_probable_prime(const BigInt& n, const BigInt& base) {
   if (n <= 3 || NTL::IsOdd(n) == 0) {
-    throw std::domain_error(fmt::format("pqrl::dlp::is_strong_probable_prime: n = {} must be odd and > 3", to_string(n)));
+    throw std::domain_error(fmt::format(
+        "pqrl::dlp::is_strong_probable_prime: n = {} must be odd and > 3", to_string(n)));
   }
   if (base < 2 || base > n - 2) {
-    throw std::domain_error(fmt::format("pqrl::dlp::is_strong_probable_prime: base {} outside [2, n-2] for n = {}",
-                                        to_string(base), to_string(n)));
+    throw std::domain_error(
+        fmt::format("pqrl::dlp::is_strong_probable_prime: base {} outside [2, n-2] for n = {}",
+                    to_string(base), to_string(n)));
   }
   const BigInt n_minus_1 = n - 1;
   BigInt d = n_minus_1;
@@ -92,8 +96,8 @@ bool is_strong_probable_prime(const BigInt& n, const BigInt& base) {
 
 bool is_strong_lucas_probable_prime(const BigInt& n) {
   if (n <= 2 || NTL::IsOdd(n) == 0) {
-    throw std::domain_error(
-        fmt::format("pqrl::dlp::is_strong_lucas_probable_prime: n = {} must be odd and > 2", to_string(n)));
+    throw std::domain_error(fmt::format(
+        "pqrl::dlp::is_strong_lucas_probable_prime: n = {} must be odd and > 2", to_string(n)));
   }
   // A perfect square has Jacobi(D/n) ≠ −1 for every D, so Selfridge's search would not end.
   const BigInt root = NTL::SqrRoot(n);
@@ -160,7 +164,8 @@ bool is_prime(const BigInt& n) {
   if (n < 2) return false;
   if (NTL::NumBits(n) <= 64) return is_prime_u64(to_u64(n));
   for (const std::uint16_t p : small_primes) {
-    if (NTL::rem(n, static_cast<long>(p)) == 0) return false;  // n > 2^64 > p, so divisible means composite
+    if (NTL::rem(n, static_cast<long>(p)) == 0)
+      return false;  // n > 2^64 > p, so divisible means composite
   }
   return is_strong_probable_prime(n, BigInt(2)) && is_strong_lucas_probable_prime(n);
 }

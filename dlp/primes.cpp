@@ -6,8 +6,8 @@
 #include <array>
 #include <map>
 #include <optional>
-#include <vector>
 #include <stdexcept>
+#include <vector>
 
 #include "dlp/montgomery.hpp"
 #include "dlp/primality.hpp"
@@ -34,7 +34,8 @@ std::vector<SievePrime> sieving_primes(std::uint64_t bound) {
   for (std::uint64_t i = 2; i < bound; ++i) {
     if (composite[i]) continue;
     for (std::uint64_t j = i * i; j < bound; j += i) composite[j] = 1;
-    if (i >= 5) result.push_back({i, detail::pow_mod_u64(6, i - 2, i)});  // Fermat: 6^(ℓ−2) = 6^{-1}
+    if (i >= 5)
+      result.push_back({i, detail::pow_mod_u64(6, i - 2, i)});  // Fermat: 6^(ℓ−2) = 6^{-1}
   }
   return result;
 }
@@ -72,7 +73,8 @@ PrimeWithFactorization small_safe_prime(long bits, Rng& rng) {
 
 BigInt random_prime(long bits, Rng& rng) {
   if (bits < 2 || bits > max_bits) {
-    throw std::invalid_argument(fmt::format("pqrl::dlp::random_prime: bits {} outside [2, {}]", bits, max_bits));
+    throw std::invalid_argument(
+        fmt::format("pqrl::dlp::random_prime: bits {} outside [2, {}]", bits, max_bits));
   }
   while (true) {
     BigInt candidate = random_bits_exact(rng, bits);
@@ -83,7 +85,8 @@ BigInt random_prime(long bits, Rng& rng) {
 
 PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
   if (bits < 3 || bits > max_bits) {
-    throw std::invalid_argument(fmt::format("pqrl::dlp::random_safe_prime: bits {} outside [3, {}]", bits, max_bits));
+    throw std::invalid_argument(
+        fmt::format("pqrl::dlp::random_safe_prime: bits {} outside [3, {}]", bits, max_bits));
   }
   if (bits < sieve_min_bits) return small_safe_prime(bits, rng);
   // Candidates q ≡ 5 (mod 6) (q odd, and q ≢ 1 mod 3 so that 3 ∤ 2q + 1) in a window
@@ -92,15 +95,20 @@ PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
   // deeper sieving than per-candidate trial division, so far fewer candidates
   // reach the modular exponentiations.
   const long q_bits = bits - 1;
-  const std::uint64_t sieve_bound = std::clamp<std::uint64_t>(static_cast<std::uint64_t>(bits * bits), 1U << 10, 1U << 20);
-  const std::uint64_t window = std::clamp<std::uint64_t>(static_cast<std::uint64_t>(bits * bits / 16), 1U << 12, 1U << 18);
+  // Sieving costs a remainder (∝ bits) per prime per window, a saved candidate a modular
+  // exponentiation (∝ bits³): the bound grows as bits³ (2^18 at 512 bits, 2^24 at 2048).
+  const std::uint64_t b = static_cast<std::uint64_t>(bits);
+  const std::uint64_t sieve_bound = std::clamp<std::uint64_t>(b * b * b / 512, 1U << 10, 1U << 24);
+  const std::uint64_t window =
+      std::clamp<std::uint64_t>(static_cast<std::uint64_t>(bits * bits / 16), 1U << 12, 1U << 18);
   const std::vector<SievePrime> sieve = sieving_primes(sieve_bound);
   std::vector<unsigned char> struck(window);
   const BigInt two(2);
   while (true) {
     BigInt q0 = random_bits_exact(rng, q_bits);
     q0 += (5 - NTL::rem(q0, 6L) + 6) % 6;
-    if (NTL::NumBits(q0 + 6 * static_cast<long>(window)) != q_bits) continue;  // stay within bits − 1 bits
+    if (NTL::NumBits(q0 + 6 * static_cast<long>(window)) != q_bits)
+      continue;  // stay within bits − 1 bits
     std::fill(struck.begin(), struck.end(), 0);
     for (const SievePrime& sp : sieve) {
       const std::uint64_t l = sp.prime;
@@ -126,14 +134,15 @@ PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
 
 PrimeWithFactorization random_smooth_prime(long bits, std::uint64_t smoothness_bound, Rng& rng) {
   if (smoothness_bound < 16 || smoothness_bound >= (std::uint64_t{1} << 63)) {
-    throw std::invalid_argument(fmt::format(
-        "pqrl::dlp::random_smooth_prime: smoothness bound {} outside [16, 2^63)", smoothness_bound));
+    throw std::invalid_argument(
+        fmt::format("pqrl::dlp::random_smooth_prime: smoothness bound {} outside [16, 2^63)",
+                    smoothness_bound));
   }
   const long bound_bits = bits_of(smoothness_bound);
   if (bits < bound_bits + 2 || bits > 4096) {
     throw std::invalid_argument(fmt::format(
-        "pqrl::dlp::random_smooth_prime: bits {} outside [{}, 4096] for smoothness bound {}", bits, bound_bits + 2,
-        smoothness_bound));
+        "pqrl::dlp::random_smooth_prime: bits {} outside [{}, 4096] for smoothness bound {}", bits,
+        bound_bits + 2, smoothness_bound));
   }
   const std::uint64_t largest = smoothness_bound - 1;  // prime factors are < bound
   const BigInt p_low = NTL::power2_ZZ(bits - 1);       // p ∈ [2^(bits−1), 2^bits − 1]
@@ -162,7 +171,8 @@ PrimeWithFactorization random_smooth_prime(long bits, std::uint64_t smoothness_b
       }
       // m is too small for one more factor below the bound: add a smaller one
       // (q < low keeps m·q·r + 1 below 2^bits for some r ≥ 2).
-      const std::uint64_t q = *random_prime_in(2, std::min<std::uint64_t>(largest, to_u64(low) - 1), rng);
+      const std::uint64_t q =
+          *random_prime_in(2, std::min<std::uint64_t>(largest, to_u64(low) - 1), rng);
       m *= from_u64(q);
       factors.push_back(q);
     }

@@ -28,7 +28,7 @@ BigInt random_prime(long bits, Rng& rng);
 /// (else std::invalid_argument), with p − 1 = 2·q. Below 40 bits: uniform random q
 /// until q and 2q + 1 are prime. From 40 bits on: the first survivor in a window
 /// q0, q0 + 6, ... after a uniform random start q0 (q ≡ 5 mod 6), sieved at once
-/// for ℓ | q and ℓ | 2q + 1 with every prime ℓ < min(bits², 2^20), then strong base-2
+/// for ℓ | q and ℓ | 2q + 1 with every prime ℓ < min(bits³/512, 2^24), then strong base-2
 /// tests on q and p, and finally BPSW on both. Random, not uniform over safe primes
 /// (a safe prime after a long gap is likelier); entirely our own code, so NTL's
 /// global generator plays no part.

@@ -17,9 +17,11 @@ namespace {
 
 using pqrl::dlp::BigInt;
 
+// Seeds run on across repetitions (static counters), so each repetition times
+// different primes and the median is over distinct searches.
 void BM_SafePrime(benchmark::State& state) {
   const long bits = state.range(0);
-  std::uint64_t seed = 0;
+  static std::uint64_t seed = 0;
   for (auto _ : state) {
     pqrl::Rng rng(seed++);
     benchmark::DoNotOptimize(pqrl::dlp::random_safe_prime(bits, rng));
@@ -28,7 +30,7 @@ void BM_SafePrime(benchmark::State& state) {
 
 void BM_NtlGenGermainPrime(benchmark::State& state) {
   const long bits = state.range(0);
-  long seed = 0;
+  static long seed = 0;
   for (auto _ : state) {
     NTL::SetSeed(BigInt(seed++));
     BigInt q;
@@ -51,7 +53,8 @@ void BM_DlogSafePrime(benchmark::State& state) {
     const BigInt g = group.smallest_generator();
     const BigInt x = group.pow(g, pqrl::dlp::random_below(rng, group.order()));
     state.ResumeTiming();
-    benchmark::DoNotOptimize(pqrl::dlp::dlog(group, g, x, pqrl::dlp::DlogMethod::automatic, instance));
+    benchmark::DoNotOptimize(
+        pqrl::dlp::dlog(group, g, x, pqrl::dlp::DlogMethod::automatic, instance));
   }
 }
 
@@ -69,12 +72,27 @@ void BM_PohligHellman256Smooth(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_SafePrime)->Arg(512)->Iterations(20)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NtlGenGermainPrime)->Arg(512)->Iterations(20)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SafePrime)->Arg(1024)->Iterations(8)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NtlGenGermainPrime)->Arg(1024)->Iterations(8)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SafePrime)->Arg(2048)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NtlGenGermainPrime)->Arg(2048)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond);
+// Safe primes: the prime search is random (geometric), so many searches per size.
+// 2048 bits takes tens of seconds per search: five searches, run once for the README.
+BENCHMARK(BM_SafePrime)->Arg(512)->Iterations(20)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)
+    ->Arg(512)
+    ->Iterations(20)
+    ->Repetitions(5)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafePrime)->Arg(1024)->Iterations(3)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)
+    ->Arg(1024)
+    ->Iterations(3)
+    ->Repetitions(5)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafePrime)->Arg(2048)->Iterations(1)->Repetitions(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NtlGenGermainPrime)
+    ->Arg(2048)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->Unit(benchmark::kMillisecond);
+// Discrete logs: each iteration a new safe prime and a new x.
 BENCHMARK(BM_DlogSafePrime)->Arg(32)->Iterations(50)->Repetitions(5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DlogSafePrime)->Arg(40)->Iterations(20)->Repetitions(5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DlogSafePrime)->Arg(48)->Iterations(5)->Repetitions(5)->Unit(benchmark::kMillisecond);

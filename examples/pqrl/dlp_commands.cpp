@@ -29,7 +29,8 @@ nlohmann::json factorization_json(const dlp::Factorization& factorization) {
 }
 
 void add_isprime(CLI::App& app) {
-  auto* cmd = app.add_subcommand("isprime", "Print 'prime' or 'composite' for a decimal integer N (BPSW test)");
+  auto* cmd = app.add_subcommand(
+      "isprime", "Print 'prime' or 'composite' for a decimal integer N (BPSW test)");
   auto n_text = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("N", *n_text, "decimal integer, any size")->required();
@@ -46,7 +47,8 @@ void add_isprime(CLI::App& app) {
 }
 
 void add_prime(CLI::App& app) {
-  auto* cmd = app.add_subcommand("prime", "Print a random prime of exactly B bits (optionally safe, or with smooth p-1)");
+  auto* cmd = app.add_subcommand(
+      "prime", "Print a random prime of exactly B bits (optionally safe, or with smooth p-1)");
   struct Options {
     long bits = 0;
     bool safe = false;
@@ -57,10 +59,12 @@ void add_prime(CLI::App& app) {
   auto o = std::make_shared<Options>();
   cmd->add_option("--bits", o->bits, "bit length B of the prime")->required();
   auto* safe = cmd->add_flag("--safe", o->safe, "a safe prime p = 2q+1 with q prime");
-  auto* smooth = cmd->add_option("--smooth", o->smooth, "p-1 with every prime factor below BOUND (factorization known)");
+  auto* smooth = cmd->add_option("--smooth", o->smooth,
+                                 "p-1 with every prime factor below BOUND (factorization known)");
   safe->excludes(smooth);
   cmd->add_option("--seed", o->seed, "seed of the generator (default 0)");
-  cmd->add_flag("--json", o->json, "print {p, bits, kind, seed, p_minus_1: [{prime, exponent}] or null}");
+  cmd->add_flag("--json", o->json,
+                "print {p, bits, kind, seed, p_minus_1: [{prime, exponent}] or null}");
   cmd->callback([o] {
     Rng rng(o->seed);
     dlp::BigInt p;
@@ -88,7 +92,8 @@ void add_prime(CLI::App& app) {
       }
     }
     if (o->json) {
-      nlohmann::json out{{"p", dlp::to_string(p)}, {"bits", NTL::NumBits(p)}, {"kind", kind}, {"seed", o->seed}};
+      nlohmann::json out{
+          {"p", dlp::to_string(p)}, {"bits", NTL::NumBits(p)}, {"kind", kind}, {"seed", o->seed}};
       out["p_minus_1"] = p_minus_1 ? factorization_json(*p_minus_1) : nlohmann::json(nullptr);
       if (o->smooth) out["smoothness_bound"] = *o->smooth;
       print_json(out);
@@ -99,7 +104,8 @@ void add_prime(CLI::App& app) {
 }
 
 void add_generator(CLI::App& app) {
-  auto* cmd = app.add_subcommand("generator", "Print the smallest (or a random) generator of Z_p^*; factors p-1 itself");
+  auto* cmd = app.add_subcommand(
+      "generator", "Print the smallest (or a random) generator of Z_p^*; factors p-1 itself");
   struct Options {
     std::string p;
     bool random = false;
@@ -108,7 +114,8 @@ void add_generator(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--p", o->p, "the prime p (decimal)")->required();
-  auto* random = cmd->add_flag("--random", o->random, "a uniformly random generator instead of the smallest");
+  auto* random =
+      cmd->add_flag("--random", o->random, "a uniformly random generator instead of the smallest");
   cmd->add_option("--seed", o->seed, "seed for --random (default 0)")->needs(random);
   cmd->add_flag("--json", o->json, "print {p, g, random, seed}");
   cmd->callback([o] {
@@ -121,7 +128,8 @@ void add_generator(CLI::App& app) {
       g = group.smallest_generator();
     }
     if (o->json) {
-      nlohmann::json out{{"p", dlp::to_string(group.p())}, {"g", dlp::to_string(g)}, {"random", o->random}};
+      nlohmann::json out{
+          {"p", dlp::to_string(group.p())}, {"g", dlp::to_string(g)}, {"random", o->random}};
       if (o->random) out["seed"] = o->seed;
       print_json(out);
     } else {
@@ -143,7 +151,8 @@ void add_dlog(CLI::App& app) {
   cmd->add_option("--g", o->g, "the base g in [1, p-1]")->required();
   cmd->add_option("--x", o->x, "the element x in [1, p-1]")->required();
   cmd->add_option("--method", o->method, "auto, bsgs, rho or pohlig-hellman (default auto)");
-  cmd->add_option("--seed", o->seed, "seed of rho's random walks (the answer does not depend on it)");
+  cmd->add_option("--seed", o->seed,
+                  "seed of rho's random walks (the answer does not depend on it)");
   cmd->add_flag("--json", o->json, "print {p, g, x, y, method}");
   cmd->callback([o] {
     const dlp::DlogMethod method = dlp::parse_dlog_method(o->method);
@@ -165,7 +174,8 @@ void add_dlog(CLI::App& app) {
 
 void add_label(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "label", "Print f_s(x) = +1 if log_g(x) is in {s, ..., s+(p-3)/2} mod p-1, else -1 (Liu et al.)");
+      "label",
+      "Print f_s(x) = +1 if log_g(x) is in {s, ..., s+(p-3)/2} mod p-1, else -1 (Liu et al.)");
   struct Options {
     std::string p, g, s, x;
     bool json = false;
@@ -177,8 +187,8 @@ void add_label(CLI::App& app) {
   cmd->add_option("--x", o->x, "the element x in [1, p-1]")->required();
   cmd->add_flag("--json", o->json, "print {p, g, s, x, label}");
   cmd->callback([o] {
-    const dlp::Concept target(dlp::Group(dlp::parse_bigint(o->p, "--p")), dlp::parse_bigint(o->g, "--g"),
-                              dlp::parse_bigint(o->s, "--s"));
+    const dlp::Concept target(dlp::Group(dlp::parse_bigint(o->p, "--p")),
+                              dlp::parse_bigint(o->g, "--g"), dlp::parse_bigint(o->s, "--s"));
     const dlp::BigInt x = dlp::parse_bigint(o->x, "--x");
     const int label = target.label(x);
     if (o->json) {

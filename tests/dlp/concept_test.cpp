@@ -94,8 +94,9 @@ TEST(Concept, SamplerScalesToLargePrimesAndIsSeeded) {
 
 TEST(Concept, BadInputsNameTheValue) {
   const Group group(BigInt(11));
-  EXPECT_THAT([&] { Concept(group, BigInt(3), BigInt(0)); },
-              ThrowsMessage<std::domain_error>(HasSubstr("g = 3 does not generate Z_p^* for p = 11")));
+  EXPECT_THAT(
+      [&] { Concept(group, BigInt(3), BigInt(0)); },
+      ThrowsMessage<std::domain_error>(HasSubstr("g = 3 does not generate Z_p^* for p = 11")));
   EXPECT_THAT([&] { Concept(group, BigInt(0), BigInt(0)); },
               ThrowsMessage<std::domain_error>(HasSubstr("g = 0 outside [1, p-1]")));
   EXPECT_THAT([&] { Concept(group, BigInt(2), BigInt(10)); },
@@ -105,7 +106,8 @@ TEST(Concept, BadInputsNameTheValue) {
   EXPECT_THAT([] { Concept(Group(BigInt(2)), BigInt(1), BigInt(0)); },
               ThrowsMessage<std::domain_error>(HasSubstr("p = 2 must be an odd prime")));
   const Concept f(group, BigInt(2), BigInt(0));
-  EXPECT_THAT([&] { f.label(BigInt(11)); }, ThrowsMessage<std::domain_error>(HasSubstr("x = 11 outside [1, p-1]")));
+  EXPECT_THAT([&] { f.label(BigInt(11)); },
+              ThrowsMessage<std::domain_error>(HasSubstr("x = 11 outside [1, p-1]")));
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ struct Instance {
 };
 
 Instance random_instance(long bits, bool safe, bool generator, pqrl::Rng& rng) {
-  const BigInt p = safe ? pqrl::dlp::random_safe_prime(bits, rng).p : pqrl::dlp::random_prime(bits, rng);
+  const BigInt p =
+      safe ? pqrl::dlp::random_safe_prime(bits, rng).p : pqrl::dlp::random_prime(bits, rng);
   Group group(p);
   BigInt g = generator ? group.random_generator(rng) : pqrl::dlp::random_below(rng, p - 1) + 1;
   const BigInt n = group.element_order(g);
@@ -76,7 +77,8 @@ TEST(Dlog, MethodsAgreeOnRandomInstancesUpTo40Bits) {
         const Instance in = random_instance(bits, safe, /*generator=*/r % 2 == 0, rng);
         for (const DlogMethod method : all_methods) {
           ASSERT_EQ(dlog(in.group, in.g, in.x, method, 17 * bits + r), in.y)
-              << "p = " << in.group.p() << ", g = " << in.g << ", x = " << in.x << ", method " << to_string(method);
+              << "p = " << in.group.p() << ", g = " << in.g << ", x = " << in.x << ", method "
+              << to_string(method);
         }
       }
     }
@@ -86,7 +88,8 @@ TEST(Dlog, MethodsAgreeOnRandomInstancesUpTo40Bits) {
 TEST(Dlog, RhoAnswerDoesNotDependOnTheSeed) {
   pqrl::Rng rng(5);
   const Instance in = random_instance(36, true, true, rng);
-  for (std::uint64_t seed = 0; seed < 8; ++seed) EXPECT_EQ(dlog(in.group, in.g, in.x, DlogMethod::rho, seed), in.y);
+  for (std::uint64_t seed = 0; seed < 8; ++seed)
+    EXPECT_EQ(dlog(in.group, in.g, in.x, DlogMethod::rho, seed), in.y);
 }
 
 TEST(Dlog, WorksAtTheTopOfTheFastPath) {
@@ -146,7 +149,8 @@ TEST(Dlog, PrimePowerOrders) {
   EXPECT_EQ(found, 6);
   const Group fermat(BigInt(65537));  // 2^16 + 1: one prime power
   EXPECT_EQ(fermat.factorization(), (pqrl::dlp::Factorization{{BigInt(2), 16}}));
-  for (long y : {0L, 1L, 12345L, 65535L}) EXPECT_EQ(dlog(fermat, BigInt(3), fermat.pow(BigInt(3), BigInt(y))), y);
+  for (long y : {0L, 1L, 12345L, 65535L})
+    EXPECT_EQ(dlog(fermat, BigInt(3), fermat.pow(BigInt(3), BigInt(y))), y);
 }
 
 TEST(Dlog, LargeGroupsUseTheGenericPath) {
@@ -216,7 +220,8 @@ TEST(Dlog, BudgetRunsOutOnThe768BitOakleyPrime) {
   const BigInt x = group.pow(BigInt(2), pqrl::dlp::random_below(rng, p - 1));
   EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, BigInt(2), x, 100000), std::nullopt);
   const BigInt g = group.smallest_generator();
-  EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, g, group.pow(g, BigInt(12345)), 100000), std::nullopt);
+  EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, g, group.pow(g, BigInt(12345)), 100000),
+            std::nullopt);
   // The 2-part alone is cheap: −1 = g^((p−1)/2) is solved within the budget.
   EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, g, p - 1, 100000), (p - 1) / 2);
 }
@@ -231,8 +236,9 @@ TEST(Dlog, BadInputsAreDomainErrorsNamingTheValue) {
   EXPECT_THAT([&] { dlog(group, BigInt(0), BigInt(5)); },
               ThrowsMessage<std::domain_error>(HasSubstr("g = 0 outside [1, p-1]")));
   // −1 has order 2: only 1 and −1 are its powers.
-  EXPECT_THAT([&] { dlog(group, BigInt(1018), BigInt(5)); },
-              ThrowsMessage<std::domain_error>(HasSubstr("x = 5 is not a power of g = 1018 (order 2)")));
+  EXPECT_THAT(
+      [&] { dlog(group, BigInt(1018), BigInt(5)); },
+      ThrowsMessage<std::domain_error>(HasSubstr("x = 5 is not a power of g = 1018 (order 2)")));
   EXPECT_EQ(dlog(group, BigInt(1018), BigInt(1018)), 1);
   EXPECT_EQ(dlog(group, BigInt(1), BigInt(1)), 0);
   // BSGS on a 50-bit order would need a 2^25-entry table.

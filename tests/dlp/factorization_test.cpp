@@ -52,9 +52,10 @@ TEST(Factorization, SplitsSemiprimesWithRho) {
 
 TEST(Factorization, KnownFactorizations) {
   // 2^128 − 1 = F0 F1 ... F6 (Fermat numbers; F5 = 641 · 6700417 by Euler, F6 by Landry).
-  const Factorization expected{{BigInt(3), 1},       {BigInt(5), 1},           {BigInt(17), 1},
-                               {BigInt(257), 1},     {BigInt(641), 1},         {BigInt(65537), 1},
-                               {BigInt(274177), 1},  {BigInt(6700417), 1},     {parse_bigint("67280421310721"), 1}};
+  const Factorization expected{
+      {BigInt(3), 1},      {BigInt(5), 1},       {BigInt(17), 1},
+      {BigInt(257), 1},    {BigInt(641), 1},     {BigInt(65537), 1},
+      {BigInt(274177), 1}, {BigInt(6700417), 1}, {parse_bigint("67280421310721"), 1}};
   EXPECT_EQ(factor(NTL::power2_ZZ(128) - 1), expected);
   // 2^67 − 1 = 193707721 · 761838257287 (Cole 1903).
   EXPECT_EQ(factor(NTL::power2_ZZ(67) - 1),
@@ -80,22 +81,37 @@ TEST(Factorization, GivesUpWithAClearErrorBeyondItsBound) {
   EXPECT_THAT([&] { factor(n, tight); },
               ThrowsMessage<std::domain_error>(
                   AllOf(HasSubstr("cannot split the composite cofactor " + pqrl::dlp::to_string(n)),
-                        HasSubstr("within 1000 Pollard-Brent iterations"), HasSubstr("pass the factorization instead"))));
-  EXPECT_THAT([] { factor(BigInt(0)); }, ThrowsMessage<std::domain_error>(HasSubstr("n = 0 must be at least 1")));
+                        HasSubstr("within 1000 Pollard-Brent iterations"),
+                        HasSubstr("pass the factorization instead"))));
+  EXPECT_THAT([] { factor(BigInt(0)); },
+              ThrowsMessage<std::domain_error>(HasSubstr("n = 0 must be at least 1")));
   EXPECT_THAT([] { factor(BigInt(-12)); }, ThrowsMessage<std::domain_error>(HasSubstr("n = -12")));
 }
 
 TEST(Factorization, CheckFactorizationRejectsWrongOnes) {
   const std::string who = "test";
-  EXPECT_NO_THROW(pqrl::dlp::check_factorization(BigInt(12), {{BigInt(2), 2}, {BigInt(3), 1}}, who));
-  EXPECT_THAT([&] { pqrl::dlp::check_factorization(BigInt(12), {{BigInt(2), 1}, {BigInt(3), 1}}, who); },
-              ThrowsMessage<std::domain_error>(HasSubstr("multiplies to 6, not 12")));
-  EXPECT_THAT([&] { pqrl::dlp::check_factorization(BigInt(12), {{BigInt(4), 1}, {BigInt(3), 1}}, who); },
-              ThrowsMessage<std::domain_error>(HasSubstr("factor 4 is not prime")));
-  EXPECT_THAT([&] { pqrl::dlp::check_factorization(BigInt(12), {{BigInt(3), 1}, {BigInt(2), 2}}, who); },
-              ThrowsMessage<std::domain_error>(HasSubstr("not sorted")));
-  EXPECT_THAT([&] { pqrl::dlp::check_factorization(BigInt(3), {{BigInt(3), 1}, {BigInt(2), 0}}, who); },
-              ThrowsMessage<std::domain_error>(HasSubstr("exponent 0 of prime 2")));
+  EXPECT_NO_THROW(
+      pqrl::dlp::check_factorization(BigInt(12), {{BigInt(2), 2}, {BigInt(3), 1}}, who));
+  EXPECT_THAT(
+      [&] {
+        pqrl::dlp::check_factorization(BigInt(12), {{BigInt(2), 1}, {BigInt(3), 1}}, who);
+      },
+      ThrowsMessage<std::domain_error>(HasSubstr("multiplies to 6, not 12")));
+  EXPECT_THAT(
+      [&] {
+        pqrl::dlp::check_factorization(BigInt(12), {{BigInt(4), 1}, {BigInt(3), 1}}, who);
+      },
+      ThrowsMessage<std::domain_error>(HasSubstr("factor 4 is not prime")));
+  EXPECT_THAT(
+      [&] {
+        pqrl::dlp::check_factorization(BigInt(12), {{BigInt(3), 1}, {BigInt(2), 2}}, who);
+      },
+      ThrowsMessage<std::domain_error>(HasSubstr("not sorted")));
+  EXPECT_THAT(
+      [&] {
+        pqrl::dlp::check_factorization(BigInt(3), {{BigInt(3), 1}, {BigInt(2), 0}}, who);
+      },
+      ThrowsMessage<std::domain_error>(HasSubstr("exponent 0 of prime 2")));
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ TEST(Group, GeneratorsOfEveryPrimeBelow2000MatchBruteForce) {
     ASSERT_EQ(group.smallest_generator(), from_u64(first_generator)) << p;
     // φ(p−1) generators, φ from the group's own factorization.
     BigInt phi(1);
-    for (const auto& pp : group.factorization()) phi *= (pp.prime - 1) * NTL::power(pp.prime, pp.exponent - 1);
+    for (const auto& pp : group.factorization())
+      phi *= (pp.prime - 1) * NTL::power(pp.prime, pp.exponent - 1);
     ASSERT_EQ(from_u64(generators), phi) << p;
   }
 }
@@ -48,7 +49,8 @@ TEST(Group, ElementOrdersBelow500MatchBruteForce) {
   for (const std::uint64_t p : primes_below(500)) {
     const Group group(from_u64(p));
     for (std::uint64_t x = 1; x < p; ++x) {
-      ASSERT_EQ(group.element_order(from_u64(x)), from_u64(brute_order(x, p))) << "p = " << p << ", x = " << x;
+      ASSERT_EQ(group.element_order(from_u64(x)), from_u64(brute_order(x, p)))
+          << "p = " << p << ", x = " << x;
     }
   }
 }
@@ -93,7 +95,8 @@ TEST(Group, PowMatchesRepeatedMultiplication) {
   }
   // Negative exponents invert: 3^-1 · 3 = 1.
   EXPECT_EQ(group.mul(group.pow(BigInt(3), BigInt(-1)), BigInt(3)), 1);
-  EXPECT_EQ(group.pow(BigInt(5), BigInt(-7)), group.pow(group.pow(BigInt(5), BigInt(7)), BigInt(-1)));
+  EXPECT_EQ(group.pow(BigInt(5), BigInt(-7)),
+            group.pow(group.pow(BigInt(5), BigInt(7)), BigInt(-1)));
   EXPECT_THAT([&] { group.pow(BigInt(1009), BigInt(-1)); },
               ThrowsMessage<std::domain_error>(HasSubstr("base 1009 is not invertible")));
   // The 64-bit fast path and NTL agree above 2^63.
@@ -119,15 +122,22 @@ TEST(Group, AcceptsAGivenFactorizationAndChecksIt) {
   auto wrong = smooth.p_minus_1;
   wrong.back().exponent += 1;
   EXPECT_THAT([&] { Group(smooth.p, wrong); },
-              ThrowsMessage<std::domain_error>(HasSubstr("the factorization of p - 1 for p = " + pqrl::dlp::to_string(smooth.p))));
+              ThrowsMessage<std::domain_error>(HasSubstr("the factorization of p - 1 for p = " +
+                                                         pqrl::dlp::to_string(smooth.p))));
 }
 
 TEST(Group, BadInputsAreDomainErrorsNamingTheValue) {
-  EXPECT_THAT([] { Group(BigInt(561)); }, ThrowsMessage<std::domain_error>(HasSubstr("p = 561 is not prime")));
-  EXPECT_THAT([] { Group(BigInt(1)); }, ThrowsMessage<std::domain_error>(HasSubstr("p = 1 is not prime")));
-  EXPECT_THAT([] { Group(BigInt(-7)); }, ThrowsMessage<std::domain_error>(HasSubstr("p = -7 is not prime")));
-  EXPECT_THAT([] { Group(BigInt(15), {{BigInt(2), 1}, {BigInt(7), 1}}); },
-              ThrowsMessage<std::domain_error>(HasSubstr("p = 15 is not prime")));
+  EXPECT_THAT([] { Group(BigInt(561)); },
+              ThrowsMessage<std::domain_error>(HasSubstr("p = 561 is not prime")));
+  EXPECT_THAT([] { Group(BigInt(1)); },
+              ThrowsMessage<std::domain_error>(HasSubstr("p = 1 is not prime")));
+  EXPECT_THAT([] { Group(BigInt(-7)); },
+              ThrowsMessage<std::domain_error>(HasSubstr("p = -7 is not prime")));
+  EXPECT_THAT(
+      [] {
+        Group(BigInt(15), {{BigInt(2), 1}, {BigInt(7), 1}});
+      },
+      ThrowsMessage<std::domain_error>(HasSubstr("p = 15 is not prime")));
   const Group group(BigInt(101));
   EXPECT_THAT([&] { group.is_generator(BigInt(0)); },
               ThrowsMessage<std::domain_error>(HasSubstr("g = 0 outside [1, p-1] (p = 101)")));

@@ -63,14 +63,14 @@ bool is_carmichael_by_korselt(const std::vector<long>& primes, const BigInt& n) 
 TEST(Primality, RejectsCarmichaelNumbers) {
   // The first Carmichael numbers (OEIS A002997) with their factorizations.
   const std::vector<std::pair<long, std::vector<long>>> carmichael = {
-      {561, {3, 11, 17}},         {1105, {5, 13, 17}},       {1729, {7, 13, 19}},
-      {2465, {5, 17, 29}},        {2821, {7, 13, 31}},       {6601, {7, 23, 41}},
-      {8911, {7, 19, 67}},        {10585, {5, 29, 73}},      {15841, {7, 31, 73}},
-      {29341, {13, 37, 61}},      {41041, {7, 11, 13, 41}},  {46657, {13, 37, 97}},
-      {52633, {7, 73, 103}},      {62745, {3, 5, 47, 89}},   {63973, {7, 13, 19, 37}},
+      {561, {3, 11, 17}},         {1105, {5, 13, 17}},        {1729, {7, 13, 19}},
+      {2465, {5, 17, 29}},        {2821, {7, 13, 31}},        {6601, {7, 23, 41}},
+      {8911, {7, 19, 67}},        {10585, {5, 29, 73}},       {15841, {7, 31, 73}},
+      {29341, {13, 37, 61}},      {41041, {7, 11, 13, 41}},   {46657, {13, 37, 97}},
+      {52633, {7, 73, 103}},      {62745, {3, 5, 47, 89}},    {63973, {7, 13, 19, 37}},
       {75361, {11, 13, 17, 31}},  {101101, {7, 11, 13, 101}}, {115921, {13, 37, 241}},
-      {126217, {7, 13, 19, 73}},  {162401, {17, 41, 233}},   {172081, {7, 13, 31, 61}},
-      {188461, {7, 13, 19, 109}}, {252601, {41, 61, 101}},   {278545, {5, 17, 29, 113}},
+      {126217, {7, 13, 19, 73}},  {162401, {17, 41, 233}},    {172081, {7, 13, 31, 61}},
+      {188461, {7, 13, 19, 109}}, {252601, {41, 61, 101}},    {278545, {5, 17, 29, 113}},
   };
   for (const auto& [n, primes] : carmichael) {
     ASSERT_TRUE(is_carmichael_by_korselt(primes, BigInt(n))) << n;
@@ -178,17 +178,25 @@ TEST(Primality, SixtyFourBitAgreesWithNtl) {
 }
 
 TEST(Primality, BadArgumentsOfTheExposedHalvesAreDomainErrors) {
-  EXPECT_THAT([] { is_strong_probable_prime(BigInt(10), BigInt(2)); },
-              ::testing::ThrowsMessage<std::domain_error>(::testing::HasSubstr("n = 10 must be odd")));
+  EXPECT_THAT(
+      [] { is_strong_probable_prime(BigInt(10), BigInt(2)); },
+      ::testing::ThrowsMessage<std::domain_error>(::testing::HasSubstr("n = 10 must be odd")));
   EXPECT_THAT([] { is_strong_probable_prime(BigInt(11), BigInt(10)); },
-              ::testing::ThrowsMessage<std::domain_error>(::testing::HasSubstr("base 10 outside [2, n-2]")));
+              ::testing::ThrowsMessage<std::domain_error>(
+                  ::testing::HasSubstr("base 10 outside [2, n-2]")));
   EXPECT_THAT([] { is_strong_lucas_probable_prime(BigInt(2)); },
-              ::testing::ThrowsMessage<std::domain_error>(::testing::HasSubstr("n = 2 must be odd and > 2")));
+              ::testing::ThrowsMessage<std::domain_error>(
+                  ::testing::HasSubstr("n = 2 must be odd and > 2")));
 }
 
 TEST(Montgomery, MultiplicationMatches128BitProducts) {
   pqrl::Rng rng(11);
-  const std::uint64_t moduli[] = {3, 5, 1000000007, (1ULL << 63) - 25, (1ULL << 63) + 29, 18446744073709551557ULL,
+  const std::uint64_t moduli[] = {3,
+                                  5,
+                                  1000000007,
+                                  (1ULL << 63) - 25,
+                                  (1ULL << 63) + 29,
+                                  18446744073709551557ULL,
                                   ~std::uint64_t{0}};
   for (std::uint64_t n : moduli) {
     const pqrl::dlp::detail::Montgomery mont(n);
@@ -198,7 +206,8 @@ TEST(Montgomery, MultiplicationMatches128BitProducts) {
       const std::uint64_t expected = pqrl::dlp::detail::mul_mod_u64(a, b, n);
       ASSERT_EQ(mont.from_mont(mont.mul(mont.to_mont(a), mont.to_mont(b))), expected) << n;
       const std::uint64_t e = rng();
-      ASSERT_EQ(mont.from_mont(mont.pow(mont.to_mont(a), e)), pqrl::dlp::detail::pow_mod_u64(a, e, n));
+      ASSERT_EQ(mont.from_mont(mont.pow(mont.to_mont(a), e)),
+                pqrl::dlp::detail::pow_mod_u64(a, e, n));
     }
   }
 }

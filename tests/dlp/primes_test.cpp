@@ -73,19 +73,21 @@ TEST(Primes, ThreeBitSafePrimesAreFiveOrSeven) {
   EXPECT_TRUE(saw5 && saw7);
 }
 
-TEST(Primes, NtlGlobalStateDoesNotDetermineSafePrimes) {
+TEST(Primes, NtlGlobalGeneratorPlaysNoPart) {
   NTL::SetSeed(BigInt(123456));
   pqrl::Rng a(9);
   const BigInt first = random_safe_prime(256, a).p;
+  const BigInt first_any = random_prime(256, a);
   NTL::SetSeed(BigInt(987654));
   (void)NTL::RandomBits_ZZ(1000);
   pqrl::Rng b(9);
   EXPECT_EQ(random_safe_prime(256, b).p, first);
+  EXPECT_EQ(random_prime(256, b), first_any);
 }
 
 TEST(Primes, SmoothPrimesHaveAKnownSmoothFactorization) {
   pqrl::Rng rng(8);
-  const std::pair<long, std::uint64_t> cases[] = {{64, 1U << 20}, {128, 1U << 20}, {256, 1U << 20},
+  const std::pair<long, std::uint64_t> cases[] = {{64, 1U << 20},  {128, 1U << 20}, {256, 1U << 20},
                                                   {512, 1U << 20}, {64, 1000},      {256, 1U << 30},
                                                   {23, 1U << 20},  {40, 16}};
   for (const auto& [bits, bound] : cases) {
@@ -106,11 +108,13 @@ TEST(Primes, SmoothPrimesHaveAKnownSmoothFactorization) {
 
 TEST(Primes, BadArgumentsNameTheValue) {
   pqrl::Rng rng(1);
-  EXPECT_THAT([&] { random_prime(1, rng); }, ThrowsMessage<std::invalid_argument>(HasSubstr("bits 1 outside [2,")));
+  EXPECT_THAT([&] { random_prime(1, rng); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("bits 1 outside [2,")));
   EXPECT_THAT([&] { random_safe_prime(2, rng); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("bits 2 outside [3,")));
-  EXPECT_THAT([&] { random_smooth_prime(64, 15, rng); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("smoothness bound 15 outside [16, 2^63)")));
+  EXPECT_THAT(
+      [&] { random_smooth_prime(64, 15, rng); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("smoothness bound 15 outside [16, 2^63)")));
   EXPECT_THAT([&] { random_smooth_prime(21, 1U << 20, rng); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("bits 21 outside [23, 4096]")));
 }

@@ -36,8 +36,9 @@ void expect_bad_input(const std::string& args, const std::string& named) {
 }
 
 TEST(DlpCommands, IsprimeAnswersPrimeOrComposite) {
-  EXPECT_EQ(value_of(run_pqrl("isprime 170141183460469231731687303715884105727")), "prime");  // 2^127 − 1
-  EXPECT_EQ(value_of(run_pqrl("isprime 18446744073709551557")), "prime");                     // 2^64 − 59
+  EXPECT_EQ(value_of(run_pqrl("isprime 170141183460469231731687303715884105727")),
+            "prime");                                                      // 2^127 − 1
+  EXPECT_EQ(value_of(run_pqrl("isprime 18446744073709551557")), "prime");  // 2^64 − 59
   EXPECT_EQ(value_of(run_pqrl("isprime 3317044064679887385961981")), "composite");
   EXPECT_EQ(value_of(run_pqrl("isprime 561")), "composite");
   EXPECT_EQ(value_of(run_pqrl("isprime 1")), "composite");
@@ -52,14 +53,17 @@ TEST(DlpCommands, PrimeHasTheRequestedKindAndBits) {
   EXPECT_EQ(NTL::NumBits(p), 64);
   EXPECT_TRUE(pqrl::dlp::is_prime(p));
   EXPECT_TRUE(pqrl::dlp::is_prime((p - 1) / 2));
-  EXPECT_EQ(run_pqrl("prime --bits 64 --safe --seed 1").out, run_pqrl("prime --bits 64 --safe --seed 1").out);
-  EXPECT_NE(run_pqrl("prime --bits 64 --safe --seed 2").out, run_pqrl("prime --bits 64 --safe --seed 1").out);
+  EXPECT_EQ(run_pqrl("prime --bits 64 --safe --seed 1").out,
+            run_pqrl("prime --bits 64 --safe --seed 1").out);
+  EXPECT_NE(run_pqrl("prime --bits 64 --safe --seed 2").out,
+            run_pqrl("prime --bits 64 --safe --seed 1").out);
 
   const BigInt q = parse_bigint(value_of(run_pqrl("prime --bits 200 --seed 4")));
   EXPECT_EQ(NTL::NumBits(q), 200);
   EXPECT_TRUE(NTL::ProbPrime(q, 40));
 
-  const auto j = nlohmann::json::parse(run_pqrl("prime --bits 128 --smooth 1000 --seed 3 --json").out);
+  const auto j =
+      nlohmann::json::parse(run_pqrl("prime --bits 128 --smooth 1000 --seed 3 --json").out);
   const BigInt s = parse_bigint(j.at("p").get<std::string>());
   EXPECT_EQ(j.at("bits"), 128);
   EXPECT_EQ(j.at("kind"), "smooth");
@@ -90,7 +94,8 @@ TEST(DlpCommands, GeneratorIsTheSmallestOrARandomOne) {
   const pqrl::dlp::Group group(BigInt(1000000007));
   const BigInt g = parse_bigint(value_of(run_pqrl("generator --p 1000000007 --random --seed 3")));
   EXPECT_TRUE(group.is_generator(g));
-  const auto j = nlohmann::json::parse(run_pqrl("generator --p 1000000007 --random --seed 3 --json").out);
+  const auto j =
+      nlohmann::json::parse(run_pqrl("generator --p 1000000007 --random --seed 3 --json").out);
   EXPECT_EQ(j.at("g"), pqrl::dlp::to_string(g));
   EXPECT_EQ(j.at("random"), true);
   expect_bad_input("generator --p 15", "p = 15 is not prime");
@@ -110,7 +115,8 @@ TEST(DlpCommands, DlogReturnsTheLogWithEveryMethod) {
   EXPECT_EQ(j.at("method"), "auto");
   expect_bad_input("dlog --p 1000000007 --g 5 --x 0", "x = 0 outside [1, p-1]");
   expect_bad_input("dlog --p 1000000007 --g 5 --x 1000000007", "x = 1000000007 outside");
-  expect_bad_input("dlog --p 1000000007 --g 1000000006 --x 5", "x = 5 is not a power of g = 1000000006");
+  expect_bad_input("dlog --p 1000000007 --g 1000000006 --x 5",
+                   "x = 5 is not a power of g = 1000000006");
   expect_bad_input(base + " --method shor", "'shor'");
   expect_bad_input("dlog --p 1000000008 --g 5 --x 3", "p = 1000000008 is not prime");
 }
