@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "dlp/concept.hpp"
 #include "dlp/group.hpp"
@@ -33,6 +34,21 @@ void expect_bad_input(const std::string& args, const std::string& named) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr(named)) << args;
   EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(DlpCommands, EveryCommandHasHelp) {
+  const std::pair<const char*, const char*> commands[] = {{"isprime", "N"},
+                                                          {"prime", "--smooth"},
+                                                          {"generator", "--random"},
+                                                          {"dlog", "--method"},
+                                                          {"label", "--s"}};
+  for (const auto& [command, option] : commands) {
+    const auto r = run_pqrl(std::string(command) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_THAT(r.out, HasSubstr(option)) << command;
+    EXPECT_THAT(r.out, HasSubstr("--json")) << command;
+  }
+  EXPECT_THAT(run_pqrl("--help").out, HasSubstr("generator"));
 }
 
 TEST(DlpCommands, IsprimeAnswersPrimeOrComposite) {
