@@ -26,8 +26,11 @@ class Concept {
   /// and std::out_of_range when s ∉ [0, p−2]; messages name the value.
   Concept(Group group, BigInt g, BigInt s);
 
+  /// The group Z_p^*.
   const Group& group() const { return group_; }
+  /// The generator g whose logs define the concept.
   const BigInt& g() const { return g_; }
+  /// The concept index s ∈ [0, p−2]: +1 starts at log s.
   const BigInt& s() const { return s_; }
 
   /// f_s of the element whose log is y (any integer, taken mod p−1): +1 or −1.
@@ -46,13 +49,16 @@ class Concept {
 
 /// A point as a classical agent may see it: x ∈ Z_p^* and f_s(x) ∈ {+1, −1}.
 struct LabelledPoint {
+  /// The element of Z_p^*.
   BigInt x;
+  /// f_s(x): +1 or −1.
   int label = 0;
   friend bool operator==(const LabelledPoint&, const LabelledPoint&) = default;
 };
 
 /// The secret log of a sampled point, kept apart from LabelledPoint on purpose.
 struct SampledLog {
+  /// log_g(x) ∈ [0, p−2].
   BigInt y;
   friend bool operator==(const SampledLog&, const SampledLog&) = default;
 };
@@ -60,7 +66,9 @@ struct SampledLog {
 /// A sampled point with its log: `point` may go to agents, `log` only to the
 /// quantum simulation oracle.
 struct LabelledSample {
+  /// What an agent may see.
   LabelledPoint point;
+  /// What only the quantum simulation oracle may see.
   SampledLog log;
 };
 

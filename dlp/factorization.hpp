@@ -14,7 +14,9 @@ namespace pqrl::dlp {
 
 /// One prime power q^e of a factorization.
 struct PrimePower {
+  /// The prime q.
   BigInt prime;
+  /// The exponent e ≥ 1.
   long exponent = 0;
   friend bool operator==(const PrimePower&, const PrimePower&) = default;
 };

@@ -45,6 +45,7 @@ class Montgomery {
     one_ = to_mont(1);
   }
 
+  /// The odd modulus n.
   std::uint64_t modulus() const noexcept { return n_; }
   /// 1 in Montgomery form.
   std::uint64_t one() const noexcept { return one_; }

@@ -15,7 +15,9 @@ namespace pqrl::dlp {
 
 /// A prime p together with the factorization of p − 1.
 struct PrimeWithFactorization {
+  /// The prime.
   BigInt p;
+  /// The factorization of p − 1, sorted by prime.
   Factorization p_minus_1;
 };
 

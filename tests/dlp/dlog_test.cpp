@@ -48,6 +48,26 @@ TEST(Dlog, EveryLogBelow500MatchesBruteForce) {
   }
 }
 
+TEST(Dlog, RhoWalksOnSmallOrdersAlwaysAnswer) {
+  // Orders 2^8..2^13, just above rho's exhaustive-search cut-off: the walks are
+  // short, collisions often useless, restarts frequent. Every x, checked against a
+  // table of logs built by enumeration.
+  for (const std::uint64_t p : {257ULL, 1009ULL, 2003ULL, 4001ULL, 8191ULL}) {
+    const Group group(from_u64(p));
+    const std::uint64_t g = NTL::conv<long>(group.smallest_generator());
+    std::vector<std::uint64_t> log_of(p, 0);
+    std::uint64_t x = 1;
+    for (std::uint64_t k = 0; k + 1 < p; ++k) {
+      log_of[x] = k;
+      x = x * g % p;
+    }
+    for (std::uint64_t e = 1; e < p; ++e) {
+      ASSERT_EQ(dlog(group, from_u64(g), from_u64(e), DlogMethod::rho, e), from_u64(log_of[e]))
+          << "p = " << p << ", x = " << e;
+    }
+  }
+}
+
 // A random instance: prime p of `bits` bits (safe or not), random base g (a
 // generator or a random element), planted log y; returns true log y mod ord(g).
 struct Instance {
