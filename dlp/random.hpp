@@ -37,8 +37,7 @@ class Rng {
   /// Seeds the four state words from splitmix64(seed).
   explicit Rng(std::uint64_t seed) noexcept;
 
-  /// Restores a generator from a saved state(); throws std::invalid_argument for the all-zero
-  /// state.
+  /// Restores a generator from a saved state(); throws std::invalid_argument for the all-zero state.
   static Rng from_state(const std::array<std::uint64_t, 4>& state);
 
   static constexpr result_type min() noexcept { return 0; }
@@ -75,7 +74,9 @@ class Rng {
 std::uint64_t uniform_below(Rng& rng, std::uint64_t n);
 
 /// Uniform double in [0, 1) with 53 random bits.
-inline double uniform01(Rng& rng) noexcept { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+inline double uniform01(Rng& rng) noexcept {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
 /// Uniform double in [low, high).
 inline double uniform(Rng& rng, double low, double high) noexcept {
