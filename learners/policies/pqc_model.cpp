@@ -1,0 +1,304 @@
+#include "learners/policies/pqc_model.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "learners/quantum/observable.hpp"
+
+namespace pqrl::learners::policies {
+
+namespace {
+constexpr int max_model_qubits = 24;
+
+[[noreturn]] void fail(const std::string& where, const std::string& why) {
+  throw std::invalid_argument(fmt::format("learners::policies::{}: {}", where, why));
+}
+}  // namespace
+
+int PqcModel::num_weights() const noexcept {
+  if (kind != PolicyKind::softmax) return 0;
+  int w = 0;
+  for (const auto& terms : observables)
+    for (const auto& t : terms) w = std::max(w, t.weight + 1);
+  return w;
+}
+
+std::string_view topology_name(Topology topology) noexcept {
+  switch (topology) {
+    case Topology::all_to_all: return "all-to-all";
+    case Topology::circular: return "circular";
+    case Topology::one_to_one: return "one-to-one";
+    case Topology::none: return "none";
+  }
+  return "?";
+}
+
+Topology parse_topology(std::string_view name) {
+  for (const Topology t : {Topology::all_to_all, Topology::circular, Topology::one_to_one, Topology::none}) {
+    if (topology_name(t) == name) return t;
+  }
+  fail("parse_topology", fmt::format("unknown topology '{}' (all-to-all, circular, one-to-one, none)", name));
+}
+
+std::string_view policy_kind_name(PolicyKind kind) noexcept {
+  return kind == PolicyKind::softmax ? "softmax" : "raw";
+}
+
+PolicyKind parse_policy_kind(std::string_view name) {
+  if (name == "softmax") return PolicyKind::softmax;
+  if (name == "raw") return PolicyKind::raw;
+  fail("parse_policy_kind", fmt::format("unknown policy kind '{}' (softmax, raw)", name));
+}
+
+std::vector<std::pair<int, int>> entangling_pairs(Topology topology, int qubits) {
+  std::vector<std::pair<int, int>> pairs;
+  switch (topology) {
+    case Topology::all_to_all:
+      for (int i = 0; i < qubits; ++i)
+        for (int j = i + 1; j < qubits; ++j) pairs.emplace_back(i, j);
+      break;
+    case Topology::circular:
+      if (qubits == 2) {
+        pairs.emplace_back(0, 1);
+      } else if (qubits > 2) {
+        for (int i = 0; i < qubits; ++i) pairs.emplace_back(i, (i + 1) % qubits);
+      }
+      break;
+    case Topology::one_to_one:
+      if (qubits != 2) {
+        fail("entangling_pairs", fmt::format("one-to-one topology needs 2 qubits, not {}", qubits));
+      }
+      pairs.emplace_back(0, 1);
+      break;
+    case Topology::none: break;
+  }
+  return pairs;
+}
+
+void validate(const PqcModel& m) {
+  const std::string where = "validate";
+  if (m.qubits < 1 || m.qubits > max_model_qubits) {
+    fail(where, fmt::format("{} qubits outside [1, {}]", m.qubits, max_model_qubits));
+  }
+  if (m.depth < 1) fail(where, fmt::format("depth {} (need >= 1)", m.depth));
+  if (m.topology == Topology::one_to_one && m.qubits != 2) {
+    fail(where, fmt::format("one-to-one topology needs 2 qubits, not {}", m.qubits));
+  }
+  if (!std::isfinite(m.beta) || !(m.beta > 0.0)) fail(where, fmt::format("beta {} (need finite and > 0)", m.beta));
+  if (m.num_actions() < 1) fail(where, "no actions (empty observables or projectors)");
+  if (m.kind == PolicyKind::softmax) {
+    if (!m.projectors.empty()) fail(where, "a softmax model has projectors");
+    const int w = m.num_weights();
+    std::vector<bool> used(static_cast<std::size_t>(w), false);
+    for (std::size_t a = 0; a < m.observables.size(); ++a) {
+      for (const auto& t : m.observables[a]) {
+        try {
+          (void)quantum::z_mask(m.qubits, t.qubits);
+        } catch (const std::invalid_argument&) {
+          fail(where, fmt::format("observable {} has a term on qubits [{}] invalid for {} qubits", a,
+                                  fmt::join(t.qubits, ", "), m.qubits));
+        }
+        if (t.weight < -1) fail(where, fmt::format("observable {} has weight index {}", a, t.weight));
+        if (!std::isfinite(t.coefficient)) fail(where, fmt::format("observable {} has coefficient {}", a, t.coefficient));
+        if (t.weight >= 0) used[static_cast<std::size_t>(t.weight)] = true;
+      }
+    }
+    for (int j = 0; j < w; ++j) {
+      if (!used[static_cast<std::size_t>(j)]) {
+        fail(where, fmt::format("weight index {} unused (weights must be numbered 0 … {})", j, w - 1));
+      }
+    }
+  } else {
+    if (!m.observables.empty()) fail(where, "a raw model has observables");
+    const std::uint64_t dim = std::uint64_t{1} << m.qubits;
+    std::vector<int> owner(dim, -1);
+    for (std::size_t a = 0; a < m.projectors.size(); ++a) {
+      for (const std::uint64_t i : m.projectors[a]) {
+        if (i >= dim) fail(where, fmt::format("projector {} has basis state {} outside [0, {})", a, i, dim));
+        if (owner[i] >= 0) fail(where, fmt::format("basis state {} in projectors {} and {}", i, owner[i], a));
+        owner[i] = static_cast<int>(a);
+      }
+    }
+    for (std::uint64_t i = 0; i < dim; ++i) {
+      if (owner[i] < 0) fail(where, fmt::format("basis state {} in no projector (they must sum to the identity)", i));
+    }
+  }
+}
+
+PqcLayout layout_of(const PqcModel& model) {
+  validate(model);
+  PqcLayout l;
+  l.qubits = model.qubits;
+  l.depth = model.depth;
+  l.pairs_per_layer = static_cast<int>(entangling_pairs(model.topology, model.qubits).size());
+  const Eigen::Index n = model.qubits, d = model.depth;
+  l.phi_offset = 0;
+  l.phi_size = (d + 1) * n * 2;
+  l.theta_offset = l.phi_size;
+  l.theta_size = model.trainable_entanglement ? d * l.pairs_per_layer : 0;
+  l.lambda_offset = l.theta_offset + l.theta_size;
+  l.lambda_size = d * n * 2;
+  l.w_offset = l.lambda_offset + l.lambda_size;
+  l.w_size = model.num_weights();
+  l.circuit_size = l.w_offset;
+  l.total = l.w_offset + l.w_size;
+  return l;
+}
+
+std::vector<ParameterGroup> parameter_groups(const PqcLayout& layout) {
+  std::vector<ParameterGroup> groups;
+  const auto add = [&](const char* name, Eigen::Index offset, Eigen::Index size) {
+    if (size > 0) groups.push_back({name, offset, size});
+  };
+  add("phi", layout.phi_offset, layout.phi_size);
+  add("theta", layout.theta_offset, layout.theta_size);
+  add("lambda", layout.lambda_offset, layout.lambda_size);
+  add("w", layout.w_offset, layout.w_size);
+  return groups;
+}
+
+quantum::Circuit build_circuit(const PqcModel& model) {
+  const PqcLayout l = layout_of(model);
+  const int n = model.qubits;
+  const auto pairs = entangling_pairs(model.topology, n);
+  quantum::Circuit c(n);
+  using quantum::Angle;
+  const auto variational = [&](int layer) {
+    for (int q = 0; q < n; ++q) {
+      c.ry(q, Angle::trainable(static_cast<int>(l.phi(layer, q, 0))));
+      c.rz(q, Angle::trainable(static_cast<int>(l.phi(layer, q, 1))));
+    }
+  };
+  for (int q = 0; q < n; ++q) c.h(q);
+  for (int layer = 0; layer < model.depth; ++layer) {
+    variational(layer);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (model.trainable_entanglement) {
+        c.rzz(pairs[k].first, pairs[k].second, Angle::trainable(static_cast<int>(l.theta(layer, static_cast<int>(k)))));
+      } else {
+        c.cz(pairs[k].first, pairs[k].second);
+      }
+    }
+    for (int q = 0; q < n; ++q) {
+      c.ry(q, Angle::scaled_input(static_cast<int>(l.lambda(layer, q, 0)), q));
+      c.rz(q, Angle::scaled_input(static_cast<int>(l.lambda(layer, q, 1)), q));
+    }
+  }
+  variational(model.depth);
+  return c;
+}
+
+nlohmann::json to_json(const PqcModel& m) {
+  nlohmann::json j{{"qubits", m.qubits},
+                   {"depth", m.depth},
+                   {"topology", std::string(topology_name(m.topology))},
+                   {"trainable_entanglement", m.trainable_entanglement},
+                   {"kind", std::string(policy_kind_name(m.kind))}};
+  if (m.kind == PolicyKind::softmax) {
+    j["beta"] = m.beta;
+    nlohmann::json obs = nlohmann::json::array();
+    for (const auto& terms : m.observables) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& t : terms) a.push_back({{"z", t.qubits}, {"coefficient", t.coefficient}, {"weight", t.weight}});
+      obs.push_back(a);
+    }
+    j["observables"] = obs;
+  } else {
+    j["projectors"] = m.projectors;
+  }
+  return j;
+}
+
+namespace {
+template <typename T>
+T field(const nlohmann::json& j, const char* key, const char* what) {
+  if (!j.contains(key)) fail("model_from_json", fmt::format("missing field '{}'", key));
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    fail("model_from_json", fmt::format("field '{}' is not {}", key, what));
+  }
+}
+}  // namespace
+
+PqcModel model_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) fail("model_from_json", "model is not a JSON object");
+  PqcModel m;
+  m.qubits = field<int>(j, "qubits", "an integer");
+  m.depth = field<int>(j, "depth", "an integer");
+  m.topology = parse_topology(field<std::string>(j, "topology", "a string"));
+  m.trainable_entanglement = j.contains("trainable_entanglement")
+                                 ? field<bool>(j, "trainable_entanglement", "a boolean")
+                                 : false;
+  m.kind = parse_policy_kind(field<std::string>(j, "kind", "a string"));
+  m.beta = j.contains("beta") ? field<double>(j, "beta", "a number") : 1.0;
+  if (m.kind == PolicyKind::softmax) {
+    const auto& obs = j.contains("observables") ? j.at("observables") : nlohmann::json();
+    if (!obs.is_array()) fail("model_from_json", "a softmax model needs an array 'observables'");
+    for (const auto& terms : obs) {
+      if (!terms.is_array()) fail("model_from_json", "each observable is an array of terms");
+      auto& out = m.observables.emplace_back();
+      for (const auto& t : terms) {
+        if (!t.is_object()) fail("model_from_json", "each term is an object {\"z\", \"coefficient\", \"weight\"}");
+        WeightedZTerm term;
+        term.qubits = field<std::vector<int>>(t, "z", "an array of qubit indices");
+        term.coefficient = t.contains("coefficient") ? field<double>(t, "coefficient", "a number") : 1.0;
+        term.weight = t.contains("weight") ? field<int>(t, "weight", "an integer") : 0;
+        out.push_back(std::move(term));
+      }
+    }
+    if (j.contains("projectors")) fail("model_from_json", "a softmax model has 'projectors'");
+  } else {
+    m.projectors = field<std::vector<std::vector<std::uint64_t>>>(j, "projectors", "an array of arrays of basis states");
+    if (j.contains("observables")) fail("model_from_json", "a raw model has 'observables'");
+  }
+  validate(m);
+  return m;
+}
+
+Eigen::VectorXd parameters_from_json(const PqcModel& model, const nlohmann::json& j) {
+  const PqcLayout l = layout_of(model);
+  if (!j.is_object()) fail("parameters_from_json", "parameters are not a JSON object");
+  Eigen::VectorXd p(l.total);
+  const auto read = [&](const char* name, Eigen::Index offset, Eigen::Index size) {
+    if (!j.contains(name)) {
+      if (size == 0) return;
+      fail("parameters_from_json", fmt::format("missing group '{}' ({} values)", name, size));
+    }
+    std::vector<double> values;
+    try {
+      values = j.at(name).get<std::vector<double>>();
+    } catch (const nlohmann::json::exception&) {
+      fail("parameters_from_json", fmt::format("group '{}' is not an array of numbers", name));
+    }
+    if (static_cast<Eigen::Index>(values.size()) != size) {
+      fail("parameters_from_json", fmt::format("group '{}' has {} values, the model needs {}", name, values.size(), size));
+    }
+    for (Eigen::Index i = 0; i < size; ++i) p[offset + i] = values[static_cast<std::size_t>(i)];
+  };
+  read("phi", l.phi_offset, l.phi_size);
+  read("theta", l.theta_offset, l.theta_size);
+  read("lambda", l.lambda_offset, l.lambda_size);
+  read("w", l.w_offset, l.w_size);
+  return p;
+}
+
+nlohmann::json parameters_to_json(const PqcModel& model, const Eigen::VectorXd& p) {
+  const PqcLayout l = layout_of(model);
+  if (p.size() != l.total) {
+    fail("parameters_to_json", fmt::format("{} parameters, the model has {}", p.size(), l.total));
+  }
+  const auto group = [&](Eigen::Index offset, Eigen::Index size) {
+    return std::vector<double>(p.data() + offset, p.data() + offset + size);
+  };
+  return {{"phi", group(l.phi_offset, l.phi_size)},
+          {"theta", group(l.theta_offset, l.theta_size)},
+          {"lambda", group(l.lambda_offset, l.lambda_size)},
+          {"w", group(l.w_offset, l.w_size)}};
+}
+
+}  // namespace pqrl::learners::policies
