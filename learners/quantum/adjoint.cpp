@@ -90,12 +90,14 @@ double AdjointDifferentiator::backward(const Simulator& simulator, std::span<con
     const AngleSource src = op.angle.source;
     if (src == AngleSource::parameter || src == AngleSource::scaled_input) {
       const unsigned b0 = bit_of(n, op.qubit0);
+      const double c = simulator.cos_half(k), s = simulator.sin_half(k);
       double d = 0.0;
+      // Derivative at this position, then the inverse gate on φ and λ, in one pass.
       switch (op.gate) {
-        case Gate::rx: d = kernels::im_inner_x(lam, phi, dim, b0); break;
-        case Gate::ry: d = kernels::im_inner_y(lam, phi, dim, b0); break;
-        case Gate::rz: d = kernels::im_inner_z(lam, phi, dim, b0); break;
-        case Gate::rzz: d = kernels::im_inner_zz(lam, phi, dim, b0, bit_of(n, op.qubit1)); break;
+        case Gate::rx: d = kernels::adjoint_rx(phi, lam, dim, b0, c, s); break;
+        case Gate::ry: d = kernels::adjoint_ry(phi, lam, dim, b0, c, s); break;
+        case Gate::rz: d = kernels::adjoint_rz(phi, lam, dim, b0, c, s); break;
+        case Gate::rzz: d = kernels::adjoint_rzz(phi, lam, dim, b0, bit_of(n, op.qubit1), c, s); break;
         default: break;
       }
       if (!per_parameter) {
@@ -107,8 +109,10 @@ double AdjointDifferentiator::backward(const Simulator& simulator, std::span<con
       }
     }
     if (k == first) break;  // nothing before the first trainable op needs un-applying
-    simulator.apply_op(k, phi, true);
-    simulator.apply_op(k, lam, true);
+    if (src != AngleSource::parameter && src != AngleSource::scaled_input) {
+      simulator.apply_op(k, phi, true);
+      simulator.apply_op(k, lam, true);
+    }
   }
   return value;
 }

@@ -39,10 +39,15 @@ std::string describe(const Op& op) {
   return text;
 }
 
-Circuit::Circuit(int num_qubits) : num_qubits_(num_qubits) {
+Circuit::Circuit(int num_qubits, int num_parameters, int input_dim)
+    : num_qubits_(num_qubits), num_parameters_(num_parameters), input_dim_(input_dim) {
   if (num_qubits < 1 || num_qubits > max_qubits) {
     throw std::invalid_argument(fmt::format("learners::quantum::Circuit: {} qubits outside [1, {}]",
                                             num_qubits, max_qubits));
+  }
+  if (num_parameters < 0 || input_dim < 0) {
+    throw std::invalid_argument(fmt::format("learners::quantum::Circuit: negative sizes ({} parameters, input {})",
+                                            num_parameters, input_dim));
   }
 }
 

@@ -65,14 +65,16 @@ const char* gate_name(Gate gate) noexcept;
 /// A flat list of ops on a fixed number of qubits, applied in order to |0…0>.
 class Circuit {
  public:
-  /// Empty circuit; throws std::invalid_argument outside [1, max_qubits].
-  explicit Circuit(int num_qubits);
+  /// Empty circuit that reads at least `num_parameters` parameters and an input of
+  /// at least `input_dim` entries (the sizes grow with the ops added); throws
+  /// std::invalid_argument for qubits outside [1, max_qubits] or negative sizes.
+  explicit Circuit(int num_qubits, int num_parameters = 0, int input_dim = 0);
 
   /// Number of qubits.
   int num_qubits() const noexcept { return num_qubits_; }
-  /// 1 + the largest parameter index any op uses (0 without trainable angles).
+  /// max(declared size, 1 + the largest parameter index any op uses).
   int num_parameters() const noexcept { return num_parameters_; }
-  /// 1 + the largest input index any op uses (0 without encoding gates).
+  /// max(declared size, 1 + the largest input index any op uses).
   int input_dim() const noexcept { return input_dim_; }
   /// The ops in application order.
   const std::vector<Op>& ops() const noexcept { return ops_; }

@@ -1,233 +1,260 @@
 #pragma once
 /// \file
 /// Unchecked gate kernels on raw interleaved amplitudes: `a` points to 2·dim doubles
-/// (re, im, re, im, …), dim = 2^n, and `b`, `b0`, `b1` are bit positions counted
-/// from the least significant bit (see bit_of() for the big-endian qubit mapping).
-/// Rotations take c = cos(θ/2) and s = sin(θ/2), so callers compute each sin/cos
-/// once and reuse it (forward pass, adjoint pass, inverse gates with s → -s).
-/// Written in real arithmetic: std::complex multiplication without -ffast-math
-/// goes through the NaN-checking __muldc3 call, far slower than these loops.
-/// R_P(θ) = exp(-iθP/2) = c·I - i s·P; Rzz(θ) = exp(-iθ Z⊗Z/2).
-/// Callers (Simulator, AdjointDifferentiator) validate qubits and sizes.
+/// (re, im, re, im, …), 16-byte aligned (Eigen storage), dim = 2^n, and `b`, `lo`,
+/// `hi` are bit positions counted from the least significant bit (see bit_of()
+/// for the big-endian qubit mapping). Rotations take c = cos(θ/2), s = sin(θ/2),
+/// so callers compute each sin/cos once and reuse it (forward pass, adjoint pass,
+/// inverse gates with s → -s). R_P(θ) = exp(-iθP/2) = c·I - i s·P;
+/// Rzz(θ) = exp(-iθ Z⊗Z/2).
+///
+/// Why this shape: one amplitude is one 2-lane vector (GCC/Clang vector
+/// extension, SSE2 on x86-64, NEON on ARM), products by a real scalar and the
+/// multiplication by -i (a lane swap and a sign) need no complex multiply, and
+/// std::complex multiplication without -ffast-math would call the NaN-checking
+/// __muldc3. Loops are blocked by the target bit so the inner loop is
+/// contiguous. Lane-wise IEEE arithmetic with no contraction: results are the
+/// same bit for bit as the scalar formulas.
 
 #include <cstdint>
 
 namespace pqrl::learners::quantum::kernels {
 
-/// k with a zero bit inserted at position b (enumerates the indices whose bit b is 0).
-inline std::uint64_t insert_zero_bit(std::uint64_t k, unsigned b) noexcept {
-  const std::uint64_t low = (std::uint64_t{1} << b) - 1;
-  return ((k & ~low) << 1) | (k & low);
+/// One amplitude (re, im) as a 2-lane vector.
+typedef double v2d __attribute__((vector_size(16), may_alias));
+
+/// -i·x = (im, -re).
+inline v2d minus_i(v2d x) noexcept {
+#if defined(__clang__)
+  const v2d swapped = __builtin_shufflevector(x, x, 1, 0);
+#else
+  typedef long long v2i __attribute__((vector_size(16)));
+  const v2d swapped = __builtin_shuffle(x, v2i{1, 0});
+#endif
+  return swapped * v2d{1.0, -1.0};
 }
 
-/// k with zero bits inserted at positions lo < hi.
-inline std::uint64_t insert_two_zero_bits(std::uint64_t k, unsigned lo, unsigned hi) noexcept {
-  return insert_zero_bit(insert_zero_bit(k, lo), hi);
+/// Loads one amplitude.
+inline v2d load(const double* p) noexcept { return *reinterpret_cast<const v2d*>(p); }
+/// Stores one amplitude.
+inline void store(double* p, v2d v) noexcept { *reinterpret_cast<v2d*>(p) = v; }
+
+/// Calls f(p, q) for every pair of amplitude pointers differing in bit b (p has bit b = 0).
+template <typename F>
+inline void for_pairs(double* a, std::uint64_t dim, unsigned b, F&& f) noexcept {
+  const std::uint64_t stride = std::uint64_t{1} << b;
+  if (b == 0) {
+    for (std::uint64_t i = 0; i < dim; i += 2) f(a + 2 * i, a + 2 * i + 2);
+    return;
+  }
+  for (std::uint64_t base = 0; base < dim; base += 2 * stride) {
+    double* p = a + 2 * base;
+    double* q = p + 2 * stride;
+    for (std::uint64_t j = 0; j < stride; ++j) f(p + 2 * j, q + 2 * j);
+  }
+}
+
+/// Calls f(i) for every index i whose bits lo < hi are both 0.
+template <typename F>
+inline void for_quads(std::uint64_t dim, unsigned lo, unsigned hi, F&& f) noexcept {
+  const std::uint64_t slo = std::uint64_t{1} << lo, shi = std::uint64_t{1} << hi;
+  for (std::uint64_t h0 = 0; h0 < dim; h0 += 2 * shi)
+    for (std::uint64_t l0 = h0; l0 < h0 + shi; l0 += 2 * slo)
+      for (std::uint64_t j = l0; j < l0 + slo; ++j) f(j);
 }
 
 /// Hadamard on bit b.
 inline void h(double* a, std::uint64_t dim, unsigned b) noexcept {
-  constexpr double r = 0.70710678118654752440;
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i = insert_zero_bit(k, b);
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | m);
-    const double xr = p[0], xi = p[1], yr = q[0], yi = q[1];
-    p[0] = r * (xr + yr);
-    p[1] = r * (xi + yi);
-    q[0] = r * (xr - yr);
-    q[1] = r * (xi - yi);
-  }
+  const v2d r = {0.70710678118654752440, 0.70710678118654752440};
+  for_pairs(a, dim, b, [&](double* p, double* q) {
+    const v2d x = load(p), y = load(q);
+    store(p, r * (x + y));
+    store(q, r * (x - y));
+  });
 }
 
 /// Pauli X on bit b.
 inline void x(double* a, std::uint64_t dim, unsigned b) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i = insert_zero_bit(k, b);
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | m);
-    const double xr = p[0], xi = p[1];
-    p[0] = q[0];
-    p[1] = q[1];
-    q[0] = xr;
-    q[1] = xi;
-  }
+  for_pairs(a, dim, b, [](double* p, double* q) {
+    const v2d t = load(p);
+    store(p, load(q));
+    store(q, t);
+  });
 }
 
 /// Pauli Y on bit b: |0> -> i|1>, |1> -> -i|0>.
 inline void y(double* a, std::uint64_t dim, unsigned b) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i = insert_zero_bit(k, b);
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | m);
-    const double xr = p[0], xi = p[1], yr = q[0], yi = q[1];
-    p[0] = yi;
-    p[1] = -yr;
-    q[0] = -xi;
-    q[1] = xr;
-  }
+  for_pairs(a, dim, b, [](double* p, double* q) {
+    const v2d x0 = load(p), x1 = load(q);
+    store(p, minus_i(x1));
+    store(q, -minus_i(x0));
+  });
 }
 
 /// Pauli Z on bit b.
 inline void z(double* a, std::uint64_t dim, unsigned b) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    double* q = a + 2 * (insert_zero_bit(k, b) | m);
-    q[0] = -q[0];
-    q[1] = -q[1];
-  }
+  for_pairs(a, dim, b, [](double*, double* q) { store(q, -load(q)); });
 }
 
 /// Rx(θ) = [[c, -is], [-is, c]] on bit b.
 inline void rx(double* a, std::uint64_t dim, unsigned b, double c, double s) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i = insert_zero_bit(k, b);
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | m);
-    const double xr = p[0], xi = p[1], yr = q[0], yi = q[1];
-    p[0] = c * xr + s * yi;
-    p[1] = c * xi - s * yr;
-    q[0] = c * yr + s * xi;
-    q[1] = c * yi - s * xr;
-  }
+  for_pairs(a, dim, b, [=](double* p, double* q) {
+    const v2d x0 = load(p), x1 = load(q);
+    store(p, c * x0 + s * minus_i(x1));
+    store(q, c * x1 + s * minus_i(x0));
+  });
 }
 
-/// Ry(θ) = [[c, -s], [s, c]] on bit b (real arithmetic).
+/// Ry(θ) = [[c, -s], [s, c]] on bit b (real coefficients).
 inline void ry(double* a, std::uint64_t dim, unsigned b, double c, double s) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i = insert_zero_bit(k, b);
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | m);
-    const double xr = p[0], xi = p[1], yr = q[0], yi = q[1];
-    p[0] = c * xr - s * yr;
-    p[1] = c * xi - s * yi;
-    q[0] = s * xr + c * yr;
-    q[1] = s * xi + c * yi;
-  }
+  for_pairs(a, dim, b, [=](double* p, double* q) {
+    const v2d x0 = load(p), x1 = load(q);
+    store(p, c * x0 - s * x1);
+    store(q, s * x0 + c * x1);
+  });
 }
 
 /// Rz(θ) = diag(c - is, c + is) on bit b.
 inline void rz(double* a, std::uint64_t dim, unsigned b, double c, double s) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i = insert_zero_bit(k, b);
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | m);
-    const double xr = p[0], xi = p[1], yr = q[0], yi = q[1];
-    p[0] = c * xr + s * xi;
-    p[1] = c * xi - s * xr;
-    q[0] = c * yr - s * yi;
-    q[1] = c * yi + s * yr;
-  }
+  for_pairs(a, dim, b, [=](double* p, double* q) {
+    const v2d x0 = load(p), x1 = load(q);
+    store(p, c * x0 + s * minus_i(x0));
+    store(q, c * x1 - s * minus_i(x1));
+  });
 }
 
 /// Controlled-Z on bits b0 != b1 (symmetric): negates the amplitudes with both bits set.
 inline void cz(double* a, std::uint64_t dim, unsigned b0, unsigned b1) noexcept {
   const unsigned lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
   const std::uint64_t both = (std::uint64_t{1} << b0) | (std::uint64_t{1} << b1);
-  for (std::uint64_t k = 0; k < dim / 4; ++k) {
-    double* p = a + 2 * (insert_two_zero_bits(k, lo, hi) | both);
-    p[0] = -p[0];
-    p[1] = -p[1];
-  }
+  for_quads(dim, lo, hi, [=](std::uint64_t i) {
+    double* p = a + 2 * (i | both);
+    store(p, -load(p));
+  });
 }
 
 /// CNOT with control bit bc and target bit bt (bc != bt).
 inline void cnot(double* a, std::uint64_t dim, unsigned bc, unsigned bt) noexcept {
   const unsigned lo = bc < bt ? bc : bt, hi = bc < bt ? bt : bc;
   const std::uint64_t mc = std::uint64_t{1} << bc, mt = std::uint64_t{1} << bt;
-  for (std::uint64_t k = 0; k < dim / 4; ++k) {
-    const std::uint64_t i = insert_two_zero_bits(k, lo, hi) | mc;
-    double* p = a + 2 * i;
-    double* q = a + 2 * (i | mt);
-    const double xr = p[0], xi = p[1];
-    p[0] = q[0];
-    p[1] = q[1];
-    q[0] = xr;
-    q[1] = xi;
-  }
+  for_quads(dim, lo, hi, [=](std::uint64_t i) {
+    double* p = a + 2 * (i | mc);
+    double* q = a + 2 * (i | mc | mt);
+    const v2d t = load(p);
+    store(p, load(q));
+    store(q, t);
+  });
 }
 
 /// Rzz(θ) = exp(-iθ Z⊗Z/2) on bits b0 != b1: c - is on equal bits, c + is on different bits.
 inline void rzz(double* a, std::uint64_t dim, unsigned b0, unsigned b1, double c, double s) noexcept {
   const unsigned lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
-  const std::uint64_t m0 = std::uint64_t{1} << b0, m1 = std::uint64_t{1} << b1;
-  for (std::uint64_t k = 0; k < dim / 4; ++k) {
-    const std::uint64_t i = insert_two_zero_bits(k, lo, hi);
+  const std::uint64_t mlo = std::uint64_t{1} << lo, mhi = std::uint64_t{1} << hi;
+  for_quads(dim, lo, hi, [=](std::uint64_t i) {
     double* e0 = a + 2 * i;
-    double* e1 = a + 2 * (i | m0 | m1);
-    double* o0 = a + 2 * (i | m0);
-    double* o1 = a + 2 * (i | m1);
-    double r = e0[0], im = e0[1];
-    e0[0] = c * r + s * im;
-    e0[1] = c * im - s * r;
-    r = e1[0], im = e1[1];
-    e1[0] = c * r + s * im;
-    e1[1] = c * im - s * r;
-    r = o0[0], im = o0[1];
-    o0[0] = c * r - s * im;
-    o0[1] = c * im + s * r;
-    r = o1[0], im = o1[1];
-    o1[0] = c * r - s * im;
-    o1[1] = c * im + s * r;
-  }
+    double* o0 = a + 2 * (i | mlo);
+    double* o1 = a + 2 * (i | mhi);
+    double* e1 = a + 2 * (i | mlo | mhi);
+    const v2d x00 = load(e0), x01 = load(o0), x10 = load(o1), x11 = load(e1);
+    store(e0, c * x00 + s * minus_i(x00));
+    store(e1, c * x11 + s * minus_i(x11));
+    store(o0, c * x01 - s * minus_i(x01));
+    store(o1, c * x10 - s * minus_i(x10));
+  });
 }
 
-// ---- adjoint helpers: Im<l|P|p> for the generator P of a rotation ---------------
+// ---- adjoint steps: derivative Im<l|P|p> and inverse gate on both vectors -------
+// Each returns Im<l|P|p> for the generator P of the rotation (at the current
+// position, i.e. after the gate) and then applies R(θ)† (s → -s) to p and l, in
+// one pass over both vectors.
 
-/// Im<l|X_b|p>.
-inline double im_inner_x(const double* l, const double* p, std::uint64_t dim, unsigned b) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  double sum = 0.0;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i0 = 2 * insert_zero_bit(k, b), i1 = i0 + 2 * m;
-    // conj(l0) p1 + conj(l1) p0
-    sum += l[i0] * p[i1 + 1] - l[i0 + 1] * p[i1] + l[i1] * p[i0 + 1] - l[i1 + 1] * p[i0];
-  }
-  return sum;
+/// Im(conj(l)·p) = l.re·p.im - l.im·p.re.
+inline double im_conj_dot(v2d l, v2d p) noexcept {
+  const v2d t = l * minus_i(p);  // (l.re·p.im, -l.im·p.re)
+  return t[0] + t[1];
+}
+/// Re(conj(l)·p) = l.re·p.re + l.im·p.im.
+inline double re_conj_dot(v2d l, v2d p) noexcept {
+  const v2d t = l * p;
+  return t[0] + t[1];
 }
 
-/// Im<l|Y_b|p>.
-inline double im_inner_y(const double* l, const double* p, std::uint64_t dim, unsigned b) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  double sum = 0.0;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i0 = 2 * insert_zero_bit(k, b), i1 = i0 + 2 * m;
-    // <l|Y|p> = i Σ (conj(l1) p0 - conj(l0) p1); its imaginary part is the real part of the sum.
-    sum += l[i1] * p[i0] + l[i1 + 1] * p[i0 + 1] - l[i0] * p[i1] - l[i0 + 1] * p[i1 + 1];
-  }
-  return sum;
+/// Rx step: Im<l|X|p> = Im(conj(l0) p1 + conj(l1) p0).
+inline double adjoint_rx(double* p, double* l, std::uint64_t dim, unsigned b, double c, double s) noexcept {
+  double d = 0.0;
+  const std::uint64_t stride = std::uint64_t{1} << b;
+  for_pairs(p, dim, b, [&](double* p0, double* p1) {
+    double* l0 = l + (p0 - p);
+    double* l1 = l0 + 2 * stride;
+    const v2d x0 = load(p0), x1 = load(p1), y0 = load(l0), y1 = load(l1);
+    d += im_conj_dot(y0, x1) + im_conj_dot(y1, x0);
+    store(p0, c * x0 - s * minus_i(x1));
+    store(p1, c * x1 - s * minus_i(x0));
+    store(l0, c * y0 - s * minus_i(y1));
+    store(l1, c * y1 - s * minus_i(y0));
+  });
+  return d;
 }
 
-/// Im<l|Z_b|p>.
-inline double im_inner_z(const double* l, const double* p, std::uint64_t dim, unsigned b) noexcept {
-  const std::uint64_t m = std::uint64_t{1} << b;
-  double sum = 0.0;
-  for (std::uint64_t k = 0; k < dim / 2; ++k) {
-    const std::uint64_t i0 = 2 * insert_zero_bit(k, b), i1 = i0 + 2 * m;
-    sum += (l[i0] * p[i0 + 1] - l[i0 + 1] * p[i0]) - (l[i1] * p[i1 + 1] - l[i1 + 1] * p[i1]);
-  }
-  return sum;
+/// Ry step: Im<l|Y|p> = Re(conj(l1) p0 - conj(l0) p1).
+inline double adjoint_ry(double* p, double* l, std::uint64_t dim, unsigned b, double c, double s) noexcept {
+  double d = 0.0;
+  const std::uint64_t stride = std::uint64_t{1} << b;
+  for_pairs(p, dim, b, [&](double* p0, double* p1) {
+    double* l0 = l + (p0 - p);
+    double* l1 = l0 + 2 * stride;
+    const v2d x0 = load(p0), x1 = load(p1), y0 = load(l0), y1 = load(l1);
+    d += re_conj_dot(y1, x0) - re_conj_dot(y0, x1);
+    store(p0, c * x0 + s * x1);
+    store(p1, c * x1 - s * x0);
+    store(l0, c * y0 + s * y1);
+    store(l1, c * y1 - s * y0);
+  });
+  return d;
 }
 
-/// Im<l|Z_b0 Z_b1|p>.
-inline double im_inner_zz(const double* l, const double* p, std::uint64_t dim, unsigned b0,
-                          unsigned b1) noexcept {
+/// Rz step: Im<l|Z|p> = Im(conj(l0) p0) - Im(conj(l1) p1).
+inline double adjoint_rz(double* p, double* l, std::uint64_t dim, unsigned b, double c, double s) noexcept {
+  double d = 0.0;
+  const std::uint64_t stride = std::uint64_t{1} << b;
+  for_pairs(p, dim, b, [&](double* p0, double* p1) {
+    double* l0 = l + (p0 - p);
+    double* l1 = l0 + 2 * stride;
+    const v2d x0 = load(p0), x1 = load(p1), y0 = load(l0), y1 = load(l1);
+    d += im_conj_dot(y0, x0) - im_conj_dot(y1, x1);
+    store(p0, c * x0 - s * minus_i(x0));
+    store(p1, c * x1 + s * minus_i(x1));
+    store(l0, c * y0 - s * minus_i(y0));
+    store(l1, c * y1 + s * minus_i(y1));
+  });
+  return d;
+}
+
+/// Rzz step: Im<l|Z⊗Z|p> = Σ_even Im(conj(l) p) - Σ_odd Im(conj(l) p).
+inline double adjoint_rzz(double* p, double* l, std::uint64_t dim, unsigned b0, unsigned b1, double c,
+                          double s) noexcept {
   const unsigned lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
-  const std::uint64_t m0 = std::uint64_t{1} << b0, m1 = std::uint64_t{1} << b1;
-  double even = 0.0, odd = 0.0;
-  for (std::uint64_t k = 0; k < dim / 4; ++k) {
-    const std::uint64_t i = insert_two_zero_bits(k, lo, hi);
-    const std::uint64_t e0 = 2 * i, e1 = 2 * (i | m0 | m1), o0 = 2 * (i | m0), o1 = 2 * (i | m1);
-    even += (l[e0] * p[e0 + 1] - l[e0 + 1] * p[e0]) + (l[e1] * p[e1 + 1] - l[e1 + 1] * p[e1]);
-    odd += (l[o0] * p[o0 + 1] - l[o0 + 1] * p[o0]) + (l[o1] * p[o1 + 1] - l[o1 + 1] * p[o1]);
-  }
-  return even - odd;
+  const std::uint64_t mlo = std::uint64_t{1} << lo, mhi = std::uint64_t{1} << hi;
+  double d = 0.0;
+  const auto even = [&](std::uint64_t i) {
+    const v2d x = load(p + 2 * i), y = load(l + 2 * i);
+    d += im_conj_dot(y, x);
+    store(p + 2 * i, c * x - s * minus_i(x));
+    store(l + 2 * i, c * y - s * minus_i(y));
+  };
+  const auto odd = [&](std::uint64_t i) {
+    const v2d x = load(p + 2 * i), y = load(l + 2 * i);
+    d -= im_conj_dot(y, x);
+    store(p + 2 * i, c * x + s * minus_i(x));
+    store(l + 2 * i, c * y + s * minus_i(y));
+  };
+  for_quads(dim, lo, hi, [&](std::uint64_t i) {
+    even(i);
+    odd(i | mlo);
+    odd(i | mhi);
+    even(i | mlo | mhi);
+  });
+  return d;
 }
 
 }  // namespace pqrl::learners::quantum::kernels

@@ -10,6 +10,17 @@
 
 namespace pqrl::learners::quantum {
 
+namespace detail {
+// cos and sin of θ/2 from locals, so the compiler fuses them into one sincos call.
+inline void half_angle_cos_sin(double theta, double& c, double& s) noexcept {
+  const double half = 0.5 * theta;
+  const double cv = std::cos(half);
+  const double sv = std::sin(half);
+  c = cv;
+  s = sv;
+}
+}  // namespace detail
+
 Simulator::Simulator(Circuit circuit)
     : circuit_(std::move(circuit)),
       state_(circuit_.num_qubits()),
@@ -44,9 +55,9 @@ void Simulator::bind_parameters(std::span<const double> parameters) {
   std::copy(parameters.begin(), parameters.end(), parameters_.begin());
   const auto& ops = circuit_.ops();
   for (const std::uint32_t k : parameter_ops_) {
-    angle_[k] = parameters_[static_cast<std::size_t>(ops[k].angle.parameter)];
-    cos_[k] = std::cos(0.5 * angle_[k]);
-    sin_[k] = std::sin(0.5 * angle_[k]);
+    const double theta = parameters_[static_cast<std::size_t>(ops[k].angle.parameter)];
+    angle_[k] = theta;
+    detail::half_angle_cos_sin(theta, cos_[k], sin_[k]);
   }
   parameters_bound_ = true;
   if (input_bound_) bind_input(input_);
@@ -63,9 +74,9 @@ void Simulator::bind_input(std::span<const double> input) {
   const auto& ops = circuit_.ops();
   for (const std::uint32_t k : scaled_ops_) {
     const Angle& a = ops[k].angle;
-    angle_[k] = parameters_[static_cast<std::size_t>(a.parameter)] * input_[static_cast<std::size_t>(a.input)];
-    cos_[k] = std::cos(0.5 * angle_[k]);
-    sin_[k] = std::sin(0.5 * angle_[k]);
+    const double theta = parameters_[static_cast<std::size_t>(a.parameter)] * input_[static_cast<std::size_t>(a.input)];
+    angle_[k] = theta;
+    detail::half_angle_cos_sin(theta, cos_[k], sin_[k]);
   }
 }
 

@@ -1,0 +1,130 @@
+// Speed of the learners/quantum simulator on the paper's ansatz (learners/policies):
+// forward + expectation and forward + full adjoint gradient, for the CartPole
+// SOFTMAX-PQC preset at depth 5 and the same ansatz (circular Rzz, depth 5) on
+// 2 … 24 qubits; plus the policy calls a REINFORCE trainer makes.
+// Run: build/examples/bench_quantum --benchmark_min_time=0.2 --benchmark_repetitions=5
+//      --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <vector>
+
+#include "learners/policies/pqc_policy.hpp"
+#include "learners/quantum/adjoint.hpp"
+#include "learners/quantum/observable.hpp"
+#include "learners/quantum/simulator.hpp"
+
+namespace {
+
+using namespace pqrl::learners;
+
+policies::PqcModel ansatz_model(int qubits) {
+  if (qubits == 4) return policies::preset_model("cartpole-softmax", 5);
+  policies::PqcModel m;
+  m.qubits = qubits;
+  m.depth = 5;
+  m.topology = policies::Topology::circular;
+  m.trainable_entanglement = true;
+  m.observables = {{{{0, 1}, 1.0, 0}}, {{{0, 1}, -1.0, 0}}};
+  return m;
+}
+
+struct Fixture {
+  explicit Fixture(int qubits)
+      : model(ansatz_model(qubits)),
+        simulator(policies::build_circuit(model)),
+        adjoint(qubits),
+        observable(quantum::DiagonalObservable::z_sum(
+            qubits, std::vector<quantum::ZTerm>{{1.0, qubits == 4 ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 1}}})),
+        gradient(static_cast<std::size_t>(simulator.circuit().num_parameters())),
+        input(static_cast<std::size_t>(qubits)) {
+    pqrl::Rng rng(7);
+    const Eigen::VectorXd p = policies::initial_parameters(model, rng);
+    simulator.bind_parameters(std::span<const double>(p.data(), gradient.size()));
+    for (int q = 0; q < qubits; ++q) input[static_cast<std::size_t>(q)] = 0.1 * (q + 1);
+  }
+  policies::PqcModel model;
+  quantum::Simulator simulator;
+  quantum::AdjointDifferentiator adjoint;
+  quantum::DiagonalObservable observable;
+  std::vector<double> gradient;
+  std::vector<double> input;
+};
+
+// A new input every call, as in an episode: binding recomputes the encoding angles.
+void next_input(std::vector<double>& input) {
+  for (auto& v : input) v = v > 1.0 ? v - 1.9 : v + 0.013;
+}
+
+void BM_ForwardExpectation(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    next_input(f.input);
+    f.simulator.bind_input(f.input);
+    f.simulator.run();
+    benchmark::DoNotOptimize(f.observable.expectation(f.simulator.state()));
+  }
+  state.counters["gates"] = static_cast<double>(f.simulator.circuit().size());
+  state.counters["params"] = static_cast<double>(f.gradient.size());
+}
+
+void BM_ForwardAdjointGradient(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    next_input(f.input);
+    f.simulator.bind_input(f.input);
+    f.simulator.run();
+    benchmark::DoNotOptimize(f.adjoint.gradient(f.simulator, f.observable.span(), f.gradient));
+    benchmark::ClobberMemory();
+  }
+  state.counters["gates"] = static_cast<double>(f.simulator.circuit().size());
+  state.counters["params"] = static_cast<double>(f.gradient.size());
+}
+
+// Reference for the 1.5x bar: one read + write pass over the state per gate.
+void BM_StreamStatePerGate(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)));
+  std::vector<double> buffer(2 * f.simulator.state().dimension(), 0.5);
+  const std::size_t gates = f.simulator.circuit().size();
+  for (auto _ : state) {
+    for (std::size_t g = 0; g < gates; ++g) {
+      double* b = buffer.data();
+      for (std::size_t i = 0; i < buffer.size(); ++i) b[i] = -b[i];
+      benchmark::ClobberMemory();
+    }
+  }
+}
+
+void BM_PolicyProbabilities(benchmark::State& state) {
+  pqrl::Rng rng(3);
+  auto policy = policies::make_pqc_policy(policies::preset_model("cartpole-softmax", 5), rng);
+  Eigen::VectorXd s(4), probs;
+  s << 0.01, -0.2, 0.03, 0.1;
+  for (auto _ : state) {
+    s[0] += 1e-6;
+    policy->probabilities(s, probs);
+    benchmark::DoNotOptimize(probs.data());
+  }
+}
+
+void BM_PolicyGradLogProb(benchmark::State& state) {
+  pqrl::Rng rng(3);
+  auto policy = policies::make_pqc_policy(policies::preset_model("cartpole-softmax", 5), rng);
+  Eigen::VectorXd s(4), g;
+  s << 0.01, -0.2, 0.03, 0.1;
+  for (auto _ : state) {
+    s[0] += 1e-6;
+    benchmark::DoNotOptimize(policy->grad_log_prob(s, 1, g));
+  }
+}
+
+BENCHMARK(BM_ForwardExpectation)->Arg(4)->Arg(2)->Arg(6)->Arg(10)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForwardAdjointGradient)->Arg(4)->Arg(2)->Arg(6)->Arg(10)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamStatePerGate)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForwardExpectation)->Name("BM_ForwardExpectation24")->Arg(24)->Iterations(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PolicyProbabilities)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PolicyGradLogProb)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
