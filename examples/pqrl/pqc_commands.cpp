@@ -1,0 +1,238 @@
+// pqc command group: evaluate a SOFTMAX-PQC / RAW-PQC policy (exactly or with
+// finite shots), describe its circuit, print preset models as JSON.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "examples/pqrl/cli.hpp"
+#include "learners/io/atomic_file.hpp"
+#include "learners/policies/pqc_policy.hpp"
+
+namespace pqrl::cli {
+
+namespace {
+
+namespace pol = learners::policies;
+
+// Options shared by eval and info: which model.
+struct ModelOptions {
+  std::string preset;
+  std::string model_file;
+  int depth = 0;
+  int qubits = 0;
+};
+
+void add_model_options(CLI::App* cmd, ModelOptions& o) {
+  auto* preset = cmd->add_option("--preset", o.preset, "preset name (see `pqrl pqc presets`)");
+  auto* model = cmd->add_option("--model", o.model_file, "JSON model file (format of `pqrl pqc preset`)");
+  preset->excludes(model);
+  cmd->add_option("--depth", o.depth, "depth D of a preset (default: the preset's)");
+  cmd->add_option("--qubits", o.qubits, "qubits of cognitive-radio-softmax (2…5)");
+}
+
+nlohmann::json read_json_file(const std::string& path, const char* what) {
+  std::string text;
+  try {
+    text = learners::io::read_file(path);
+  } catch (const std::exception& e) {
+    throw UsageError(fmt::format("{}: cannot read '{}': {}", what, path, e.what()));
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError(fmt::format("{}: '{}' is not JSON: {}", what, path, e.what()));
+  }
+}
+
+pol::PqcModel load_model(const ModelOptions& o) {
+  if (o.preset.empty() == o.model_file.empty()) throw UsageError("pqc: give exactly one of --preset NAME, --model FILE");
+  if (!o.preset.empty()) return pol::preset_model(o.preset, o.depth, o.qubits);
+  if (o.depth != 0 || o.qubits != 0) throw UsageError("pqc: --depth and --qubits apply to presets, not to --model");
+  return pol::model_from_json(read_json_file(o.model_file, "--model"));
+}
+
+// "ry q1 lambda[2]*s[1]": the flat parameter index named by its group.
+std::string describe_gate(const pol::PqcLayout& l, const learners::quantum::Op& op) {
+  using learners::quantum::AngleSource;
+  std::string text = fmt::format("{} q{}", learners::quantum::gate_name(op.gate), op.qubit0);
+  if (learners::quantum::is_two_qubit(op.gate)) text += fmt::format(" q{}", op.qubit1);
+  if (op.angle.source == AngleSource::parameter || op.angle.source == AngleSource::scaled_input) {
+    const Eigen::Index k = op.angle.parameter;
+    if (k < l.theta_offset) {
+      text += fmt::format(" phi[{}]", k - l.phi_offset);
+    } else if (k < l.lambda_offset) {
+      text += fmt::format(" theta[{}]", k - l.theta_offset);
+    } else {
+      text += fmt::format(" lambda[{}]", k - l.lambda_offset);
+    }
+    if (op.angle.source == AngleSource::scaled_input) text += fmt::format("*s[{}]", op.angle.input);
+  } else if (op.angle.source == AngleSource::constant) {
+    text += fmt::format(" {}", op.angle.constant);
+  }
+  return text;
+}
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+void add_eval(CLI::App* pqc) {
+  auto* cmd = pqc->add_subcommand("eval", "Evaluate π(·|s), <O_a> and ∇log π(a|s) of a PQC policy");
+  auto o = std::make_shared<ModelOptions>();
+  auto params_file = std::make_shared<std::string>();
+  auto input_text = std::make_shared<std::string>();
+  auto action = std::make_shared<int>(0);
+  auto shots = std::make_shared<int>(0);
+  auto seed = std::make_shared<std::uint64_t>(0);
+  auto init_seed = std::make_shared<std::uint64_t>(0);
+  auto beta = std::make_shared<std::optional<double>>();
+  auto json = std::make_shared<bool>(false);
+  add_model_options(cmd, *o);
+  cmd->add_option("--params", *params_file, "JSON {\"phi\", \"theta\", \"lambda\", \"w\"} (default: seeded initialisation)");
+  cmd->add_option("--input", *input_text, "input s0,s1,… (one per qubit)")->required();
+  cmd->add_option("--action", *action, "action a of the gradient (default 0)");
+  cmd->add_option("--shots", *shots, "estimate from R measurements per circuit (default: exact)");
+  cmd->add_option("--seed", *seed, "seed of the shots (default 0)");
+  cmd->add_option("--init-seed", *init_seed, "seed of the default initialisation (default 0)");
+  cmd->add_option("--beta", *beta, "inverse temperature β of SOFTMAX-PQC (default: the model's)");
+  cmd->add_flag("--json", *json, "print one JSON object");
+  cmd->callback([=] {
+    pol::PqcModel model = load_model(*o);
+    if (beta->has_value()) {
+      if (model.kind != pol::PolicyKind::softmax) throw UsageError("pqc eval: --beta applies to softmax policies only");
+      model.beta = **beta;
+      pol::validate(model);
+    }
+    Eigen::VectorXd params;
+    if (!params_file->empty()) {
+      params = pol::parameters_from_json(model, read_json_file(*params_file, "--params"));
+    } else {
+      Rng init(*init_seed);
+      params = pol::initial_parameters(model, init);
+    }
+    auto policy = pol::make_pqc_policy(model, params);
+    const std::vector<double> s_list = parse_double_list(*input_text, "--input");
+    if (static_cast<int>(s_list.size()) != model.qubits) {
+      throw UsageError(fmt::format("--input: {} values, the model has {} qubits", s_list.size(), model.qubits));
+    }
+    const Eigen::VectorXd s = Eigen::Map<const Eigen::VectorXd>(s_list.data(), static_cast<Eigen::Index>(s_list.size()));
+    if (*action < 0 || *action >= model.num_actions()) {
+      throw UsageError(fmt::format("--action: {} outside [0, {})", *action, model.num_actions()));
+    }
+    if (*shots < 0) throw UsageError(fmt::format("--shots: {} (need >= 1)", *shots));
+    Eigen::VectorXd expectations, probabilities, gradient;
+    double log_prob = 0.0;
+    if (*shots > 0) {
+      Rng rng(*seed);
+      const auto e = policy->estimate_with_shots(s, *action, *shots, rng);
+      expectations = e.expectations;
+      probabilities = e.probabilities;
+      gradient = e.grad_log_prob;
+      log_prob = e.log_prob;
+    } else {
+      policy->expectations(s, expectations);
+      policy->probabilities(s, probabilities);
+      log_prob = policy->grad_log_prob(s, *action, gradient);
+    }
+    if (*json) {
+      nlohmann::json out{{"num_params", policy->num_parameters()},
+                         {"expectations", to_vector(expectations)},
+                         {"probabilities", to_vector(probabilities)},
+                         {"action", *action},
+                         {"log_prob", log_prob},
+                         {"grad_log_prob", pol::parameters_to_json(model, gradient)}};
+      if (*shots > 0) {
+        out["shots"] = *shots;
+        out["seed"] = *seed;
+      }
+      print_json(out);
+    } else {
+      std::cout << fmt::format("{}", fmt::join(to_vector(probabilities), ",")) << '\n';
+    }
+  });
+}
+
+void add_info(CLI::App* pqc) {
+  auto* cmd = pqc->add_subcommand("info", "Print the circuit (gates in order) and the parameter counts");
+  auto o = std::make_shared<ModelOptions>();
+  auto json = std::make_shared<bool>(false);
+  add_model_options(cmd, *o);
+  cmd->add_flag("--json", *json, "print one JSON object");
+  cmd->callback([=] {
+    const pol::PqcModel model = load_model(*o);
+    const pol::PqcLayout l = pol::layout_of(model);
+    const auto circuit = pol::build_circuit(model);
+    std::vector<std::string> gates;
+    for (const auto& op : circuit.ops()) gates.push_back(describe_gate(l, op));
+    nlohmann::json groups = nlohmann::json::object();
+    for (const auto& g : pol::parameter_groups(l)) groups[g.name] = g.size;
+    if (*json) {
+      print_json({{"qubits", model.qubits},
+                  {"depth", model.depth},
+                  {"topology", std::string(pol::topology_name(model.topology))},
+                  {"trainable_entanglement", model.trainable_entanglement},
+                  {"kind", std::string(pol::policy_kind_name(model.kind))},
+                  {"num_actions", model.num_actions()},
+                  {"num_params", l.total},
+                  {"groups", groups},
+                  {"num_gates", gates.size()},
+                  {"gates", gates}});
+      return;
+    }
+    std::cout << fmt::format("{} qubits, depth {}, {} topology{}, {} policy, {} actions\n", model.qubits, model.depth,
+                             pol::topology_name(model.topology),
+                             model.trainable_entanglement ? " (trainable Rzz)" : " (CZ)",
+                             pol::policy_kind_name(model.kind), model.num_actions());
+    std::cout << fmt::format("parameters {}:", l.total);
+    for (const auto& g : pol::parameter_groups(l)) std::cout << fmt::format(" {} {}", g.name, g.size);
+    std::cout << fmt::format("\ngates {}:\n", gates.size());
+    for (const auto& g : gates) std::cout << g << '\n';
+  });
+}
+
+void add_preset(CLI::App* pqc) {
+  auto* cmd = pqc->add_subcommand("preset", "Print a preset model as JSON (the --model file format)");
+  auto name = std::make_shared<std::string>();
+  auto depth = std::make_shared<int>(0);
+  auto qubits = std::make_shared<int>(0);
+  cmd->add_option("NAME", *name, "preset name")->required();
+  cmd->add_option("--depth", *depth, "depth D (default: the preset's)");
+  cmd->add_option("--qubits", *qubits, "qubits of cognitive-radio-softmax (2…5)");
+  cmd->callback([=] { print_json(pol::to_json(pol::preset_model(*name, *depth, *qubits))); });
+
+  auto* list = pqc->add_subcommand("presets", "List the preset names, one per line");
+  auto json = std::make_shared<bool>(false);
+  list->add_flag("--json", *json, "print one JSON object");
+  list->callback([=] {
+    if (*json) {
+      nlohmann::json presets = nlohmann::json::array();
+      for (const auto& n : pol::preset_names()) {
+        const auto info = pol::preset_info(n);
+        presets.push_back({{"name", n},
+                           {"environment", info.environment},
+                           {"paper_depths", info.paper_depths},
+                           {"default_depth", info.default_depth},
+                           {"paper_qubits", info.paper_qubits}});
+      }
+      print_json({{"presets", presets}});
+    } else {
+      for (const auto& n : pol::preset_names()) std::cout << n << '\n';
+    }
+  });
+}
+
+void add_pqc_commands(CLI::App& app) {
+  auto* pqc = app.add_subcommand("pqc", "Parametrized quantum circuit policies (SOFTMAX-PQC, RAW-PQC)");
+  pqc->require_subcommand(1);
+  add_eval(pqc);
+  add_info(pqc);
+  add_preset(pqc);
+}
+
+const CommandRegistration registration{20, add_pqc_commands};
+
+}  // namespace
+
+}  // namespace pqrl::cli
