@@ -76,42 +76,58 @@ double AdjointDifferentiator::backward(const Simulator& simulator, std::span<con
     value += m * (r * r + im * im);
   }
   const auto& ops = simulator.circuit().ops();
-  std::size_t first = ops.size();
-  for (std::size_t k = 0; k < ops.size(); ++k) {
+  const auto& steps = simulator.steps();
+  const auto trainable = [&](std::size_t k) {
     const AngleSource src = ops[k].angle.source;
-    if (src == AngleSource::parameter || src == AngleSource::scaled_input) {
-      first = k;
-      break;
-    }
+    return src == AngleSource::parameter || src == AngleSource::scaled_input;
+  };
+  // Nothing before the step holding the first trainable op needs un-applying.
+  std::size_t first_step = steps.size();
+  for (std::size_t j = 0; j < steps.size() && first_step == steps.size(); ++j) {
+    if (trainable(steps[j].op) || (steps[j].fused && trainable(steps[j].op + 1))) first_step = j;
   }
   const auto input = simulator.input();
-  for (std::size_t k = ops.size(); k-- > first;) {
+  const auto record = [&](std::size_t k, double d) {
     const Op& op = ops[k];
-    const AngleSource src = op.angle.source;
-    if (src == AngleSource::parameter || src == AngleSource::scaled_input) {
-      const unsigned b0 = bit_of(n, op.qubit0);
-      const double c = simulator.cos_half(k), s = simulator.sin_half(k);
-      double d = 0.0;
-      // Derivative at this position, then the inverse gate on φ and λ, in one pass.
-      switch (op.gate) {
-        case Gate::rx: d = kernels::adjoint_rx(phi, lam, dim, b0, c, s); break;
-        case Gate::ry: d = kernels::adjoint_ry(phi, lam, dim, b0, c, s); break;
-        case Gate::rz: d = kernels::adjoint_rz(phi, lam, dim, b0, c, s); break;
-        case Gate::rzz: d = kernels::adjoint_rzz(phi, lam, dim, b0, bit_of(n, op.qubit1), c, s); break;
-        default: break;
-      }
-      if (!per_parameter) {
-        out[k] = d;
-      } else if (src == AngleSource::parameter) {
-        out[static_cast<std::size_t>(op.angle.parameter)] += d;
-      } else {
-        out[static_cast<std::size_t>(op.angle.parameter)] += d * input[static_cast<std::size_t>(op.angle.input)];
-      }
+    if (!per_parameter) {
+      out[k] = d;
+    } else if (op.angle.source == AngleSource::parameter) {
+      out[static_cast<std::size_t>(op.angle.parameter)] += d;
+    } else {
+      out[static_cast<std::size_t>(op.angle.parameter)] += d * input[static_cast<std::size_t>(op.angle.input)];
     }
-    if (k == first) break;  // nothing before the first trainable op needs un-applying
-    if (src != AngleSource::parameter && src != AngleSource::scaled_input) {
+  };
+  // One op: derivative at this position, then its inverse on φ and λ, in one pass.
+  const auto step_back = [&](std::size_t k) {
+    const Op& op = ops[k];
+    if (!trainable(k)) {
       simulator.apply_op(k, phi, true);
       simulator.apply_op(k, lam, true);
+      return;
+    }
+    const unsigned b0 = bit_of(n, op.qubit0);
+    const double c = simulator.cos_half(k), s = simulator.sin_half(k);
+    double d = 0.0;
+    switch (op.gate) {
+      case Gate::rx: d = kernels::adjoint_rx(phi, lam, dim, b0, c, s); break;
+      case Gate::ry: d = kernels::adjoint_ry(phi, lam, dim, b0, c, s); break;
+      case Gate::rz: d = kernels::adjoint_rz(phi, lam, dim, b0, c, s); break;
+      case Gate::rzz: d = kernels::adjoint_rzz(phi, lam, dim, b0, bit_of(n, op.qubit1), c, s); break;
+      default: break;
+    }
+    record(k, d);
+  };
+  for (std::size_t j = steps.size(); j-- > first_step;) {
+    const std::size_t k = steps[j].op;
+    if (steps[j].fused && trainable(k) && trainable(k + 1)) {
+      double d_ry = 0.0, d_rz = 0.0;
+      kernels::adjoint_ry_rz(phi, lam, dim, bit_of(n, ops[k].qubit0), simulator.cos_half(k), simulator.sin_half(k),
+                             simulator.cos_half(k + 1), simulator.sin_half(k + 1), d_ry, d_rz);
+      record(k + 1, d_rz);
+      record(k, d_ry);
+    } else {
+      if (steps[j].fused) step_back(k + 1);
+      step_back(k);
     }
   }
   return value;

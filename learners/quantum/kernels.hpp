@@ -23,16 +23,21 @@ namespace pqrl::learners::quantum::kernels {
 /// One amplitude (re, im) as a 2-lane vector.
 typedef double v2d __attribute__((vector_size(16), may_alias));
 
-/// -i·x = (im, -re).
-inline v2d minus_i(v2d x) noexcept {
+/// (im, re): the lanes of x swapped.
+inline v2d swap_lanes(v2d x) noexcept {
 #if defined(__clang__)
-  const v2d swapped = __builtin_shufflevector(x, x, 1, 0);
+  return __builtin_shufflevector(x, x, 1, 0);
 #else
   typedef long long v2i __attribute__((vector_size(16)));
-  const v2d swapped = __builtin_shuffle(x, v2i{1, 0});
+  return __builtin_shuffle(x, v2i{1, 0});
 #endif
-  return swapped * v2d{1.0, -1.0};
 }
+
+/// -i·x = (im, -re).
+inline v2d minus_i(v2d x) noexcept { return swap_lanes(x) * v2d{1.0, -1.0}; }
+
+/// s·(-i·x) as swap(x)·(s, -s): one product instead of two, the same bits.
+inline v2d times_minus_i(v2d x, v2d s_minus_s) noexcept { return swap_lanes(x) * s_minus_s; }
 
 /// Loads one amplitude.
 inline v2d load(const double* p) noexcept { return *reinterpret_cast<const v2d*>(p); }
@@ -98,10 +103,11 @@ inline void z(double* a, std::uint64_t dim, unsigned b) noexcept {
 
 /// Rx(θ) = [[c, -is], [-is, c]] on bit b.
 inline void rx(double* a, std::uint64_t dim, unsigned b, double c, double s) noexcept {
+  const v2d sv = {s, -s};
   for_pairs(a, dim, b, [=](double* p, double* q) {
     const v2d x0 = load(p), x1 = load(q);
-    store(p, c * x0 + s * minus_i(x1));
-    store(q, c * x1 + s * minus_i(x0));
+    store(p, c * x0 + times_minus_i(x1, sv));
+    store(q, c * x1 + times_minus_i(x0, sv));
   });
 }
 
@@ -116,10 +122,23 @@ inline void ry(double* a, std::uint64_t dim, unsigned b, double c, double s) noe
 
 /// Rz(θ) = diag(c - is, c + is) on bit b.
 inline void rz(double* a, std::uint64_t dim, unsigned b, double c, double s) noexcept {
+  const v2d sv = {s, -s};
   for_pairs(a, dim, b, [=](double* p, double* q) {
     const v2d x0 = load(p), x1 = load(q);
-    store(p, c * x0 + s * minus_i(x0));
-    store(q, c * x1 - s * minus_i(x1));
+    store(p, c * x0 + times_minus_i(x0, sv));
+    store(q, c * x1 - times_minus_i(x1, sv));
+  });
+}
+
+/// Ry(θ1) then Rz(θ2) on bit b in one pass (c1, s1 of Ry; c2, s2 of Rz): the same
+/// operations per amplitude as ry() followed by rz(), so the same bits.
+inline void ry_rz(double* a, std::uint64_t dim, unsigned b, double c1, double s1, double c2, double s2) noexcept {
+  const v2d sv = {s2, -s2};
+  for_pairs(a, dim, b, [=](double* p, double* q) {
+    const v2d x0 = load(p), x1 = load(q);
+    const v2d t0 = c1 * x0 - s1 * x1, t1 = s1 * x0 + c1 * x1;
+    store(p, c2 * t0 + times_minus_i(t0, sv));
+    store(q, c2 * t1 - times_minus_i(t1, sv));
   });
 }
 
@@ -150,16 +169,17 @@ inline void cnot(double* a, std::uint64_t dim, unsigned bc, unsigned bt) noexcep
 inline void rzz(double* a, std::uint64_t dim, unsigned b0, unsigned b1, double c, double s) noexcept {
   const unsigned lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
   const std::uint64_t mlo = std::uint64_t{1} << lo, mhi = std::uint64_t{1} << hi;
+  const v2d sv = {s, -s};
   for_quads(dim, lo, hi, [=](std::uint64_t i) {
     double* e0 = a + 2 * i;
     double* o0 = a + 2 * (i | mlo);
     double* o1 = a + 2 * (i | mhi);
     double* e1 = a + 2 * (i | mlo | mhi);
     const v2d x00 = load(e0), x01 = load(o0), x10 = load(o1), x11 = load(e1);
-    store(e0, c * x00 + s * minus_i(x00));
-    store(e1, c * x11 + s * minus_i(x11));
-    store(o0, c * x01 - s * minus_i(x01));
-    store(o1, c * x10 - s * minus_i(x10));
+    store(e0, c * x00 + times_minus_i(x00, sv));
+    store(e1, c * x11 + times_minus_i(x11, sv));
+    store(o0, c * x01 - times_minus_i(x01, sv));
+    store(o1, c * x10 - times_minus_i(x10, sv));
   });
 }
 
@@ -183,15 +203,16 @@ inline double re_conj_dot(v2d l, v2d p) noexcept {
 inline double adjoint_rx(double* p, double* l, std::uint64_t dim, unsigned b, double c, double s) noexcept {
   double d = 0.0;
   const std::uint64_t stride = std::uint64_t{1} << b;
+  const v2d sv = {s, -s};
   for_pairs(p, dim, b, [&](double* p0, double* p1) {
     double* l0 = l + (p0 - p);
     double* l1 = l0 + 2 * stride;
     const v2d x0 = load(p0), x1 = load(p1), y0 = load(l0), y1 = load(l1);
     d += im_conj_dot(y0, x1) + im_conj_dot(y1, x0);
-    store(p0, c * x0 - s * minus_i(x1));
-    store(p1, c * x1 - s * minus_i(x0));
-    store(l0, c * y0 - s * minus_i(y1));
-    store(l1, c * y1 - s * minus_i(y0));
+    store(p0, c * x0 - times_minus_i(x1, sv));
+    store(p1, c * x1 - times_minus_i(x0, sv));
+    store(l0, c * y0 - times_minus_i(y1, sv));
+    store(l1, c * y1 - times_minus_i(y0, sv));
   });
   return d;
 }
@@ -216,18 +237,46 @@ inline double adjoint_ry(double* p, double* l, std::uint64_t dim, unsigned b, do
 /// Rz step: Im<l|Z|p> = Im(conj(l0) p0) - Im(conj(l1) p1).
 inline double adjoint_rz(double* p, double* l, std::uint64_t dim, unsigned b, double c, double s) noexcept {
   double d = 0.0;
+  const v2d sv = {s, -s};
   const std::uint64_t stride = std::uint64_t{1} << b;
   for_pairs(p, dim, b, [&](double* p0, double* p1) {
     double* l0 = l + (p0 - p);
     double* l1 = l0 + 2 * stride;
     const v2d x0 = load(p0), x1 = load(p1), y0 = load(l0), y1 = load(l1);
     d += im_conj_dot(y0, x0) - im_conj_dot(y1, x1);
-    store(p0, c * x0 - s * minus_i(x0));
-    store(p1, c * x1 + s * minus_i(x1));
-    store(l0, c * y0 - s * minus_i(y0));
-    store(l1, c * y1 + s * minus_i(y1));
+    store(p0, c * x0 - times_minus_i(x0, sv));
+    store(p1, c * x1 + times_minus_i(x1, sv));
+    store(l0, c * y0 - times_minus_i(y0, sv));
+    store(l1, c * y1 + times_minus_i(y1, sv));
   });
   return d;
+}
+
+/// Adjoint step of a fused Ry(θ1)·Rz(θ2) pair (Rz applied last): the Rz step, then
+/// the Ry step, pair by pair in one pass; same bits as adjoint_rz() then adjoint_ry().
+/// Adds Im<l|Z|p> to d2 and Im<l|Y|p> (after un-applying Rz) to d1.
+inline void adjoint_ry_rz(double* p, double* l, std::uint64_t dim, unsigned b, double c1, double s1, double c2,
+                          double s2, double& d1, double& d2) noexcept {
+  double sum1 = 0.0, sum2 = 0.0;
+  const std::uint64_t stride = std::uint64_t{1} << b;
+  const v2d sv = {s2, -s2};
+  for_pairs(p, dim, b, [&](double* p0, double* p1) {
+    double* l0 = l + (p0 - p);
+    double* l1 = l0 + 2 * stride;
+    v2d x0 = load(p0), x1 = load(p1), y0 = load(l0), y1 = load(l1);
+    sum2 += im_conj_dot(y0, x0) - im_conj_dot(y1, x1);
+    x0 = c2 * x0 - times_minus_i(x0, sv);
+    x1 = c2 * x1 + times_minus_i(x1, sv);
+    y0 = c2 * y0 - times_minus_i(y0, sv);
+    y1 = c2 * y1 + times_minus_i(y1, sv);
+    sum1 += re_conj_dot(y1, x0) - re_conj_dot(y0, x1);
+    store(p0, c1 * x0 + s1 * x1);
+    store(p1, c1 * x1 - s1 * x0);
+    store(l0, c1 * y0 + s1 * y1);
+    store(l1, c1 * y1 - s1 * y0);
+  });
+  d1 = sum1;
+  d2 = sum2;
 }
 
 /// Rzz step: Im<l|Z⊗Z|p> = Σ_even Im(conj(l) p) - Σ_odd Im(conj(l) p).
@@ -236,17 +285,18 @@ inline double adjoint_rzz(double* p, double* l, std::uint64_t dim, unsigned b0, 
   const unsigned lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
   const std::uint64_t mlo = std::uint64_t{1} << lo, mhi = std::uint64_t{1} << hi;
   double d = 0.0;
+  const v2d sv = {s, -s};
   const auto even = [&](std::uint64_t i) {
     const v2d x = load(p + 2 * i), y = load(l + 2 * i);
     d += im_conj_dot(y, x);
-    store(p + 2 * i, c * x - s * minus_i(x));
-    store(l + 2 * i, c * y - s * minus_i(y));
+    store(p + 2 * i, c * x - times_minus_i(x, sv));
+    store(l + 2 * i, c * y - times_minus_i(y, sv));
   };
   const auto odd = [&](std::uint64_t i) {
     const v2d x = load(p + 2 * i), y = load(l + 2 * i);
     d -= im_conj_dot(y, x);
-    store(p + 2 * i, c * x + s * minus_i(x));
-    store(l + 2 * i, c * y + s * minus_i(y));
+    store(p + 2 * i, c * x + times_minus_i(x, sv));
+    store(l + 2 * i, c * y + times_minus_i(y, sv));
   };
   for_quads(dim, lo, hi, [&](std::uint64_t i) {
     even(i);

@@ -33,6 +33,12 @@ Simulator::Simulator(Circuit circuit)
       input_bound_(circuit_.input_dim() == 0) {
   const auto& ops = circuit_.ops();
   for (std::size_t k = 0; k < ops.size(); ++k) {
+    const bool fusable = k + 1 < ops.size() && ops[k].gate == Gate::ry && ops[k + 1].gate == Gate::rz &&
+                         ops[k].qubit0 == ops[k + 1].qubit0;
+    steps_.push_back({static_cast<std::uint32_t>(k), fusable});
+    if (fusable) ++k;
+  }
+  for (std::size_t k = 0; k < ops.size(); ++k) {
     switch (ops[k].angle.source) {
       case AngleSource::none: break;
       case AngleSource::constant:
@@ -110,35 +116,25 @@ void Simulator::apply_op(std::size_t k, double* a, bool inverse) const noexcept 
   }
 }
 
-void Simulator::run_from_zero(std::size_t shifted_op, double c, double s) {
+void Simulator::run_steps() {
   state_.set_zero_state();
   double* a = state_.real_data();
   const int n = circuit_.num_qubits();
   const std::uint64_t dim = std::uint64_t{1} << n;
   const auto& ops = circuit_.ops();
-  for (std::size_t k = 0; k < ops.size(); ++k) {
-    const Op& op = ops[k];
-    const unsigned b0 = bit_of(n, op.qubit0);
-    const double ck = k == shifted_op ? c : cos_[k];
-    const double sk = k == shifted_op ? s : sin_[k];
-    switch (op.gate) {
-      case Gate::h: kernels::h(a, dim, b0); break;
-      case Gate::x: kernels::x(a, dim, b0); break;
-      case Gate::y: kernels::y(a, dim, b0); break;
-      case Gate::z: kernels::z(a, dim, b0); break;
-      case Gate::rx: kernels::rx(a, dim, b0, ck, sk); break;
-      case Gate::ry: kernels::ry(a, dim, b0, ck, sk); break;
-      case Gate::rz: kernels::rz(a, dim, b0, ck, sk); break;
-      case Gate::cz: kernels::cz(a, dim, b0, bit_of(n, op.qubit1)); break;
-      case Gate::cnot: kernels::cnot(a, dim, b0, bit_of(n, op.qubit1)); break;
-      case Gate::rzz: kernels::rzz(a, dim, b0, bit_of(n, op.qubit1), ck, sk); break;
+  for (const Step& step : steps_) {
+    const std::size_t k = step.op;
+    if (step.fused) {
+      kernels::ry_rz(a, dim, bit_of(n, ops[k].qubit0), cos_[k], sin_[k], cos_[k + 1], sin_[k + 1]);
+    } else {
+      apply_op(k, a, false);
     }
   }
 }
 
 void Simulator::run() {
   check_bound("run");
-  run_from_zero(circuit_.size(), 1.0, 0.0);
+  run_steps();
 }
 
 void Simulator::run_shifted(std::size_t op, double shift) {
@@ -151,8 +147,12 @@ void Simulator::run_shifted(std::size_t op, double shift) {
     throw std::invalid_argument(fmt::format("learners::quantum::Simulator::run_shifted: op {} ('{}') is not a rotation",
                                             op, describe(circuit_.ops()[op])));
   }
-  const double theta = angle_[op] + shift;
-  run_from_zero(op, std::cos(0.5 * theta), std::sin(0.5 * theta));
+  // Swap in the shifted sin/cos for one run, then restore the bound ones.
+  const double c = cos_[op], s = sin_[op];
+  detail::half_angle_cos_sin(angle_[op] + shift, cos_[op], sin_[op]);
+  run_steps();
+  cos_[op] = c;
+  sin_[op] = s;
 }
 
 }  // namespace pqrl::learners::quantum

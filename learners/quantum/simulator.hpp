@@ -21,6 +21,14 @@ namespace pqrl::learners::quantum {
 /// Runs a circuit on |0…0> with bound parameters and input.
 class Simulator {
  public:
+  /// One pass over the state: op `op` alone, or (fused = true) ops `op` = Ry and
+  /// `op + 1` = Rz on the same qubit, applied pair by pair in one pass (the same
+  /// arithmetic per amplitude as two passes, so the same bits; half the memory traffic).
+  struct Step {
+    std::uint32_t op;
+    bool fused;
+  };
+
   /// Takes the circuit and allocates every workspace. A circuit without
   /// trainable angles (or without encoding gates) counts as bound for them.
   explicit Simulator(Circuit circuit);
@@ -57,15 +65,19 @@ class Simulator {
   /// sin(θ_k / 2); unchecked.
   double sin_half(std::size_t k) const noexcept { return sin_[k]; }
 
+  /// The passes of run(), in order (built once from the circuit).
+  const std::vector<Step>& steps() const noexcept { return steps_; }
+
   /// Applies op k of the circuit to `state` (forward) or its inverse (inverse =
   /// true), with the bound angle; unchecked (state must have num_qubits()).
   void apply_op(std::size_t k, double* amplitudes, bool inverse) const noexcept;
 
  private:
   void check_bound(const char* where) const;
-  void run_from_zero(std::size_t shifted_op, double c, double s);
+  void run_steps();
 
   Circuit circuit_;
+  std::vector<Step> steps_;
   StateVector state_;
   std::vector<double> angle_, cos_, sin_;
   std::vector<std::uint32_t> parameter_ops_, scaled_ops_;

@@ -110,6 +110,38 @@ TEST(Adjoint, MatchesParameterShiftTo1e10) {
   }
 }
 
+TEST(Adjoint, FusedRyRzPairsWithMixedAngleSourcesMatchParameterShift) {
+  // Ry·Rz pairs run as one pass: both trainable, one constant, encoding angles.
+  Circuit c(3, 0, 3);
+  for (int q = 0; q < 3; ++q) c.h(q);
+  c.ry(0, Angle::trainable(0));
+  c.rz(0, Angle::trainable(1));
+  c.ry(1, Angle::fixed(0.7));
+  c.rz(1, Angle::trainable(2));
+  c.ry(2, Angle::trainable(3));
+  c.rz(2, Angle::fixed(-0.4));
+  c.rzz(0, 2, Angle::trainable(4));
+  c.ry(1, Angle::scaled_input(5, 1));
+  c.rz(1, Angle::scaled_input(6, 1));
+  c.cz(0, 1);
+  c.ry(0, Angle::trainable(7));
+  c.rz(0, Angle::trainable(0));  // shared with the first Ry
+  c.h(1);
+  Simulator sim(c);
+  sim.bind_parameters(std::vector<double>{0.3, -1.2, 0.8, 2.1, -0.6, 1.3, 0.4, -2.2});
+  sim.bind_input(std::vector<double>{0.0, -0.9, 0.0});
+  sim.run();
+  pqrl::Rng rng(44);
+  std::vector<double> diag(8);
+  for (auto& v : diag) v = pqrl::uniform(rng, -1.0, 1.0);
+  AdjointDifferentiator adjoint(3);
+  std::vector<double> g(8), shift(8);
+  adjoint.gradient(sim, diag, g);
+  parameter_shift_gradient(sim, diag, shift);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(g[k], shift[k], 1e-10) << "parameter " << k;
+  EXPECT_GT(std::abs(g[6]), 1e-3);  // the encoding Rz matters
+}
+
 TEST(Adjoint, AngleGradientAndJacobianAgreeWithTheParameterGradient) {
   pqrl::Rng rng(43);
   const Problem pr = random_problem(3, rng);

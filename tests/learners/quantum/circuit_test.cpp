@@ -58,6 +58,30 @@ TEST(Circuit, RandomCircuitsMatchTheDenseProduct) {
   }
 }
 
+TEST(Simulator, FusedRyRzStepsGiveTheSameBitsAsOpByOp) {
+  Circuit c(3, 2, 3);
+  for (int q = 0; q < 3; ++q) {
+    c.h(q);
+    c.ry(q, Angle::trainable(0));
+    c.rz(q, Angle::scaled_input(1, q));
+  }
+  c.ry(1, Angle::fixed(0.3));
+  c.rz(1, Angle::fixed(-1.1));
+  c.ry(0, Angle::fixed(0.2));
+  c.rz(2, Angle::fixed(0.4));  // different qubit: not fused
+  Simulator sim(c);
+  std::size_t fused = 0;
+  for (const auto& step : sim.steps()) fused += step.fused ? 1 : 0;
+  EXPECT_EQ(fused, 4u);
+  EXPECT_EQ(sim.steps().size(), c.size() - 4);
+  sim.bind_parameters(std::vector<double>{0.9, -0.7});
+  sim.bind_input(std::vector<double>{0.5, 1.5, -2.0});
+  sim.run();
+  StateVector by_op(3);
+  for (std::size_t k = 0; k < c.size(); ++k) sim.apply_op(k, by_op.real_data(), false);
+  EXPECT_EQ(sim.state().amplitudes(), by_op.amplitudes());
+}
+
 TEST(Circuit, RebindingParametersAndInputGivesTheSameStateAsAFreshSimulator) {
   pqrl::Rng rng(22);
   const Circuit c = random_circuit(3, 30, 4, rng);
