@@ -12,6 +12,7 @@
 #include "learners/policies/pqc_policy.hpp"
 #include "learners/quantum/adjoint.hpp"
 #include "learners/quantum/observable.hpp"
+#include "learners/quantum/parameter_shift.hpp"
 #include "learners/quantum/simulator.hpp"
 
 namespace {
@@ -81,6 +82,18 @@ void BM_ForwardAdjointGradient(benchmark::State& state) {
   state.counters["params"] = static_cast<double>(f.gradient.size());
 }
 
+// The second method, for scale: two forward passes per trainable op.
+void BM_ParameterShiftGradient(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    next_input(f.input);
+    f.simulator.bind_input(f.input);
+    f.simulator.run();
+    benchmark::DoNotOptimize(quantum::parameter_shift_gradient(f.simulator, f.observable.span(), f.gradient));
+    benchmark::ClobberMemory();
+  }
+}
+
 // Reference for the 1.5x bar: one read + write pass over the state per gate.
 void BM_StreamStatePerGate(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)));
@@ -120,6 +133,7 @@ void BM_PolicyGradLogProb(benchmark::State& state) {
 
 BENCHMARK(BM_ForwardExpectation)->Arg(4)->Arg(2)->Arg(6)->Arg(10)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ForwardAdjointGradient)->Arg(4)->Arg(2)->Arg(6)->Arg(10)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ParameterShiftGradient)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StreamStatePerGate)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ForwardExpectation)->Name("BM_ForwardExpectation24")->Arg(24)->Iterations(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PolicyProbabilities)->Unit(benchmark::kMicrosecond);
