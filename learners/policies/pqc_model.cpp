@@ -197,9 +197,9 @@ nlohmann::json to_json(const PqcModel& m) {
                    {"depth", m.depth},
                    {"topology", std::string(topology_name(m.topology))},
                    {"trainable_entanglement", m.trainable_entanglement},
-                   {"kind", std::string(policy_kind_name(m.kind))}};
+                   {"kind", std::string(policy_kind_name(m.kind))},
+                   {"beta", m.beta}};
   if (m.kind == PolicyKind::softmax) {
-    j["beta"] = m.beta;
     nlohmann::json obs = nlohmann::json::array();
     for (const auto& terms : m.observables) {
       nlohmann::json a = nlohmann::json::array();

@@ -149,6 +149,12 @@ TEST(ModelJson, EveryPresetRoundTrips) {
   }
 }
 
+TEST(ModelJson, RawModelKeepsItsBetaThroughJson) {
+  PqcModel m = preset_model("mountaincar-raw", 4);
+  m.beta = 2.5;  // ignored by RAW-PQC, but a model file must round-trip
+  EXPECT_EQ(model_from_json(to_json(m)), m);
+}
+
 TEST(ModelJson, CartPolePresetHasTheTable3Observables) {
   const auto j = to_json(preset_model("cartpole-softmax"));
   EXPECT_EQ(j["observables"], nlohmann::json::parse(
