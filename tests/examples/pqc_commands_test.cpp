@@ -135,6 +135,15 @@ TEST(PqcPreset, PrintsEveryPresetAsALoadableModel) {
   EXPECT_EQ(info["presets"][0]["paper_depths"], nlohmann::json::parse("[1, 5]"));
 }
 
+TEST(PqcHelp, GroupIsListedAndNeedsASubcommand) {
+  const auto help = run_pqrl("--help");
+  EXPECT_THAT(help.out, HasSubstr("pqc"));
+  const auto pqc_help = run_pqrl("pqc --help");
+  EXPECT_EQ(pqc_help.exit_code, 0);
+  for (const char* sub : {"eval", "info", "preset", "presets"}) EXPECT_THAT(pqc_help.out, HasSubstr(sub));
+  EXPECT_EQ(run_pqrl("pqc").exit_code, 2);
+}
+
 TEST(PqcErrors, BadInputIsExitTwoWithOneLine) {
   expect_usage_error("pqc eval --preset pendulum --input 1", "unknown preset 'pendulum'");
   expect_usage_error("pqc eval --preset cartpole-softmax --input 1,2,3", "--input: 3 values, the model has 4 qubits");
