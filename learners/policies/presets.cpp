@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <stdexcept>
 
 namespace pqrl::learners::policies {
@@ -81,7 +82,7 @@ PqcModel preset_model(std::string_view name, int depth, int qubits) {
     if (raw) {
       // (1 ± <Z0Z1Z2Z3>)/2: even-parity basis states for action 0, odd for action 1.
       m.projectors.resize(2);
-      for (std::uint64_t i = 0; i < 16; ++i) m.projectors[__builtin_popcountll(i) & 1].push_back(i);
+      for (std::uint64_t i = 0; i < 16; ++i) m.projectors[static_cast<std::size_t>(std::popcount(i) & 1)].push_back(i);
     } else {
       m.observables = {{{{0, 1, 2, 3}, 1.0, 0}}, {{{0, 1, 2, 3}, -1.0, 0}}};
     }

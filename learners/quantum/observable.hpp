@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -22,7 +23,7 @@ std::uint64_t z_mask(int num_qubits, std::span<const int> qubits);
 
 /// (-1)^popcount(index & mask): the eigenvalue of a Z string on a basis state.
 inline double z_sign(std::uint64_t index, std::uint64_t mask) noexcept {
-  return (__builtin_popcountll(index & mask) & 1) ? -1.0 : 1.0;
+  return (std::popcount(index & mask) & 1) ? -1.0 : 1.0;
 }
 
 /// One term coefficient · Z_{qubits} (an empty qubit list is the identity).

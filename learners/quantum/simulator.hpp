@@ -68,8 +68,9 @@ class Simulator {
   /// The passes of run(), in order (built once from the circuit).
   const std::vector<Step>& steps() const noexcept { return steps_; }
 
-  /// Applies op k of the circuit to `state` (forward) or its inverse (inverse =
-  /// true), with the bound angle; unchecked (state must have num_qubits()).
+  /// Applies op k of the circuit to `amplitudes` (forward) or its inverse (inverse =
+  /// true), with the bound angle; unchecked: 2^(n+1) interleaved doubles, 16-byte
+  /// aligned, as StateVector::real_data() gives.
   void apply_op(std::size_t k, double* amplitudes, bool inverse) const noexcept;
 
  private:
