@@ -6,6 +6,21 @@
 
 namespace pqrl::envs {
 
+Eigen::VectorXd Env::state() const {
+  throw std::logic_error(fmt::format("envs::Env::state: {} does not expose its state", id()));
+}
+
+Eigen::VectorXd Env::set_state(const Eigen::VectorXd&) {
+  throw std::logic_error(fmt::format("envs::Env::set_state: {} does not support setting its state", id()));
+}
+
+Eigen::VectorXd TimeLimit::set_state(const Eigen::VectorXd& state) {
+  Eigen::VectorXd observation = env_->set_state(state);
+  elapsed_ = 0;
+  done_ = false;
+  return observation;
+}
+
 TimeLimit::TimeLimit(std::unique_ptr<Env> env, int max_steps)
     : env_(std::move(env)), max_steps_(max_steps) {
   if (!env_) throw std::invalid_argument("envs::TimeLimit: null environment");

@@ -57,6 +57,16 @@ class Env {
   virtual BoxSpace observation_space() const = 0;
   /// Independent copy with the same configuration and current state.
   virtual std::unique_ptr<Env> clone() const = 0;
+
+  /// The environment's internal state (float64; e.g. CartPole's (x, ẋ, θ, θ̇)),
+  /// from which the observation is computed. Environments that expose no state
+  /// throw std::logic_error (the default).
+  virtual Eigen::VectorXd state() const;
+  /// Starts an episode in `state` (the layout of state()) instead of a drawn one and
+  /// returns its observation; the generator is left as it is. Throws
+  /// std::invalid_argument for a state of the wrong size or with bad components,
+  /// std::logic_error for environments that do not support it (the default).
+  virtual Eigen::VectorXd set_state(const Eigen::VectorXd& state);
 };
 
 /// Wrapper that ends episodes after `max_steps` steps by setting `truncated`
@@ -74,6 +84,10 @@ class TimeLimit final : public Env {
   int num_actions() const override { return env_->num_actions(); }
   BoxSpace observation_space() const override { return env_->observation_space(); }
   std::unique_ptr<Env> clone() const override;
+  /// The wrapped environment's state.
+  Eigen::VectorXd state() const override { return env_->state(); }
+  /// Sets the wrapped environment's state and starts counting steps from 0.
+  Eigen::VectorXd set_state(const Eigen::VectorXd& state) override;
 
   /// The wrapped environment (for its state accessors).
   const Env& inner() const { return *env_; }
