@@ -41,7 +41,12 @@ inline void check_state(std::string_view where, const Eigen::VectorXd& state, Ei
 }
 
 /// Gymnasium's observations are float32 casts of the float64 state; widened back to
-/// double, they compare equal to what Gymnasium returns.
-inline double to_float32(double x) { return static_cast<double>(static_cast<float>(x)); }
+/// double, they compare equal to what Gymnasium returns. The float goes through a
+/// volatile because GCC 12's SLP vectorizer at -O2 drops a double→float→double round
+/// trip in Acrobot::observation (measured: 0.7 came back as 0.7, not 0.699999988).
+inline double to_float32(double x) {
+  volatile float rounded = static_cast<float>(x);
+  return static_cast<double>(rounded);
+}
 
 }  // namespace pqrl::envs::detail
