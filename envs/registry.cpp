@@ -42,17 +42,19 @@ std::unique_ptr<Env> make_raw(std::string_view id, const EnvOptions& options) {
   unknown("envs::make", id);
 }
 
-}  // namespace
-
-int standard_time_limit(std::string_view id) {
+int time_limit_of(std::string_view where, std::string_view id) {
   for (const auto& entry : entries) {
     if (entry.id == id) return entry.time_limit;
   }
-  unknown("envs::standard_time_limit", id);
+  unknown(where, id);
 }
 
+}  // namespace
+
+int standard_time_limit(std::string_view id) { return time_limit_of("envs::standard_time_limit", id); }
+
 std::unique_ptr<Env> make(std::string_view id, const EnvOptions& options) {
-  const int limit = standard_time_limit(id);
+  const int limit = time_limit_of("envs::make", id);
   if (options.max_steps && *options.max_steps < 1) {
     throw std::invalid_argument(fmt::format("envs::make: max_steps {} must be at least 1", *options.max_steps));
   }
