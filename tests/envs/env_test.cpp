@@ -83,4 +83,15 @@ TEST(TimeLimit, CloneContinuesFromTheSameCount) {
   EXPECT_TRUE(copy->step(0).truncated);
 }
 
+TEST(Env, StateAccessorsDefaultToLogicError) {
+  Counter env;
+  EXPECT_THAT([&] { (void)env.state(); },
+              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("Counter does not expose its state")));
+  EXPECT_THAT([&] { env.set_state(Eigen::VectorXd::Zero(1)); },
+              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("Counter does not support")));
+  pqrl::envs::TimeLimit limited(std::make_unique<Counter>(), 2);
+  EXPECT_THROW(limited.set_state(Eigen::VectorXd::Zero(1)), std::logic_error);
+  EXPECT_THROW(limited.step(0), std::logic_error);  // a failed set_state starts nothing
+}
+
 }  // namespace
