@@ -20,8 +20,8 @@ using Matrix2 = std::array<Complex, 4>;
 Matrix2 rz_ry(double a, double b) {
   const double c = std::cos(a / 2);
   const double s = std::sin(a / 2);
-  const Complex top = std::polar(1.0, -b / 2);
-  const Complex bottom = std::polar(1.0, b / 2);
+  const Complex bottom(std::cos(b / 2), std::sin(b / 2));
+  const Complex top = std::conj(bottom);
   return {top * c, top * -s, bottom * s, bottom * c};
 }
 
@@ -108,14 +108,20 @@ void check_margin(std::string_view where, const PqcLabeller& labeller, double ma
       fmt::format("{}: margin {} leaves no state (the largest margin on a 64x64 grid is {})", where, margin, best));
 }
 
-Eigen::Vector2d draw_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng) {
+LabelledPqcState draw_labelled_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng) {
   constexpr int max_draws = 1'000'000;
   for (int n = 0; n < max_draws; ++n) {
     const double s0 = uniform(rng, 0.0, pqc_state_range());
     const double s1 = uniform(rng, 0.0, pqc_state_range());
-    if (labeller.margin_of(s0, s1) >= margin) return {s0, s1};
+    const auto p = labeller.probabilities(s0, s1);
+    // The same expressions as margin_of() and label(), on one evaluation.
+    if (std::abs(p[0] - 0.5) >= margin) return {Eigen::Vector2d(s0, s1), p[0] >= p[1] ? 0 : 1};
   }
   throw std::runtime_error(fmt::format("envs::draw_pqc_state: no state of margin {} in {} draws", margin, max_draws));
+}
+
+Eigen::Vector2d draw_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng) {
+  return draw_labelled_pqc_state(labeller, margin, rng).s;
 }
 
 }  // namespace pqrl::envs

@@ -72,8 +72,18 @@ double pqc_state_range();
 /// under `labeller` (so rejection sampling can succeed).
 void check_margin(std::string_view where, const PqcLabeller& labeller, double margin);
 
+/// A state and its label f(s).
+struct LabelledPqcState {
+  Eigen::Vector2d s;
+  int label = 0;
+};
+
 /// A state drawn uniformly from [0, 2π)² (s0 first, then s1), redrawn until its
-/// margin is at least `margin`. Throws std::runtime_error after 10^6 rejections.
+/// margin is at least `margin`, with its label (from the same circuit evaluation).
+/// Throws std::runtime_error after 10^6 rejections.
+LabelledPqcState draw_labelled_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng);
+
+/// draw_labelled_pqc_state(...).s.
 Eigen::Vector2d draw_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng);
 
 }  // namespace pqrl::envs

@@ -16,7 +16,9 @@ Eigen::VectorXd SlPqc::reset(std::uint64_t seed) {
 }
 
 Eigen::VectorXd SlPqc::reset() {
-  s_ = draw_pqc_state(labeller_, margin_, rng_);
+  const auto drawn = draw_labelled_pqc_state(labeller_, margin_, rng_);
+  s_ = drawn.s;
+  label_ = drawn.label;
   running_ = true;
   return s_;
 }
@@ -24,8 +26,10 @@ Eigen::VectorXd SlPqc::reset() {
 StepResult SlPqc::step(int action) {
   detail::check_running("envs::SlPqc::step", running_);
   detail::check_action("envs::SlPqc::step", action, 2);
-  const double reward = action == labeller_.label(s_[0], s_[1]) ? 1.0 : -1.0;
-  s_ = draw_pqc_state(labeller_, margin_, rng_);
+  const double reward = action == label_ ? 1.0 : -1.0;
+  const auto drawn = draw_labelled_pqc_state(labeller_, margin_, rng_);
+  s_ = drawn.s;
+  label_ = drawn.label;
   return {s_, reward, false, false};
 }
 
@@ -36,6 +40,7 @@ BoxSpace SlPqc::observation_space() const {
 Eigen::VectorXd SlPqc::set_state(const Eigen::VectorXd& state) {
   detail::check_state("envs::SlPqc::set_state", state, 2);
   s_ = state;
+  label_ = labeller_.label(s_[0], s_[1]);
   running_ = true;
   return s_;
 }

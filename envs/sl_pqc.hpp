@@ -47,6 +47,7 @@ class SlPqc final : public Env {
   double margin_;
   Rng rng_;
   Eigen::VectorXd s_ = Eigen::VectorXd::Zero(2);
+  int label_ = 0;  // f(s_), kept from the draw so a step evaluates the circuit only there
   bool running_ = false;
 };
 
