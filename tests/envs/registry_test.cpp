@@ -7,6 +7,7 @@
 
 #include "envs/cognitive_radio.hpp"
 #include "envs/mountain_car.hpp"
+#include "dlp/random.hpp"
 
 namespace {
 
@@ -83,6 +84,65 @@ TEST(Registry, SetStateThroughTheTimeLimitRestartsTheCount) {
   } while (!r.done());
   EXPECT_EQ(steps, 200);
   EXPECT_EQ(env->state().size(), 2);
+}
+
+// Plays `episodes` episodes of random actions (seeded) and returns every number seen.
+std::vector<double> play(pqrl::envs::Env& env, std::uint64_t seed, int episodes) {
+  pqrl::Rng actions(seed + 1000);
+  std::vector<double> trace;
+  Eigen::VectorXd obs = env.reset(seed);
+  for (int e = 0; e < episodes; ++e) {
+    if (e > 0) obs = env.reset();
+    trace.insert(trace.end(), obs.begin(), obs.end());
+    pqrl::envs::StepResult r;
+    do {
+      r = env.step(static_cast<int>(pqrl::uniform_below(actions, static_cast<std::uint64_t>(env.num_actions()))));
+      trace.insert(trace.end(), r.observation.begin(), r.observation.end());
+      trace.push_back(r.reward);
+      trace.push_back(r.terminated);
+      trace.push_back(r.truncated);
+    } while (!r.done());
+  }
+  return trace;
+}
+
+TEST(Registry, SameSeedSameTrajectoryForEveryEnvironment) {
+  for (const auto& id : pqrl::envs::env_ids()) {
+    auto a = pqrl::envs::make(id), b = pqrl::envs::make(id);
+    const auto first = play(*a, 17, 4);
+    EXPECT_EQ(first, play(*b, 17, 4)) << id;
+    // A clone taken mid-episode continues exactly like the original.
+    a->reset(3);
+    a->step(0);
+    auto copy = a->clone();
+    for (int t = 0; t < 5; ++t) {
+      const auto x = a->step(0), y = copy->step(0);
+      EXPECT_EQ(x.observation, y.observation) << id;
+      EXPECT_EQ(x.reward, y.reward) << id;
+      if (x.done()) break;
+    }
+  }
+}
+
+TEST(Registry, ObservationsStayInTheirSpace) {
+  for (const auto& id : pqrl::envs::env_ids()) {
+    auto env = pqrl::envs::make(id);
+    const auto space = env->observation_space();
+    pqrl::Rng actions(5);
+    for (int e = 0; e < 20; ++e) {
+      Eigen::VectorXd obs = env->reset(static_cast<std::uint64_t>(e));
+      pqrl::envs::StepResult r;
+      do {
+        ASSERT_EQ(obs.size(), space.dim()) << id;
+        for (Eigen::Index i = 0; i < obs.size(); ++i) {
+          ASSERT_GE(obs[i], space.low[i]) << id << " component " << i;
+          ASSERT_LE(obs[i], space.high[i]) << id << " component " << i;
+        }
+        r = env->step(static_cast<int>(pqrl::uniform_below(actions, static_cast<std::uint64_t>(env->num_actions()))));
+        obs = r.observation;
+      } while (!r.done());
+    }
+  }
 }
 
 }  // namespace
