@@ -1,0 +1,362 @@
+#include "learners/rl/reinforce.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+#include <thread>
+
+#include "learners/io/atomic_file.hpp"
+
+namespace pqrl::learners::rl {
+
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+[[noreturn]] void bad_config(const std::string& what) {
+  throw std::invalid_argument("learners::rl::TrainerConfig: " + what);
+}
+
+// Stream ids of the children of the master seed.
+constexpr std::uint64_t master_stream = 1;
+
+}  // namespace
+
+void validate(const TrainerConfig& c) {
+  if (c.episodes < 1) bad_config(fmt::format("episodes {} must be at least 1", c.episodes));
+  if (c.batch_size < 1) bad_config(fmt::format("batch_size {} must be at least 1", c.batch_size));
+  if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) bad_config(fmt::format("gamma {} outside [0, 1]", c.gamma));
+  if (!(c.final_beta > 0.0) || !std::isfinite(c.final_beta)) {
+    bad_config(fmt::format("final_beta {} must be positive and finite", c.final_beta));
+  }
+  if (c.threads < 1) bad_config(fmt::format("threads {} must be at least 1", c.threads));
+  if (c.max_episode_steps < 1) bad_config(fmt::format("max_episode_steps {} must be at least 1", c.max_episode_steps));
+  for (Eigen::Index i = 0; i < c.observation_scale.size(); ++i) {
+    if (!(c.observation_scale[i] != 0.0) || !std::isfinite(c.observation_scale[i])) {
+      bad_config(fmt::format("observation_scale[{}] = {} must be finite and non-zero", i, c.observation_scale[i]));
+    }
+  }
+}
+
+nlohmann::json to_json(const TrainerConfig& c) {
+  nlohmann::json rates = nlohmann::json::object();
+  for (const auto& [name, rate] : c.learning_rates) rates[name] = rate;
+  return {{"episodes", c.episodes},
+          {"batch_size", c.batch_size},
+          {"gamma", c.gamma},
+          {"final_beta", c.final_beta},
+          {"baseline", c.baseline},
+          {"standardize_returns", c.standardize_returns},
+          {"default_learning_rate", c.default_learning_rate},
+          {"learning_rates", rates},
+          {"adam",
+           {{"beta1", c.adam.beta1}, {"beta2", c.adam.beta2}, {"epsilon", c.adam.epsilon}, {"amsgrad", c.adam.amsgrad}}},
+          {"observation_scale", to_json_array(c.observation_scale)},
+          {"seed", c.seed},
+          {"max_episode_steps", c.max_episode_steps}};
+}
+
+std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma) {
+  std::vector<double> g(rewards.size());
+  double running = 0.0;
+  for (std::size_t t = rewards.size(); t-- > 0;) {
+    running = rewards[t] + gamma * running;
+    g[t] = running;
+  }
+  return g;
+}
+
+nlohmann::json read_checkpoint(const std::filesystem::path& file) {
+  const std::string text = io::read_file(file);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(
+        fmt::format("learners::rl::read_checkpoint: '{}' is not valid JSON: {}", file.string(), e.what()));
+  }
+}
+
+/// Per-thread buffers (no allocation per step once warm).
+struct ReinforceTrainer::Worker {
+  Policy* policy = nullptr;
+  envs::Env* env = nullptr;
+  Eigen::VectorXd probabilities;
+  Eigen::VectorXd step_gradient;
+  std::exception_ptr error;
+};
+
+/// One episode of the current batch: its seeds in, its trajectory and gradient out.
+struct ReinforceTrainer::EpisodeSlot {
+  std::uint64_t env_seed = 0;
+  std::uint64_t action_seed = 0;
+  std::vector<Eigen::VectorXd> states;  // scaled observations s_t
+  std::vector<int> actions;
+  std::vector<double> rewards;
+  std::vector<double> targets;  // G_t (standardised when configured): what the baseline fits
+  Eigen::VectorXd gradient;     // Σ_t ∇ log π(a_t|s_t) (G_t − b_t)
+};
+
+ReinforceTrainer::ReinforceTrainer(const envs::Env& env, const Policy& policy, TrainerConfig config)
+    : config_(std::move(config)),
+      adam_(Eigen::VectorXd::Zero(policy.num_parameters()), config_.adam),
+      baseline_(std::max<Eigen::Index>(policy.input_dim(), 1)),
+      master_(derive_seed(config_.seed, master_stream)) {
+  validate(config_);
+  const Eigen::Index obs_dim = env.observation_space().dim();
+  if (obs_dim != policy.input_dim()) {
+    throw std::invalid_argument(fmt::format(
+        "learners::rl::ReinforceTrainer: {} observes {} components but the policy takes {}", env.id(), obs_dim,
+        policy.input_dim()));
+  }
+  if (env.num_actions() != policy.num_actions()) {
+    throw std::invalid_argument(fmt::format("learners::rl::ReinforceTrainer: {} has {} actions but the policy has {}",
+                                            env.id(), env.num_actions(), policy.num_actions()));
+  }
+  if (config_.observation_scale.size() != 0 && config_.observation_scale.size() != obs_dim) {
+    throw std::invalid_argument(fmt::format("learners::rl::ReinforceTrainer: observation_scale has {} entries, expected {}",
+                                            config_.observation_scale.size(), obs_dim));
+  }
+  adam_ = Adam(learning_rates_for(policy.parameter_groups(), policy.num_parameters(), config_.learning_rates,
+                                  config_.default_learning_rate),
+               config_.adam);
+  for (int w = 0; w < config_.threads; ++w) {
+    policies_.push_back(policy.clone());
+    envs_.push_back(env.clone());
+    auto worker = std::make_unique<Worker>();
+    worker->policy = policies_.back().get();
+    worker->env = envs_.back().get();
+    workers_.push_back(std::move(worker));
+  }
+  clock_start_ = now_seconds();
+}
+
+ReinforceTrainer::~ReinforceTrainer() = default;
+
+long ReinforceTrainer::num_batches() const {
+  return (config_.episodes + config_.batch_size - 1) / config_.batch_size;
+}
+
+double ReinforceTrainer::beta_for_batch(long k) const {
+  const long n = num_batches();
+  if (n <= 1) return config_.final_beta;
+  return 1.0 + (config_.final_beta - 1.0) * static_cast<double>(k) / static_cast<double>(n - 1);
+}
+
+void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
+  Policy& policy = *worker.policy;
+  envs::Env& env = *worker.env;
+  Rng rng(slot.action_seed);
+  slot.states.clear();
+  slot.actions.clear();
+  slot.rewards.clear();
+  Eigen::VectorXd obs = env.reset(slot.env_seed);
+  const bool scaled = config_.observation_scale.size() != 0;
+  for (int t = 0; t < config_.max_episode_steps; ++t) {
+    Eigen::VectorXd s = scaled ? Eigen::VectorXd(obs.cwiseQuotient(config_.observation_scale)) : obs;
+    const int action = sample_action(policy, s, rng, worker.probabilities);
+    envs::StepResult step = env.step(action);
+    slot.states.push_back(std::move(s));
+    slot.actions.push_back(action);
+    slot.rewards.push_back(step.reward);
+    if (step.done()) break;
+    obs = std::move(step.observation);
+  }
+
+  std::vector<double> g = discounted_returns(slot.rewards, config_.gamma);
+  if (config_.standardize_returns && !g.empty()) {
+    double mean = 0.0;
+    for (double x : g) mean += x;
+    mean /= static_cast<double>(g.size());
+    double var = 0.0;
+    for (double x : g) var += (x - mean) * (x - mean);
+    const double sd = std::sqrt(var / static_cast<double>(g.size()));
+    for (double& x : g) x = (x - mean) / (sd + 1e-8);
+  }
+  slot.targets = g;
+  slot.gradient = Eigen::VectorXd::Zero(policy.num_parameters());
+  for (std::size_t t = 0; t < slot.states.size(); ++t) {
+    const double b = config_.baseline ? baseline_.predict(slot.states[t], static_cast<int>(t)) : 0.0;
+    policy.grad_log_prob(slot.states[t], slot.actions[t], worker.step_gradient);
+    slot.gradient += (g[t] - b) * worker.step_gradient;
+  }
+}
+
+BatchReport ReinforceTrainer::train_batch() {
+  if (finished()) throw std::logic_error("learners::rl::ReinforceTrainer::train_batch: training has finished");
+  const long batch = batches_done_;
+  const int count = static_cast<int>(std::min<long>(config_.batch_size, config_.episodes - episodes_done_));
+  Policy& master_policy = *policies_.front();
+  const bool with_beta = master_policy.has_beta();
+  const double beta = with_beta ? beta_for_batch(batch) : 1.0;
+  for (auto& p : policies_) {
+    if (p.get() != &master_policy) p->set_parameters(master_policy.parameters());
+    if (with_beta) p->set_beta(beta);
+  }
+
+  // Seeds in episode order, before any episode runs: independent of the thread count.
+  std::vector<EpisodeSlot> slots(static_cast<std::size_t>(count));
+  for (auto& slot : slots) {
+    slot.env_seed = master_();
+    slot.action_seed = master_();
+  }
+
+  const int threads = std::min<int>(config_.threads, count);
+  auto work = [&](int w) {
+    Worker& worker = *workers_[static_cast<std::size_t>(w)];
+    try {
+      for (int i = w; i < count; i += threads) run_episode(worker, slots[static_cast<std::size_t>(i)]);
+    } catch (...) {
+      worker.error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& worker : workers_) {
+    if (worker->error) {
+      std::exception_ptr e = worker->error;
+      worker->error = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
+  // Gradient of the batch mean, summed in episode order.
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(master_policy.num_parameters());
+  for (const auto& slot : slots) gradient += slot.gradient;
+  gradient /= static_cast<double>(count);
+  Eigen::VectorXd params = master_policy.parameters();
+  adam_.ascend(params, gradient);
+  master_policy.set_parameters(params);
+
+  if (config_.baseline) {
+    Eigen::Index rows = 0;
+    for (const auto& slot : slots) rows += static_cast<Eigen::Index>(slot.states.size());
+    Eigen::MatrixXd x(rows, baseline_.num_features());
+    Eigen::VectorXd y(rows);
+    Eigen::VectorXd phi;
+    Eigen::Index r = 0;
+    for (const auto& slot : slots) {
+      for (std::size_t t = 0; t < slot.states.size(); ++t, ++r) {
+        baseline_.features(slot.states[t], static_cast<int>(t), phi);
+        x.row(r) = phi.transpose();
+        y[r] = slot.targets[t];
+      }
+    }
+    baseline_.fit(x, y);
+  }
+
+  const double wall = wall_offset_ + (now_seconds() - clock_start_);
+  for (const auto& slot : slots) {
+    EpisodeRecord rec;
+    rec.episode = episodes_done_ + 1;
+    for (double x : slot.rewards) rec.episode_return += x;
+    rec.length = static_cast<int>(slot.rewards.size());
+    rec.beta = beta;
+    rec.wall_seconds = wall;
+    curve_.push_back(rec);
+    const std::size_t n = std::min<std::size_t>(10, curve_.size());
+    double sum = 0.0;
+    for (std::size_t k = curve_.size() - n; k < curve_.size(); ++k) sum += curve_[k].episode_return;
+    curve_.back().mean_last_10 = sum / static_cast<double>(n);
+    ++episodes_done_;
+  }
+  ++batches_done_;
+  return BatchReport{episodes_done_, config_.episodes, curve_.back().mean_last_10, wall, std::move(gradient)};
+}
+
+void ReinforceTrainer::run(const RunOptions& options) {
+  const bool checkpointing = options.checkpoint_every_batches > 0 && !options.checkpoint_file.empty();
+  long done_here = 0;
+  while (!finished() && (options.max_batches <= 0 || done_here < options.max_batches)) {
+    const BatchReport report = train_batch();
+    ++done_here;
+    if (checkpointing && (batches_done_ % options.checkpoint_every_batches == 0 || finished())) {
+      io::write_file_atomically(options.checkpoint_file, checkpoint_json(options.run_description).dump());
+    }
+    if (options.on_batch) options.on_batch(report);
+  }
+}
+
+nlohmann::json ReinforceTrainer::checkpoint_json(const nlohmann::json& run_description) const {
+  nlohmann::json curve = nlohmann::json::array();
+  for (const auto& r : curve_) {
+    curve.push_back({r.episode, r.episode_return, r.length, r.mean_last_10, r.beta, r.wall_seconds});
+  }
+  const auto& st = master_.state();
+  const Policy& p = policy();
+  return {{"format", "pqrl-reinforce-checkpoint-1"},
+          {"config", to_json(config_)},
+          {"run", run_description},
+          {"episodes_done", episodes_done_},
+          {"batches_done", batches_done_},
+          {"parameters", to_json_array(p.parameters())},
+          {"beta", p.beta()},
+          {"optimizer", adam_.state_json()},
+          {"rng_state", {st[0], st[1], st[2], st[3]}},
+          {"baseline", to_json_array(baseline_.coefficients())},
+          {"wall_seconds", wall_offset_ + (now_seconds() - clock_start_)},
+          {"curve_columns", {"episode", "return", "length", "mean_last_10", "beta", "wall_seconds"}},
+          {"curve", curve}};
+}
+
+void ReinforceTrainer::restore(const nlohmann::json& ck) {
+  constexpr const char* where = "learners::rl::ReinforceTrainer::restore";
+  try {
+    if (ck.at("format") != "pqrl-reinforce-checkpoint-1") {
+      throw std::invalid_argument(fmt::format("{}: unknown checkpoint format {}", where, ck.at("format").dump()));
+    }
+    const nlohmann::json mine = to_json(config_);
+    const nlohmann::json& theirs = ck.at("config");
+    for (auto it = mine.begin(); it != mine.end(); ++it) {
+      if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value()) {
+        throw std::invalid_argument(fmt::format("{}: checkpoint was written with {} = {}, this run has {}", where,
+                                                it.key(), theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "nothing",
+                                                it.value().dump()));
+      }
+    }
+    Policy& master_policy = *policies_.front();
+    const Eigen::VectorXd params = from_json_array(ck.at("parameters"), "parameters", master_policy.num_parameters());
+    const auto st = ck.at("rng_state").get<std::array<std::uint64_t, 4>>();
+    Adam adam = adam_;
+    adam.restore_state(ck.at("optimizer"));
+    LinearBaseline baseline = baseline_;
+    baseline.set_coefficients(from_json_array(ck.at("baseline"), "baseline", baseline_.num_features()));
+    std::vector<EpisodeRecord> curve;
+    for (const auto& row : ck.at("curve")) {
+      EpisodeRecord r;
+      r.episode = row.at(0).get<long>();
+      r.episode_return = row.at(1).get<double>();
+      r.length = row.at(2).get<int>();
+      r.mean_last_10 = row.at(3).get<double>();
+      r.beta = row.at(4).get<double>();
+      r.wall_seconds = row.at(5).get<double>();
+      curve.push_back(r);
+    }
+    const long episodes_done = ck.at("episodes_done").get<long>();
+    if (episodes_done != static_cast<long>(curve.size())) {
+      throw std::invalid_argument(
+          fmt::format("{}: checkpoint says {} episodes done but its curve has {}", where, episodes_done, curve.size()));
+    }
+    // Everything parsed: commit.
+    master_policy.set_parameters(params);
+    if (master_policy.has_beta()) master_policy.set_beta(ck.at("beta").get<double>());
+    master_ = Rng::from_state(st);
+    adam_ = adam;
+    baseline_ = baseline;
+    curve_ = std::move(curve);
+    episodes_done_ = episodes_done;
+    batches_done_ = ck.at("batches_done").get<long>();
+    wall_offset_ = ck.at("wall_seconds").get<double>();
+    clock_start_ = now_seconds();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(fmt::format("{}: malformed checkpoint: {}", where, e.what()));
+  }
+}
+
+}  // namespace pqrl::learners::rl

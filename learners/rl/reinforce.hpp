@@ -1,0 +1,189 @@
+#pragma once
+/// \file
+/// REINFORCE (Monte-Carlo policy gradient, Williams 1992) as the paper trains its
+/// agents: batches of episodes, discount γ, an optional linear value-function
+/// baseline, Adam with one learning rate per parameter group, and β annealed
+/// linearly from 1 to a final β over the batches.
+///
+/// The update of batch k (B episodes, step t of episode i, G = discounted return):
+///   g = (1/B) Σ_i Σ_t ∇θ log π(a_t|s_t) · (G_t − b(s_t, t)),   θ ← Adam-ascent(θ, g).
+///
+/// Determinism: one master generator (seeded from TrainerConfig::seed) draws, in
+/// episode order, an environment seed and an action seed for every episode before
+/// the batch runs; each episode's gradient is summed in its own slot and the slots
+/// are added in episode order. The learning curve is therefore identical bit for bit
+/// for any number of threads, and a run resumed from a checkpoint ends exactly where
+/// the uninterrupted run does.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dlp/random.hpp"
+#include "envs/env.hpp"
+#include "learners/policy.hpp"
+#include "learners/rl/adam.hpp"
+#include "learners/rl/baseline.hpp"
+
+namespace pqrl::learners::rl {
+
+/// Hyperparameters of a REINFORCE run (defaults: the paper's CartPole SOFTMAX-PQC row,
+/// with a single learning rate).
+struct TrainerConfig {
+  /// Total number of episodes (≥ 1).
+  long episodes = 1000;
+  /// Episodes per gradient step (≥ 1); the last batch may be shorter.
+  int batch_size = 10;
+  /// Discount γ in [0, 1].
+  double gamma = 1.0;
+  /// β at the last batch; β goes linearly from 1 (first batch) to this value.
+  /// Ignored for policies without β.
+  double final_beta = 1.0;
+  /// Subtract the linear value-function baseline (fitted on the previous batches).
+  bool baseline = false;
+  /// Standardise each episode's returns to mean 0, std 1 (the TensorFlow Quantum
+  /// tutorial's trick; off in the paper's tables).
+  bool standardize_returns = false;
+  /// Learning rate of every parameter group not named in `learning_rates`.
+  double default_learning_rate = 0.01;
+  /// Learning rate per parameter-group name ("phi", "theta", "lambda", "w", "weights").
+  std::map<std::string, double> learning_rates;
+  /// Adam's constants.
+  AdamConfig adam;
+  /// Componentwise divisor of the observations before they reach the policy (empty:
+  /// none). The policy and the baseline see s / observation_scale.
+  Eigen::VectorXd observation_scale;
+  /// Master seed of the run.
+  std::uint64_t seed = 0;
+  /// Worker threads for the episodes of a batch (≥ 1); results do not depend on it.
+  int threads = 1;
+  /// Safety cap on episode length for environments without a time limit: an episode
+  /// reaching it is cut (treated as truncated). ≥ 1.
+  int max_episode_steps = 100000;
+};
+
+/// Throws std::invalid_argument naming the first bad field of `config`.
+void validate(const TrainerConfig& config);
+/// The configuration as JSON (stored in checkpoints to refuse a mismatched resume).
+nlohmann::json to_json(const TrainerConfig& config);
+
+/// One row of the learning curve.
+struct EpisodeRecord {
+  /// 1-based episode number.
+  long episode = 0;
+  /// Undiscounted sum of rewards.
+  double episode_return = 0.0;
+  /// Number of steps.
+  int length = 0;
+  /// Mean return of the last min(10, episode) episodes, this one included.
+  double mean_last_10 = 0.0;
+  /// β used for this episode (1 for policies without β).
+  double beta = 1.0;
+  /// Wall-clock seconds of training when the episode's batch finished (a resumed
+  /// run continues the count of the checkpoint).
+  double wall_seconds = 0.0;
+};
+
+/// What one trained batch reports.
+struct BatchReport {
+  long episodes_done = 0;
+  long episodes_total = 0;
+  double mean_last_10 = 0.0;
+  double wall_seconds = 0.0;
+  /// The gradient estimate g of the batch (before Adam).
+  Eigen::VectorXd gradient;
+};
+
+/// Options of ReinforceTrainer::run.
+struct RunOptions {
+  /// Write a checkpoint every this many batches (0: never) ...
+  int checkpoint_every_batches = 0;
+  /// ... to this file (atomically).
+  std::filesystem::path checkpoint_file;
+  /// Extra JSON stored under "run" in every checkpoint (e.g. the command line).
+  nlohmann::json run_description;
+  /// Called after every batch.
+  std::function<void(const BatchReport&)> on_batch;
+  /// Stop after this many batches of this call (≤ 0: run to the end).
+  long max_batches = 0;
+};
+
+/// REINFORCE trainer owning a copy of the policy and the environment.
+class ReinforceTrainer {
+ public:
+  /// Clones `env` and `policy` (one copy per worker). Throws std::invalid_argument
+  /// for a bad config, mismatched observation/input lengths or action counts, and
+  /// learning rates naming groups the policy lacks.
+  ReinforceTrainer(const envs::Env& env, const Policy& policy, TrainerConfig config);
+  ~ReinforceTrainer();
+  ReinforceTrainer(const ReinforceTrainer&) = delete;
+  ReinforceTrainer& operator=(const ReinforceTrainer&) = delete;
+
+  /// Runs the next batch and applies its Adam step; returns its report.
+  /// Throws std::logic_error when training is already finished.
+  BatchReport train_batch();
+  /// Trains until finished (or options.max_batches), writing checkpoints as asked.
+  /// A final checkpoint is written when checkpointing is on and the run ends.
+  void run(const RunOptions& options = {});
+
+  /// Whether all episodes have been run.
+  bool finished() const { return episodes_done_ >= config_.episodes; }
+  long episodes_done() const { return episodes_done_; }
+  long batches_done() const { return batches_done_; }
+  /// Total number of batches: ceil(episodes / batch_size).
+  long num_batches() const;
+  /// β of batch k: 1 + (final_beta − 1)·k / (num_batches − 1) (1 batch: final_beta).
+  double beta_for_batch(long k) const;
+
+  /// The learning curve so far.
+  const std::vector<EpisodeRecord>& curve() const { return curve_; }
+  /// The policy being trained (its parameters are the current ones).
+  const Policy& policy() const { return *policies_.front(); }
+  const TrainerConfig& config() const { return config_; }
+  const Adam& optimizer() const { return adam_; }
+  const LinearBaseline& baseline() const { return baseline_; }
+
+  /// Everything needed to continue: config, parameters, β, optimizer state, master
+  /// RNG state, baseline, counters, curve; `run_description` is stored under "run".
+  nlohmann::json checkpoint_json(const nlohmann::json& run_description = nullptr) const;
+  /// Continues from a checkpoint_json() taken by a trainer of the same configuration
+  /// (threads may differ). Throws std::invalid_argument when the configuration or
+  /// the parameter count differs, naming what.
+  void restore(const nlohmann::json& checkpoint);
+
+ private:
+  struct Worker;
+  struct EpisodeSlot;
+
+  void run_episode(Worker& worker, EpisodeSlot& slot);
+
+  TrainerConfig config_;
+  std::vector<std::unique_ptr<Policy>> policies_;  // one per worker, [0] is the master copy
+  std::vector<std::unique_ptr<envs::Env>> envs_;
+  std::vector<std::unique_ptr<Worker>> workers_;
+  Adam adam_;
+  LinearBaseline baseline_;
+  Rng master_;
+  long episodes_done_ = 0;
+  long batches_done_ = 0;
+  double wall_offset_ = 0.0;  // seconds carried over from a checkpoint
+  double clock_start_ = 0.0;  // steady clock at construction/restore
+  std::vector<EpisodeRecord> curve_;
+};
+
+/// Discounted returns G_t = Σ_{k ≥ t} γ^{k−t} r_k of one episode's rewards.
+std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma);
+
+/// Reads a checkpoint file; throws std::runtime_error when unreadable,
+/// std::invalid_argument when not JSON.
+nlohmann::json read_checkpoint(const std::filesystem::path& file);
+
+}  // namespace pqrl::learners::rl
