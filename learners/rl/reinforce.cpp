@@ -61,6 +61,34 @@ nlohmann::json to_json(const TrainerConfig& c) {
           {"max_episode_steps", c.max_episode_steps}};
 }
 
+TrainerConfig trainer_config_from_json(const nlohmann::json& j) {
+  try {
+    TrainerConfig c;
+    c.episodes = j.at("episodes").get<long>();
+    c.batch_size = j.at("batch_size").get<int>();
+    c.gamma = j.at("gamma").get<double>();
+    c.final_beta = j.at("final_beta").get<double>();
+    c.baseline = j.at("baseline").get<bool>();
+    c.standardize_returns = j.at("standardize_returns").get<bool>();
+    c.default_learning_rate = j.at("default_learning_rate").get<double>();
+    for (auto it = j.at("learning_rates").begin(); it != j.at("learning_rates").end(); ++it) {
+      c.learning_rates[it.key()] = it.value().get<double>();
+    }
+    const auto& adam = j.at("adam");
+    c.adam.beta1 = adam.at("beta1").get<double>();
+    c.adam.beta2 = adam.at("beta2").get<double>();
+    c.adam.epsilon = adam.at("epsilon").get<double>();
+    c.adam.amsgrad = adam.at("amsgrad").get<bool>();
+    c.observation_scale = from_json_array(j.at("observation_scale"), "observation_scale");
+    c.seed = j.at("seed").get<std::uint64_t>();
+    c.max_episode_steps = j.at("max_episode_steps").get<int>();
+    validate(c);
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(fmt::format("learners::rl::trainer_config_from_json: {}", e.what()));
+  }
+}
+
 std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma) {
   std::vector<double> g(rewards.size());
   double running = 0.0;
@@ -86,7 +114,7 @@ struct ReinforceTrainer::Worker {
   Policy* policy = nullptr;
   envs::Env* env = nullptr;
   Eigen::VectorXd probabilities;
-  Eigen::VectorXd step_gradient;
+  std::vector<Eigen::VectorXd> step_gradients;  // ∇ log π(a_t|s_t), reused across episodes
   std::exception_ptr error;
 };
 
@@ -156,14 +184,22 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   slot.rewards.clear();
   Eigen::VectorXd obs = env.reset(slot.env_seed);
   const bool scaled = config_.observation_scale.size() != 0;
-  for (int t = 0; t < config_.max_episode_steps; ++t) {
+  // ∇ log π(a_t|s_t) is taken right after sampling a_t, while the policy still holds
+  // the forward pass of s_t (PQC policies cache it), and kept until the returns are known.
+  std::size_t t = 0;
+  for (; t < static_cast<std::size_t>(config_.max_episode_steps); ++t) {
     Eigen::VectorXd s = scaled ? Eigen::VectorXd(obs.cwiseQuotient(config_.observation_scale)) : obs;
     const int action = sample_action(policy, s, rng, worker.probabilities);
+    if (worker.step_gradients.size() <= t) worker.step_gradients.emplace_back();
+    policy.grad_log_prob(s, action, worker.step_gradients[t]);
     envs::StepResult step = env.step(action);
     slot.states.push_back(std::move(s));
     slot.actions.push_back(action);
     slot.rewards.push_back(step.reward);
-    if (step.done()) break;
+    if (step.done()) {
+      ++t;
+      break;
+    }
     obs = std::move(step.observation);
   }
 
@@ -177,13 +213,13 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
     const double sd = std::sqrt(var / static_cast<double>(g.size()));
     for (double& x : g) x = (x - mean) / (sd + 1e-8);
   }
-  slot.targets = g;
+  // Summed in step order, elementwise: the result does not depend on which worker ran it.
   slot.gradient = Eigen::VectorXd::Zero(policy.num_parameters());
-  for (std::size_t t = 0; t < slot.states.size(); ++t) {
-    const double b = config_.baseline ? baseline_.predict(slot.states[t], static_cast<int>(t)) : 0.0;
-    policy.grad_log_prob(slot.states[t], slot.actions[t], worker.step_gradient);
-    slot.gradient += (g[t] - b) * worker.step_gradient;
+  for (std::size_t k = 0; k < t; ++k) {
+    const double b = config_.baseline ? baseline_.predict(slot.states[k], static_cast<int>(k)) : 0.0;
+    slot.gradient += (g[k] - b) * worker.step_gradients[k];
   }
+  slot.targets = std::move(g);
 }
 
 BatchReport ReinforceTrainer::train_batch() {

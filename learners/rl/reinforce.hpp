@@ -74,6 +74,9 @@ struct TrainerConfig {
 void validate(const TrainerConfig& config);
 /// The configuration as JSON (stored in checkpoints to refuse a mismatched resume).
 nlohmann::json to_json(const TrainerConfig& config);
+/// Inverse of to_json() (threads = 1: the thread count is not part of a run's
+/// identity); validates. Throws std::invalid_argument for missing or mistyped fields.
+TrainerConfig trainer_config_from_json(const nlohmann::json& json);
 
 /// One row of the learning curve.
 struct EpisodeRecord {
