@@ -1,0 +1,189 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/examples/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using pqrl::testing::run_pqrl;
+using pqrl::testing::slurp;
+using ::testing::HasSubstr;
+
+/// A scratch directory removed at the end of the test.
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(fs::temp_directory_path() / ("pqrl_train_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string operator/(const std::string& sub) const { return (dir / sub).string(); }
+};
+
+struct CsvRow {
+  std::vector<std::string> cells;
+};
+
+std::vector<CsvRow> read_csv(const std::string& path) {
+  std::vector<CsvRow> rows;
+  std::istringstream in(slurp(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    CsvRow row;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.cells.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// curve.csv without its wall-clock column (the one thing a resumed run may change).
+std::string curve_without_wall(const std::string& path) {
+  std::string out;
+  for (const auto& row : read_csv(path)) {
+    for (std::size_t k = 0; k + 1 < row.cells.size(); ++k) out += row.cells[k] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
+
+TEST(TrainCommand, WritesCurveParamsAndProgress) {
+  Scratch s("outputs");
+  const auto r = run_pqrl("train --env CartPole-v1 --model softmax --episodes 30 --seed 4 --json --out " + s / "run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary.at("episodes"), 30);
+  EXPECT_EQ(summary.at("num_parameters"), 119);
+  // Progress line on stderr: episode, mean of the last 10, episodes/s, ETA.
+  EXPECT_THAT(r.err, HasSubstr("episode 30/30  mean(last 10) "));
+  EXPECT_THAT(r.err, HasSubstr(" episodes/s  ETA "));
+
+  const auto rows = read_csv(s / "run/curve.csv");
+  ASSERT_EQ(rows.size(), 31u);
+  EXPECT_EQ(rows[0].cells, (std::vector<std::string>{"episode", "return", "length", "mean_last_10", "beta", "wall_seconds"}));
+  double window = 0.0;
+  for (std::size_t k = 1; k <= 30; ++k) {
+    ASSERT_EQ(rows[k].cells.size(), 6u);
+    EXPECT_EQ(std::stol(rows[k].cells[0]), static_cast<long>(k));
+    // CartPole pays 1 per step: the return equals the length, at most 500.
+    EXPECT_EQ(std::stod(rows[k].cells[1]), std::stod(rows[k].cells[2]));
+    EXPECT_LE(std::stod(rows[k].cells[2]), 500.0);
+    window += std::stod(rows[k].cells[1]);
+    if (k > 10) window -= std::stod(rows[k - 10].cells[1]);
+    EXPECT_NEAR(std::stod(rows[k].cells[3]), window / static_cast<double>(std::min<std::size_t>(k, 10)), 1e-9);
+    EXPECT_EQ(rows[k].cells[4], "1");  // CartPole's final β is 1
+  }
+  EXPECT_EQ(summary.at("final_mean_last_10").get<double>(), std::stod(rows[30].cells[3]));
+
+  // params.json: the PQC issue's four groups, sized as the depth-5 CartPole ansatz.
+  const auto params = read_json(s / "run/params.json");
+  EXPECT_EQ(params.at("phi").size(), 48u);     // (D+1)·n·2
+  EXPECT_EQ(params.at("theta").size(), 30u);   // D·6 pairs
+  EXPECT_EQ(params.at("lambda").size(), 40u);  // D·n·2
+  EXPECT_EQ(params.at("w").size(), 1u);
+  EXPECT_TRUE(fs::exists(s / "run/run.json"));
+  EXPECT_EQ(read_json(s / "run/checkpoint.json").at("episodes_done"), 30);
+}
+
+TEST(TrainCommand, ResumeAfterKillEqualsTheUninterruptedRun) {
+  Scratch s("resume");
+  const std::string common = "train --env CartPole-v1 --model softmax --episodes 60 --seed 9 --checkpoint-every 2 --quiet";
+  ASSERT_EQ(run_pqrl(common + " --out " + s / "whole").exit_code, 0);
+
+  // SIGKILL after batch 3: the checkpoint on disk is the one of batch 2.
+  const auto killed = run_pqrl(common + " --out " + s / "killed" + " --kill-after-batches 3");
+  EXPECT_NE(killed.exit_code, 0);
+  EXPECT_FALSE(fs::exists(s / "killed/params.json"));
+  EXPECT_EQ(read_json(s / "killed/checkpoint.json").at("batches_done"), 2);
+
+  const auto resumed = run_pqrl("train --quiet --threads 2 --resume " + s / "killed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(curve_without_wall(s / "killed/curve.csv"), curve_without_wall(s / "whole/curve.csv"));
+  EXPECT_EQ(slurp(s / "killed/params.json"), slurp(s / "whole/params.json"));
+  EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 61u);
+}
+
+TEST(TrainCommand, SameSeedSameCurveForAnyThreadCount) {
+  Scratch s("seeds");
+  const std::string common = "train --env CognitiveRadio --qubits 3 --model softmax --episodes 20 --quiet";
+  ASSERT_EQ(run_pqrl(common + " --seed 5 --out " + s / "a").exit_code, 0);
+  ASSERT_EQ(run_pqrl(common + " --seed 5 --threads 2 --batch-size 4 --out " + s / "b").exit_code, 0);
+  ASSERT_EQ(run_pqrl(common + " --seed 5 --batch-size 4 --out " + s / "c").exit_code, 0);
+  ASSERT_EQ(run_pqrl(common + " --seed 6 --out " + s / "d").exit_code, 0);
+  EXPECT_EQ(curve_without_wall(s / "b/curve.csv"), curve_without_wall(s / "c/curve.csv"));
+  EXPECT_EQ(slurp(s / "b/params.json"), slurp(s / "c/params.json"));
+  EXPECT_NE(slurp(s / "a/params.json"), slurp(s / "d/params.json"));
+}
+
+TEST(TrainCommand, DefaultsFollowTables2And3) {
+  Scratch s("defaults");
+  auto run_json = [&](const std::string& args, const std::string& name) {
+    const auto r = run_pqrl("train --episodes 1 --quiet " + args + " --out " + s / name);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    return read_json(s / (name + "/run.json"));
+  };
+  const auto mc = run_json("--env MountainCar-v0 --model softmax", "mc");
+  EXPECT_EQ(mc.at("trainer").at("gamma"), 1.0);
+  EXPECT_EQ(mc.at("trainer").at("final_beta"), 1.5);
+  EXPECT_EQ(mc.at("trainer").at("batch_size"), 10);
+  EXPECT_EQ(mc.at("trainer").at("baseline"), true);
+  EXPECT_EQ(mc.at("trainer").at("learning_rates"), (nlohmann::json{{"phi", 0.01}, {"w", 0.1}, {"lambda", 0.01}}));
+  EXPECT_EQ(mc.at("env").at("reward"), "height");
+  EXPECT_EQ(mc.at("model").at("model").at("depth"), 6);
+
+  const auto cp_raw = run_json("--env CartPole-v1 --model raw --depth 1", "cpraw");
+  EXPECT_EQ(cp_raw.at("trainer").at("learning_rates"),
+            (nlohmann::json{{"phi", 0.01}, {"theta", 0.01}, {"lambda", 0.1}}));
+  EXPECT_EQ(cp_raw.at("trainer").at("baseline"), false);
+  EXPECT_EQ(cp_raw.at("model").at("model").at("depth"), 1);
+
+  const auto sl = run_json("--env SL-PQC --model dnn", "sl");
+  EXPECT_EQ(sl.at("trainer").at("gamma"), 0.9);
+  EXPECT_EQ(sl.at("trainer").at("learning_rates"), (nlohmann::json{{"weights", 0.01}}));
+  EXPECT_EQ(sl.at("model").at("hidden"), (nlohmann::json{16, 16, 16, 16}));
+  EXPECT_EQ(read_json(s / "sl/params.json").at("weights").size(), 898u);
+
+  const auto radio = run_json("--env CognitiveRadio --qubits 5 --model softmax", "radio");
+  EXPECT_EQ(radio.at("trainer").at("batch_size"), 1);
+  EXPECT_EQ(radio.at("trainer").at("learning_rates"), (nlohmann::json{{"phi", 0.01}, {"w", 0.1}, {"lambda", 0.1}}));
+  EXPECT_EQ(radio.at("env").at("channels"), 5);
+  EXPECT_EQ(radio.at("model").at("model").at("qubits"), 5);
+
+  const auto over = run_json("--env Cliffwalk-PQC --model softmax --gamma 0.5 --lr w=0.2 --baseline on --final-beta 2", "over");
+  EXPECT_EQ(over.at("trainer").at("gamma"), 0.5);
+  EXPECT_EQ(over.at("trainer").at("final_beta"), 2.0);
+  EXPECT_EQ(over.at("trainer").at("baseline"), true);
+  EXPECT_EQ(over.at("trainer").at("learning_rates").at("w"), 0.2);
+  EXPECT_EQ(over.at("trainer").at("learning_rates").at("lambda"), 0.1);
+}
+
+TEST(TrainCommand, BadInputIsExitTwoWithOneLine) {
+  Scratch s("bad");
+  auto expect_bad = [&](const std::string& args, const std::string& message) {
+    const auto r = run_pqrl("train --episodes 1 --quiet " + args + " --out " + s / "x");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  expect_bad("--env Pong-v5 --model softmax", "unknown environment 'Pong-v5'");
+  expect_bad("--env CartPole-v1 --model nonsense", "--model 'nonsense' is neither a preset");
+  expect_bad("--env CartPole-v1 --model softmax --lr weights=0.1", "no parameter group 'weights'");
+  expect_bad("--env CartPole-v1 --model softmax --reward height", "--reward applies to MountainCar-v0 only");
+  expect_bad("--env SL-PQC --model raw", "no RAW-PQC preset for SL-PQC");
+  expect_bad("--env CartPole-v1 --model softmax --gamma 2", "gamma 2 outside [0, 1]");
+  expect_bad("--model softmax", "--env and --model are required");
+  expect_bad("--env CartPole-v1 --model softmax --resume " + s / "nowhere", "drop --env");
+}
+
+}  // namespace
