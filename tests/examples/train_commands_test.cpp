@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "learners/io/atomic_file.hpp"
 #include "tests/examples/cli_runner.hpp"
 
 namespace {
@@ -166,6 +167,34 @@ TEST(TrainCommand, DefaultsFollowTables2And3) {
   EXPECT_EQ(over.at("trainer").at("baseline"), true);
   EXPECT_EQ(over.at("trainer").at("learning_rates").at("w"), 0.2);
   EXPECT_EQ(over.at("trainer").at("learning_rates").at("lambda"), 0.1);
+}
+
+TEST(TrainCommand, ModelFileTrainsLikeThePresetItDescribes) {
+  Scratch s("modelfile");
+  const std::string common = "train --env CartPole-v1 --episodes 20 --seed 3 --quiet";
+  ASSERT_EQ(run_pqrl(common + " --model cartpole-softmax --depth 1 --out " + s / "preset").exit_code, 0);
+  const auto model = read_json(s / "preset/run.json").at("model").at("model");
+  EXPECT_EQ(model.at("depth"), 1);
+  pqrl::learners::io::write_file_atomically(s.dir / "model.json", model.dump());
+  const auto r = run_pqrl(common + " --json --model " + s / "model.json" + " --out " + s / "file");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("num_parameters"), 31);
+  EXPECT_EQ(curve_without_wall(s / "file/curve.csv"), curve_without_wall(s / "preset/curve.csv"));
+  EXPECT_EQ(slurp(s / "file/params.json"), slurp(s / "preset/params.json"));
+}
+
+TEST(TrainCommand, DnnShapeOptions) {
+  Scratch s("dnn");
+  const auto r = run_pqrl("train --env CartPole-v1 --model dnn --hidden 8 --activation tanh --episodes 10 --quiet --json --out " +
+                          s / "run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // (4 + 1)·8 + (8 + 1)·2 weights and biases.
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("num_parameters"), 58);
+  EXPECT_EQ(read_json(s / "run/params.json").at("weights").size(), 58u);
+  EXPECT_EQ(read_json(s / "run/run.json").at("model").at("activation"), "tanh");
+  const auto bad = run_pqrl("train --env CartPole-v1 --model dnn --activation sigmoid --episodes 1 --quiet --out " + s / "x");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("unknown activation 'sigmoid'"));
 }
 
 TEST(TrainCommand, BadInputIsExitTwoWithOneLine) {
