@@ -2,13 +2,13 @@
 # Runs the learning experiments reported in learners/rl/README.md, one run at a time
 # on one core, and plots them (mean ± std over seeds, like Fig. 3 of the paper).
 #   examples/reproduce_rl.sh BUILD_DIR OUT_DIR
-# SEEDS (default "1 2 3 4 5 6 7 8 9 10") and ACROBOT_SEEDS (default "1 2 3 4 5")
+# SEEDS (default "1 2 3 4 5 6 7 8 9 10") and ACROBOT_SEEDS (default: SEEDS; Acrobot is the slow one)
 # choose the seeds; EPISODES (default 1000) the length of every run.
 set -eu
 build=${1:?usage: reproduce_rl.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: reproduce_rl.sh BUILD_DIR OUT_DIR}
 seeds=${SEEDS:-"1 2 3 4 5 6 7 8 9 10"}
-acrobot_seeds=${ACROBOT_SEEDS:-"1 2 3 4 5"}
+acrobot_seeds=${ACROBOT_SEEDS:-$seeds}
 episodes=${EPISODES:-1000}
 pqrl="nice $build/examples/pqrl"
 here=$(dirname "$0")
@@ -20,7 +20,7 @@ run() {  # name seed args...
   if [ ! -f "$dir/params.json" ]; then
     $pqrl train "$@" --episodes "$episodes" --seed "$seed" --out "$dir" --quiet --json >"$dir.summary.json"
   fi
-  echo "$name seed $seed: $(cat "$dir.summary.json")"
+  echo "$name seed $seed: $(cat "$dir.summary.json" 2>/dev/null)"
 }
 
 for s in $seeds; do
