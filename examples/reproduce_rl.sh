@@ -26,6 +26,9 @@ run() {  # name seed args...
 for s in $seeds; do
   run cartpole-softmax "$s" --env CartPole-v1 --model softmax
   run cartpole-raw "$s" --env CartPole-v1 --model raw
+  run cartpole-softmax-depth1 "$s" --env CartPole-v1 --model softmax --depth 1
+  run cartpole-raw-depth1 "$s" --env CartPole-v1 --model raw --depth 1
+  run cartpole-dnn "$s" --env CartPole-v1 --model dnn
   run mountaincar-softmax "$s" --env MountainCar-v0 --model softmax
   run mountaincar-raw "$s" --env MountainCar-v0 --model raw
   run sl-pqc-softmax "$s" --env SL-PQC --model softmax
@@ -53,6 +56,7 @@ plot() {  # png title label name [label name ...]
   /usr/bin/python3 "$here/plot_curves.py" --out "$out/$png" --title "$title" $args
 }
 plot cartpole.png CartPole-v1 SOFTMAX-PQC cartpole-softmax RAW-PQC cartpole-raw
+plot cartpole-depth1.png "CartPole-v1, depth 1 and DNN" SOFTMAX-PQC cartpole-softmax-depth1 RAW-PQC cartpole-raw-depth1 DNN cartpole-dnn
 plot mountaincar.png MountainCar-v0 SOFTMAX-PQC mountaincar-softmax RAW-PQC mountaincar-raw
 plot acrobot.png Acrobot-v1 SOFTMAX-PQC acrobot-softmax RAW-PQC acrobot-raw
 plot sl-pqc.png SL-PQC SOFTMAX-PQC sl-pqc-softmax DNN sl-pqc-dnn
