@@ -113,6 +113,13 @@ TEST(TrainCommand, ResumeAfterKillEqualsTheUninterruptedRun) {
   EXPECT_EQ(curve_without_wall(s / "killed/curve.csv"), curve_without_wall(s / "whole/curve.csv"));
   EXPECT_EQ(slurp(s / "killed/params.json"), slurp(s / "whole/params.json"));
   EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 61u);
+
+  // Resuming a finished run trains nothing and rewrites the same results.
+  const std::string params = slurp(s / "whole/params.json");
+  const auto again = run_pqrl("train --quiet --resume " + s / "whole");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(slurp(s / "whole/params.json"), params);
+  EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 61u);
 }
 
 TEST(TrainCommand, SameSeedSameCurveForAnyThreadCount) {
