@@ -35,6 +35,13 @@ for s in $seeds; do
   run sl-pqc-dnn "$s" --env SL-PQC --model dnn
   run cliffwalk-pqc-softmax "$s" --env Cliffwalk-PQC --model softmax
   run cliffwalk-pqc-dnn "$s" --env Cliffwalk-PQC --model dnn
+  for e in 1 2; do  # two more generating PQCs
+    run sl-pqc-env$e-softmax "$s" --env SL-PQC --pqc-seed "$e" --model softmax
+    run sl-pqc-env$e-dnn "$s" --env SL-PQC --pqc-seed "$e" --model dnn
+    run cliffwalk-pqc-env$e-softmax "$s" --env Cliffwalk-PQC --pqc-seed "$e" --model softmax
+    run cliffwalk-pqc-env$e-dnn "$s" --env Cliffwalk-PQC --pqc-seed "$e" --model dnn
+  done
+  run cartpole-softmax-standardized "$s" --env CartPole-v1 --model softmax --standardize-returns
   for n in 2 3 4 5; do
     run cognitive-radio-n$n "$s" --env CognitiveRadio --qubits "$n" --model softmax
   done
@@ -61,4 +68,8 @@ plot mountaincar.png MountainCar-v0 SOFTMAX-PQC mountaincar-softmax RAW-PQC moun
 plot acrobot.png Acrobot-v1 SOFTMAX-PQC acrobot-softmax RAW-PQC acrobot-raw
 plot sl-pqc.png SL-PQC SOFTMAX-PQC sl-pqc-softmax DNN sl-pqc-dnn
 plot cliffwalk-pqc.png Cliffwalk-PQC SOFTMAX-PQC cliffwalk-pqc-softmax DNN cliffwalk-pqc-dnn
+for e in 1 2; do
+  plot sl-pqc-env$e.png "SL-PQC (--pqc-seed $e)" SOFTMAX-PQC sl-pqc-env$e-softmax DNN sl-pqc-env$e-dnn
+  plot cliffwalk-pqc-env$e.png "Cliffwalk-PQC (--pqc-seed $e)" SOFTMAX-PQC cliffwalk-pqc-env$e-softmax DNN cliffwalk-pqc-env$e-dnn
+done
 plot cognitive-radio.png CognitiveRadio n=2 cognitive-radio-n2 n=3 cognitive-radio-n3 n=4 cognitive-radio-n4 n=5 cognitive-radio-n5
