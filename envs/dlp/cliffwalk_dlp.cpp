@@ -1,0 +1,79 @@
+#include "envs/dlp/cliffwalk_dlp.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "dlp/dlog.hpp"
+
+namespace pqrl::envs {
+
+CliffwalkDlp::CliffwalkDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, CliffwalkDlpConfig config)
+    : ConceptEnv(make_concept("envs::CliffwalkDlp", std::move(group), std::move(g), std::move(s))), config_(config) {
+  check_unit_interval("envs::CliffwalkDlp", "delta", config_.delta);
+  check_unit_interval("envs::CliffwalkDlp", "gamma", config_.gamma);
+  if (config_.horizon && *config_.horizon < 1) {
+    throw std::invalid_argument(fmt::format("envs::CliffwalkDlp: horizon {} < 1", *config_.horizon));
+  }
+}
+
+DlpObservation CliffwalkDlp::reset(std::uint64_t seed) {
+  rng_ = Rng(seed);
+  started_ = true;
+  return reset();
+}
+
+DlpObservation CliffwalkDlp::reset() {
+  if (!started_) {
+    rng_ = Rng(0);
+    started_ = true;
+  }
+  current_ = draw_point(rng_);
+  elapsed_ = 0;
+  done_ = false;
+  return {current_.x, 0};
+}
+
+int CliffwalkDlp::label_of_state(const dlp::BigInt& x) {
+  if (auto y = recorded_log(x)) return concept_.label_of_log(*y);
+  auto y = dlp::dlog_with_budget(concept_.group(), concept_.g(), x, config_.max_group_operations_per_log);
+  if (!y) {
+    throw std::runtime_error(fmt::format(
+        "envs::CliffwalkDlp::step: log_g({}) needs more than {} group operations (p = {}); use delta = 1, a smooth "
+        "p - 1, or a larger max_group_operations_per_log",
+        dlp::to_string(x), config_.max_group_operations_per_log, dlp::to_string(p())));
+  }
+  ++solved_;
+  record(x, *y);
+  return concept_.label_of_log(*y);
+}
+
+DlpStepResult CliffwalkDlp::step(int action) {
+  if (done_) throw std::logic_error("envs::CliffwalkDlp::step: the episode is over (call reset first)");
+  const int label = label_of_action(action);  // throws std::out_of_range for a bad action
+  DlpStepResult result;
+  ++elapsed_;
+  if (label != current_.label) {
+    // Death: reward −1, the episode ends in the current state.
+    result.reward = -1.0;
+    result.terminated = true;
+    result.observation = {current_.x, 0};
+  } else {
+    result.reward = 0.0;
+    if (bernoulli(rng_, config_.delta)) {
+      ++slips_;
+      current_ = draw_point(rng_);
+    } else {
+      dlp::BigInt next = current_.x + 1;
+      if (next == p()) next = 1;  // circular boundary: p−1 → 1
+      const int next_label = label_of_state(next);
+      current_ = {std::move(next), next_label};
+    }
+    result.observation = {current_.x, 0};
+  }
+  if (!result.terminated && config_.horizon && elapsed_ >= *config_.horizon) result.truncated = true;
+  done_ = result.done();
+  return result;
+}
+
+}  // namespace pqrl::envs

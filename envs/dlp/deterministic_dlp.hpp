@@ -1,0 +1,67 @@
+#pragma once
+/// \file
+/// Deterministic-DLP (Lemma 6, Appendix G): a POMDP chain of k training states
+/// (x_j, f_s(x_j)), j < k, then a test state x_k shown without its label, then a
+/// limbo state. Both actions move along the training chain with reward 0; at the
+/// test state the correct action gives +1 and returns to x_0, a wrong one leads to
+/// limbo, which loops forever with reward 0. Episodes have k+1 steps and the
+/// environment keeps its position between episodes: after a failure every later
+/// episode starts (and stays) in limbo.
+///
+/// Instances: one concept has exponentially many, (T, x_k) drawn through the
+/// labelled-point sampler from an instance seed: reset(seed) draws the instance of
+/// that seed and starts at x_0; reset() starts the next episode of the current
+/// instance where the last one left off (x_0 or limbo). Episode ends set
+/// `truncated` (the process itself never terminates). γ = 1.
+/// Observations: training states {x_j, f_s(x_j)}, the test state {x_k, 0}, limbo {0, 0}.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "envs/dlp/concept_env.hpp"
+
+namespace pqrl::envs {
+
+/// Configuration of Deterministic-DLP.
+struct DeterministicDlpConfig {
+  /// Number of training states k ≥ 1.
+  int k = 64;
+};
+
+/// The Deterministic-DLP environment.
+class DeterministicDlp final : public ConceptEnv {
+ public:
+  /// Throws std::domain_error for a non-generator g, std::invalid_argument for
+  /// s ∉ [0, p−2] or k < 1 (naming the value).
+  DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, DeterministicDlpConfig config = {});
+
+  std::string id() const override { return "Deterministic-DLP"; }
+  double gamma() const override { return 1.0; }
+  int k() const { return config_.k; }
+
+  DlpObservation reset(std::uint64_t seed) override;
+  DlpObservation reset() override;
+  /// Throws std::logic_error before the first reset or when the episode is over,
+  /// std::out_of_range for a bad action.
+  DlpStepResult step(int action) override;
+
+  /// Position on the chain: 0…k−1 training, k test, k+1 limbo.
+  int position() const { return position_; }
+  bool in_limbo() const { return position_ == config_.k + 1; }
+  /// The instance's test point x_k (public: it is shown at the test state anyway).
+  const dlp::BigInt& test_point() const { return test_.x; }
+
+ private:
+  DlpObservation observe() const;
+
+  DeterministicDlpConfig config_;
+  std::vector<dlp::LabelledPoint> training_;
+  dlp::LabelledPoint test_;
+  int position_ = 0;
+  int elapsed_ = 0;
+  bool has_instance_ = false;
+  bool done_ = true;
+};
+
+}  // namespace pqrl::envs

@@ -1,0 +1,49 @@
+#include "envs/dlp/sl_dlp.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace pqrl::envs {
+
+SlDlp::SlDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, SlDlpConfig config)
+    : ConceptEnv(make_concept("envs::SlDlp", std::move(group), std::move(g), std::move(s))), config_(config) {
+  check_unit_interval("envs::SlDlp", "gamma", config_.gamma);
+  if (config_.horizon < 1) throw std::invalid_argument(fmt::format("envs::SlDlp: horizon {} < 1", config_.horizon));
+}
+
+DlpObservation SlDlp::reset(std::uint64_t seed) {
+  rng_ = Rng(seed);
+  started_ = true;
+  return reset();
+}
+
+DlpObservation SlDlp::reset() {
+  if (!started_) {
+    rng_ = Rng(0);
+    started_ = true;
+  }
+  current_ = draw_point(rng_);
+  elapsed_ = 0;
+  done_ = false;
+  return {current_.x, 0};
+}
+
+DlpStepResult SlDlp::step(int action) {
+  if (done_) throw std::logic_error("envs::SlDlp::step: the episode is over (call reset first)");
+  const int label = label_of_action(action);  // throws std::out_of_range for a bad action
+  DlpStepResult result;
+  result.reward = label == current_.label ? 1.0 : -1.0;
+  ++elapsed_;
+  if (elapsed_ >= config_.horizon) {
+    result.terminated = true;
+    done_ = true;
+    result.observation = {current_.x, 0};
+  } else {
+    current_ = draw_point(rng_);
+    result.observation = {current_.x, 0};
+  }
+  return result;
+}
+
+}  // namespace pqrl::envs
