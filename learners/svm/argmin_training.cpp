@@ -38,15 +38,31 @@ const BigInt& big_of(const BigInt& v) { return v; }
 template <class Word>
 class ProbabilityCache {
  public:
-  explicit ProbabilityCache(const NoisyDecision& decision) : decision_(decision) {}
+  explicit ProbabilityCache(const NoisyDecision& decision)
+      : decision_(decision),
+        negative_up_to_(clamped(decision.certain_negative_up_to())),
+        positive_from_(clamped(decision.certain_positive_from())),
+        has_negative_(decision.certain_negative_up_to() >= 0) {}
   const std::optional<double>& get(const Word& intersection) {
+    if (has_negative_ && intersection <= negative_up_to_) return zero_;
+    if (intersection >= positive_from_) return one_;
     auto it = cache_.find(intersection);
     if (it == cache_.end()) it = cache_.emplace(intersection, decision_.probability_positive(big_of(intersection))).first;
     return it->second;
   }
 
  private:
+  // Thresholds as Words: −1 and 2^k + 1 never occur as |I|, so clamp them into range.
+  static Word clamped(const BigInt& v) {
+    if (v < 0) return word_of(BigInt(0), static_cast<Word*>(nullptr));
+    return word_of(v, static_cast<Word*>(nullptr));
+  }
   const NoisyDecision& decision_;
+  Word negative_up_to_;
+  Word positive_from_;
+  bool has_negative_;
+  std::optional<double> zero_ = 0.0;
+  std::optional<double> one_ = 1.0;
   std::map<Word, std::optional<double>> cache_;
 };
 
@@ -109,19 +125,24 @@ class AnalyticKernel {
       }
       return errors;
     }
+    // A local copy of the generator keeps its state in registers in this hot loop.
+    Rng local = rng;
+    const std::optional<double>& p_full = decision_.probability_full();
+    const std::optional<double>& p_zero = decision_.probability_zero();
     for (std::size_t i = 0; i < m; ++i) {
-      const std::size_t u = (rank_[i] + m - base) % m;
+      const std::size_t u = rank_[i] >= base ? rank_[i] - base : rank_[i] + m - base;
       int label;
       if (u < c_full) {
-        label = decide(decision_, len_, decision_.probability_full(), rng);
+        label = decide(decision_, len_, p_full, local);
       } else if (u >= c_dec && u < c_zero) {
-        label = decide(decision_, Word(0), decision_.probability_zero(), rng);
+        label = decide(decision_, Word(0), p_zero, local);
       } else {
         const Word I = partial_intersection(logs_[i], b);
-        label = decide(decision_, I, cache.get(I), rng);
+        label = decide(decision_, I, cache.get(I), local);
       }
       if (label != labels_[i]) ++errors;
     }
+    rng = local;
     return errors;
   }
 

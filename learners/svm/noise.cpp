@@ -41,11 +41,53 @@ NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model) : g
   if (model_.kind == NoiseKind::bounded) {
     half_width_ = std::min(geometry_.delta(), std::sqrt(3.0 / static_cast<double>(model_.shots)));
   }
+  // Bisection for the certain bands (the law is monotone in |I|; an unsummable tail
+  // counts as uncertain, which it is: it only occurs near the threshold).
+  const BigInt top = geometry_.feature_length();
+  negative_up_to_ = -1;
+  positive_from_ = top + 1;
+  auto is_zero = [&](const BigInt& I) {
+    const auto p = raw_probability_positive(I);
+    return p && *p <= 0.0;
+  };
+  auto is_one = [&](const BigInt& I) {
+    const auto p = raw_probability_positive(I);
+    return p && *p >= 1.0;
+  };
+  if (!is_zero(BigInt(0))) {
+    negative_up_to_ = -1;
+  } else {
+    BigInt lo(0), hi = top + 1;  // is_zero(lo), !is_zero(hi) (hi = 2^k + 1 is a sentinel)
+    if (is_zero(top)) lo = top;
+    while (hi - lo > 1) {
+      const BigInt mid = (lo + hi) / 2;
+      if (mid <= top && is_zero(mid)) lo = mid; else hi = mid;
+    }
+    negative_up_to_ = lo;
+  }
+  if (!is_one(top)) {
+    positive_from_ = top + 1;
+  } else {
+    BigInt lo(-1), hi = top;  // !is_one(lo) (sentinel), is_one(hi)
+    while (hi - lo > 1) {
+      const BigInt mid = (lo + hi) / 2;
+      if (mid >= 0 && is_one(mid)) hi = mid; else lo = mid;
+    }
+    positive_from_ = hi;
+  }
   p_full_ = probability_positive(geometry_.feature_length());
   p_zero_ = probability_positive(BigInt(0));
 }
 
 std::optional<double> NoisyDecision::probability_positive(const BigInt& intersection) const {
+  // The certain bands first, so that the law is monotone in |I| by construction
+  // even where rounding of the tail sum would wobble at the 1e-16 level.
+  if (intersection <= negative_up_to_) return 0.0;
+  if (intersection >= positive_from_) return 1.0;
+  return raw_probability_positive(intersection);
+}
+
+std::optional<double> NoisyDecision::raw_probability_positive(const BigInt& intersection) const {
   switch (model_.kind) {
     case NoiseKind::none: return geometry_.positive(intersection) ? 1.0 : 0.0;
     case NoiseKind::shots: {

@@ -49,7 +49,8 @@ class NoisyDecision {
   const NoiseModel& model() const { return model_; }
 
   /// Pr[h̃ = +1] for a pair with intersection |I|; nullopt only for `shots` where the
-  /// tail would need too many terms (decide() then samples K).
+  /// tail would need too many terms (decide() then samples K). Exactly 0 or 1 in the
+  /// certain bands below (where the tail is within rounding of 0 or 1).
   std::optional<double> probability_positive(const dlp::BigInt& intersection) const;
   /// Pr[h̃ = +1] for |I| = 2^k (the bulk of the +1 side), precomputed.
   const std::optional<double>& probability_full() const { return p_full_; }
@@ -80,16 +81,26 @@ class NoisyDecision {
   /// (shots: the exact integer test on K = estimate·R).
   int decide_from_estimate(double estimate) const;
 
+  /// Pr[h̃ = +1] is non-decreasing in |I|; it is exactly 0 for |I| ≤ certain_negative_up_to()
+  /// and exactly 1 for |I| ≥ certain_positive_from() (found once by bisection), so
+  /// pairs outside that band need neither a tail sum nor a draw.
+  const dlp::BigInt& certain_negative_up_to() const { return negative_up_to_; }
+  const dlp::BigInt& certain_positive_from() const { return positive_from_; }
+
   /// m = ceil(R·2^k/(p-1)), the least shot count K with h̃ = +1 (shots only).
   std::uint64_t shot_threshold() const { return threshold_; }
   /// a of the bounded model (bounded only).
   double bounded_half_width() const { return half_width_; }
 
  private:
+  std::optional<double> raw_probability_positive(const dlp::BigInt& intersection) const;
+
   QsvmGeometry geometry_;
   NoiseModel model_;
   std::uint64_t threshold_ = 0;
   double half_width_ = 0.0;
+  dlp::BigInt negative_up_to_;  // −1 when even |I| = 0 may give +1
+  dlp::BigInt positive_from_;   // 2^k + 1 when even |I| = 2^k may give −1
   std::optional<double> p_full_;
   std::optional<double> p_zero_;
 };
