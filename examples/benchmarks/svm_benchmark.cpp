@@ -121,27 +121,34 @@ class ExponentReporter : public benchmark::ConsoleReporter {
       if (run.run_type != Run::RT_Iteration || run.complexity_n <= 0) continue;
       const std::string name = run.benchmark_name();
       const std::string family = name.substr(0, name.find('/'));
-      points_[family].push_back({std::log(static_cast<double>(run.complexity_n)), std::log(run.GetAdjustedRealTime())});
+      const double x = std::log(static_cast<double>(run.complexity_n));
+      real_[family].push_back({x, std::log(run.GetAdjustedRealTime())});
+      cpu_[family].push_back({x, std::log(run.GetAdjustedCPUTime())});
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    for (const auto& [family, pts] : points_) {
-      double sx = 0, sy = 0, sxx = 0, sxy = 0;
-      for (const auto& [x, y] : pts) {
-        sx += x;
-        sy += y;
-        sxx += x * x;
-        sxy += x * y;
-      }
-      const double n = static_cast<double>(pts.size());
-      const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-      std::printf("%s: time ~ |X|^%.3f (least squares over %zu sizes)\n", family.c_str(), slope, pts.size());
+    for (const auto& [family, pts] : real_) {
+      std::printf("%s: real time ~ |X|^%.3f, main-thread CPU time ~ |X|^%.3f (least squares over %zu sizes)\n",
+                  family.c_str(), slope(pts), slope(cpu_[family]), pts.size());
     }
   }
 
  private:
-  std::map<std::string, std::vector<std::pair<double, double>>> points_;
+  using Points = std::vector<std::pair<double, double>>;
+  static double slope(const Points& pts) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [x, y] : pts) {
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double n = static_cast<double>(pts.size());
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  }
+  std::map<std::string, Points> real_;
+  std::map<std::string, Points> cpu_;
 };
 
 }  // namespace

@@ -78,6 +78,7 @@ TEST(Theorem2Accuracy, ProposedParametersMeetTheTargetForSmallN) {
     EXPECT_GE(wilson_lower(successes, seeds, 1.645), 1 - delta)
         << bits << " bits: " << successes << "/" << seeds << " seeds reached accuracy " << 1 - eps;
     RecordProperty("worst_noiseless_accuracy_" + std::to_string(bits), std::to_string(worst));
+    RecordProperty("successes_" + std::to_string(bits), std::to_string(successes) + "/" + std::to_string(seeds));
   }
 }
 
