@@ -104,6 +104,9 @@ void run_train(const TrainOptions& o) {
 
   const long n = svm::bits_of_order(group.order());
   const auto proposed = svm::proposed({n, 0.05, 0.1});
+  if (!o.t && !proposed.valid_k) {
+    throw UsageError(fmt::format("qsvm train: no proposed k for n = {} bits (k = {} < 1); pass --t", n, proposed.k));
+  }
   const long k = o.t ? svm::k_from_t(n, *o.t) : proposed.k;
   const long m = o.train_size ? *o.train_size : static_cast<long>(proposed.train_size);
   const std::uint64_t shots = o.shots ? *o.shots : static_cast<std::uint64_t>(proposed.shots);

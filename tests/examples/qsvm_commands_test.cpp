@@ -86,7 +86,8 @@ TEST(QsvmTrainCommand, BadInputsAreExitTwo) {
   for (const char* args : {"qsvm train --bits 40 --seed 1 --engine statevector --json",
                            "qsvm train --bits 16 --seed 1 --noise loud --json",
                            "qsvm train --bits 16 --seed 1 --train-size 0 --json",
-                           "qsvm train --bits 16 --seed 1 --t 0 --json"}) {
+                           "qsvm train --bits 16 --seed 1 --t 0 --json",
+                           "qsvm train --bits 8 --seed 1 --json"}) {
     const auto r = run_pqrl(args);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

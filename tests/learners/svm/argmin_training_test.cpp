@@ -205,6 +205,22 @@ TEST(ArgminTraining, RecoversSecretAtLemma8RateWithFourfoldSet) {
   RecordProperty("argmin_far_rate_4x", std::to_string(static_cast<double>(counts.argmin_far) / seeds));
 }
 
+TEST(QuantumSvmClassifier, InfiniteShotsEqualNoiselessOnEveryStateAndCandidate) {
+  const pqrl::dlp::Group group{BigInt(1019)};
+  const BigInt g = group.smallest_generator();
+  svm::SimulationOracle oracle(group, g);
+  oracle.enable_solver(1 << 20);
+  pqrl::Rng rng(21);
+  for (long sp = 0; sp < 1018; sp += 13) {
+    for (auto kind : {svm::NoiseKind::shots, svm::NoiseKind::bounded}) {
+      const svm::QuantumSvmClassifier classifier(oracle, 6, BigInt(sp), {kind, std::uint64_t{1} << 62});
+      for (long x = 1; x < 1019; ++x) {
+        ASSERT_EQ(classifier.predict(BigInt(x), rng), classifier.predict_noiseless(BigInt(x))) << sp << " " << x;
+      }
+    }
+  }
+}
+
 TEST(ArgminTraining, BadInputsNameTheValue) {
   const auto group = safe_prime_group(12, 12);
   auto problem = make_problem(group, 10, 13);
