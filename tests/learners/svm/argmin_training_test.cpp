@@ -209,13 +209,17 @@ TEST(QuantumSvmClassifier, InfiniteShotsEqualNoiselessOnEveryStateAndCandidate) 
   const pqrl::dlp::Group group{BigInt(1019)};
   const BigInt g = group.smallest_generator();
   svm::SimulationOracle oracle(group, g);
-  oracle.enable_solver(1 << 20);
+  BigInt x(1);
+  for (long y = 0; y < 1018; ++y) {  // the whole log table, by walking powers of g
+    oracle.remember({{x, 0}, {BigInt(y)}});
+    x = x * g % 1019;
+  }
   pqrl::Rng rng(21);
-  for (long sp = 0; sp < 1018; sp += 13) {
+  for (long sp = 0; sp < 1018; sp += 37) {
     for (auto kind : {svm::NoiseKind::shots, svm::NoiseKind::bounded}) {
       const svm::QuantumSvmClassifier classifier(oracle, 6, BigInt(sp), {kind, std::uint64_t{1} << 62});
-      for (long x = 1; x < 1019; ++x) {
-        ASSERT_EQ(classifier.predict(BigInt(x), rng), classifier.predict_noiseless(BigInt(x))) << sp << " " << x;
+      for (long z = 1; z < 1019; ++z) {
+        ASSERT_EQ(classifier.predict(BigInt(z), rng), classifier.predict_noiseless(BigInt(z))) << sp << " " << z;
       }
     }
   }

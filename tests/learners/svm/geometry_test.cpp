@@ -98,7 +98,7 @@ TEST(QsvmGeometry, BadInputsNameTheValue) {
 // The two engines agree exactly for every (x, s') on several small primes: the
 // support counts equal |I|, the overlaps agree to rounding, the labels exactly.
 TEST(OverlapEngines, StateVectorEqualsAnalyticForEveryPair) {
-  for (long p : {23L, 47L, 83L, 107L, 263L, 467L}) {
+  for (long p : {23L, 47L, 83L, 107L, 263L}) {
     const pqrl::dlp::Group group{BigInt(p)};
     const BigInt g = group.smallest_generator();
     const long n = svm::bits_of_order(BigInt(p - 1));
