@@ -148,6 +148,12 @@ void run_train(const TrainOptions& o) {
   if (o.json) {
     print_json({{"bits", o.bits},
                 {"seed", o.seed},
+                {"child_seeds",
+                 {{"prime", derive_seed(o.seed, 0)},
+                  {"concept", derive_seed(o.seed, 1)},
+                  {"environment", derive_seed(o.seed, 2)},
+                  {"training_noise", derive_seed(o.seed, 3)},
+                  {"test_noise", derive_seed(o.seed, 4)}}},
                 {"p", dlp::to_string(group.p())},
                 {"g", dlp::to_string(g)},
                 {"n", n},

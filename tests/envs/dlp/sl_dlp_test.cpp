@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "tests/envs/dlp/dlp_test_groups.hpp"
@@ -78,6 +79,38 @@ TEST(SlDlp, Works2048BitWithoutSolvingALog) {
     const int correct = truth.label_of_log(*y);
     EXPECT_EQ(env.step(pqrl::envs::action_of_label(correct)).reward, 1.0);
   }
+}
+
+// Lemma 4's value: a policy that is right w.p. a has V(s0) = (1−γ^H)/(1−γ)·(2a − 1);
+// Monte Carlo from the environment within 5 standard errors.
+TEST(SlDlp, ValueOfAPolicyWithKnownAccuracyMatchesLemma4) {
+  const pqrl::testing::SmallGroup G(1019);
+  const BigInt s(444);
+  const pqrl::dlp::Concept truth(G.group, G.g, s);
+  const double gamma = 0.9, a = 0.8;
+  SlDlp env(G.group, G.g, s, SlDlpConfig{3, gamma});
+  pqrl::Rng agent(5);
+  const int episodes = 20000;
+  double sum = 0.0, sum_sq = 0.0;
+  env.reset(8);
+  for (int e = 0; e < episodes; ++e) {
+    auto obs = env.reset();
+    double ret = 0.0, discount = 1.0;
+    for (;;) {
+      const int label = truth.label(obs.x) * (pqrl::bernoulli(agent, a) ? 1 : -1);
+      const auto step = env.step(pqrl::envs::action_of_label(label));
+      ret += discount * step.reward;
+      discount *= gamma;
+      if (step.done()) break;
+      obs = step.observation;
+    }
+    sum += ret;
+    sum_sq += ret * ret;
+  }
+  const double mean = sum / episodes;
+  const double sd = std::sqrt(sum_sq / episodes - mean * mean);
+  const double expected = (1 - gamma * gamma * gamma) / (1 - gamma) * (2 * a - 1);  // 1.626
+  EXPECT_NEAR(mean, expected, 5 * sd / std::sqrt(episodes));
 }
 
 TEST(SlDlp, BadInputsNameTheValue) {
