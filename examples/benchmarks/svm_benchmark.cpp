@@ -112,6 +112,25 @@ void BM_OverlapStateVector(benchmark::State& state) {
 }
 BENCHMARK(BM_OverlapStateVector)->Unit(benchmark::kMicrosecond);
 
+void BM_OverlapStateVectorBitmap(benchmark::State& state) {
+  // What training does with the state-vector engine: the support of |φ_{s'}⟩ as a
+  // bitmap built once per candidate, then 2^k look-ups per feature state.
+  const auto group = safe_group(16);
+  const BigInt g = group.smallest_generator();
+  const svm::StateVectorEngine engine(group.p(), g, 8);
+  const auto support = engine.variational_support(12345 % pqrl::dlp::to_u64(group.p()));
+  pqrl::Rng rng(5);
+  std::vector<std::uint64_t> xs;
+  for (int i = 0; i < 64; ++i) xs.push_back(1 + pqrl::uniform_below(rng, pqrl::dlp::to_u64(group.p()) - 1));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(engine.common_support(xs[i % 64], support));
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_OverlapStateVectorBitmap);
+
 // Console output plus, per argmin family, the least-squares slope of log time on log |X|.
 class ExponentReporter : public benchmark::ConsoleReporter {
  public:

@@ -9,6 +9,8 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+#include <unordered_map>
 
 #include "learners/svm/geometry.hpp"
 #include "learners/svm/state_vector_engine.hpp"
@@ -63,7 +65,10 @@ class ProbabilityCache {
   bool has_negative_;
   std::optional<double> zero_ = 0.0;
   std::optional<double> one_ = 1.0;
-  std::map<Word, std::optional<double>> cache_;
+  // Machine words hash; big integers (only above 2^62) use an ordered map.
+  std::conditional_t<std::is_same_v<Word, std::uint64_t>, std::unordered_map<Word, std::optional<double>>,
+                     std::map<Word, std::optional<double>>>
+      cache_;
 };
 
 template <class Word>
