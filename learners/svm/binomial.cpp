@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -131,11 +132,18 @@ std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::u
   const long double odds = lq / (1.0L - lq);
   const long double mean = static_cast<long double>(trials) * lq;
   constexpr long double negligible = -760.0L;  // e^-760 < the smallest subnormal double
+  // Terms needed before they fall below 1e-21 of the sum: about 10σ near the mean,
+  // about 50σ²/|m − mean| further out. Give up at once if that exceeds max_terms.
+  const long double sd = std::sqrt(mean * (1.0L - lq));
+  const long double gap = std::fabs(static_cast<long double>(m) - mean);
+  const long double needed = std::min(10.0L * sd, 50.0L * sd * sd / std::max(gap, 1.0L));
+  const bool too_long = needed > static_cast<long double>(max_terms);
   if (static_cast<long double>(m) >= mean) {
     // Upper tail Σ_{j ≥ m}: terms decrease geometrically from j = m.
     const long double log_first = binomial_log_pmf(m, trials, lq);
     const long double ratio = static_cast<long double>(trials - m) / static_cast<long double>(m + 1) * odds;
     if (ratio < 1.0L && log_first - std::log1p(-ratio) < negligible) return 0.0;
+    if (too_long) return std::nullopt;
     long double term = 1.0L, sum = 1.0L;
     std::uint64_t terms = 0;
     for (std::uint64_t j = m; j < trials; ++j) {
@@ -152,6 +160,7 @@ std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::u
   const long double log_first = binomial_log_pmf(top, trials, lq);
   const long double ratio = static_cast<long double>(top) / static_cast<long double>(trials - top + 1) / odds;
   if (ratio < 1.0L && log_first - std::log1p(-ratio) < negligible) return 1.0;
+  if (too_long) return std::nullopt;
   long double term = 1.0L, sum = 1.0L;
   std::uint64_t terms = 0;
   for (std::uint64_t j = top; j > 0; --j) {

@@ -36,6 +36,6 @@ long double binomial_log_pmf(std::uint64_t j, std::uint64_t trials, long double 
 /// when the sum would need more than `max_terms` terms (m within a few standard
 /// deviations of a mean with a huge variance): callers then draw the count itself.
 std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::uint64_t m,
-                                          std::uint64_t max_terms = 4'000'000);
+                                          std::uint64_t max_terms = 100'000);
 
 }  // namespace pqrl::learners::svm

@@ -205,6 +205,39 @@ TEST(ArgminTraining, RecoversSecretAtLemma8RateWithFourfoldSet) {
   RecordProperty("argmin_far_rate_4x", std::to_string(static_cast<double>(counts.argmin_far) / seeds));
 }
 
+// Lemma 7 on its own: with Δ small enough that n^{2c}·Δ/2 ≤ δ/4 and R ≥ 16|X|²/(Δ²δ)
+// (its proof's two union bounds), the noisy argmin equals the noiseless one w.p.
+// ≥ 1 − δ/2. Here |X| = 64, δ = 0.2, 32-bit safe prime, k = 15 (Δ ≈ 2^-16, so
+// |X|²Δ/2 ≈ 0.04 ≤ δ/4). Monte Carlo over 200 seeds; the rate of disagreement must
+// not be significantly above δ/2 (99% lower Wilson bound). With R = 20 the noise
+// changes the argmin in most seeds (the check can fail).
+TEST(ArgminTraining, Lemma7NoisyArgminEqualsNoiselessAtItsShotCount) {
+  const auto group = safe_prime_group(32, 10);
+  const double delta = 0.2;
+  const std::size_t m = 64;
+  const long k = 15;
+  const double Delta = svm::QsvmGeometry(group.order(), k).delta();
+  ASSERT_LE(static_cast<double>(m * m) * Delta / 2, delta / 4);
+  const auto lemma7_shots = static_cast<std::uint64_t>(std::ceil(16.0 * m * m / (Delta * Delta * delta)));
+  const int seeds = 200;
+  int differ = 0, differ_few_shots = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    auto problem = make_problem(group, m, 7000 + static_cast<std::uint64_t>(seed));
+    svm::ArgminConfig config;
+    config.k = k;
+    config.seed = static_cast<std::uint64_t>(seed);
+    const auto noiseless = svm::train_argmin(problem.oracle, problem.points, config);
+    config.noise = {svm::NoiseKind::shots, lemma7_shots};
+    differ += svm::train_argmin(problem.oracle, problem.points, config).index != noiseless.index;
+    config.noise = {svm::NoiseKind::shots, 20};
+    differ_few_shots += svm::train_argmin(problem.oracle, problem.points, config).index != noiseless.index;
+  }
+  EXPECT_LE(wilson(differ, seeds, 2.326, -1), delta / 2) << differ << "/" << seeds;
+  EXPECT_GT(differ_few_shots, seeds / 2) << "with R = 20 the argmin should usually move";
+  RecordProperty("lemma7_differ", std::to_string(differ) + "/" + std::to_string(seeds));
+  RecordProperty("few_shots_differ", std::to_string(differ_few_shots) + "/" + std::to_string(seeds));
+}
+
 TEST(QuantumSvmClassifier, InfiniteShotsEqualNoiselessOnEveryStateAndCandidate) {
   const pqrl::dlp::Group group{BigInt(1019)};
   const BigInt g = group.smallest_generator();
