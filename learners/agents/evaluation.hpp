@@ -1,0 +1,82 @@
+#pragma once
+/// \file
+/// Evaluation of a trained agent in a DLP environment, from the environment itself:
+/// a Monte-Carlo estimate of V(s0) (discounted return from the environment's own
+/// initial-state distribution) with a 95% confidence interval, and the agent's
+/// accuracy as the rewards reveal it (SL-DLP: every step; Cliffwalk-DLP: the first
+/// step of each episode, whose state is uniform; Deterministic-DLP: the test
+/// state). For Cliffwalk-DLP at small p, the exact value of a memoryless policy
+/// from the linear system of Eq. (11), solved directly around the cycle.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "dlp/random.hpp"
+#include "envs/dlp_env.hpp"
+#include "learners/agents/agent.hpp"
+
+namespace pqrl::learners::agents {
+
+/// A sample mean with the half-width of its 95% confidence interval.
+struct MeanCi {
+  double mean = 0.0;
+  /// 1.96 · standard error (normal approximation), or the Wilson half-width for proportions.
+  double half_width = 0.0;
+  /// Lower and upper ends of the interval (Wilson intervals need not be symmetric).
+  double low = 0.0;
+  double high = 0.0;
+  std::uint64_t samples = 0;
+};
+
+/// Mean and normal-approximation 95% interval (1.96 · s/√n, unbiased s); n ≥ 1,
+/// else std::invalid_argument. With n = 1 the half-width is 0.
+MeanCi mean_ci95(const std::vector<double>& samples);
+
+/// Proportion `successes / trials` with its 95% Wilson score interval; trials ≥ 1
+/// and successes ≤ trials, else std::invalid_argument.
+MeanCi wilson_ci95(std::uint64_t successes, std::uint64_t trials);
+
+/// How evaluate_agent runs its episodes.
+struct EvaluationConfig {
+  /// Monte-Carlo episodes (≥ 1).
+  std::uint64_t episodes = 1000;
+  /// Steps after which an episode is cut (Cliffwalk's infinite horizon: γ^max_steps
+  /// bounds the truncation error of the discounted return).
+  std::uint64_t max_steps = 200;
+};
+
+/// Monte-Carlo evaluation of `agent` in `env`.
+struct Evaluation {
+  /// Discounted return per episode: mean and 95% interval.
+  MeanCi value;
+  /// Fraction of correctly labelled states (see the file comment), Wilson interval;
+  /// nullopt when no state was judged.
+  std::optional<MeanCi> accuracy;
+  /// Per-episode discounted returns, in order (Deterministic-DLP's per-instance values).
+  std::vector<double> returns;
+};
+
+/// Runs `config.episodes` episodes: begin_episode(), reset (the first with a seed
+/// drawn from `rng`, then continuing the environment's stream), act until the episode
+/// ends or max_steps. Throws std::invalid_argument when episodes == 0.
+Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config, Rng& rng);
+
+/// Exact Cliffwalk-DLP values of a memoryless policy: `correct[i-1]` = π(f*(i)|i)
+/// for states i = 1 … p−1 in the cliff's order (state p−1 moves on to state 1).
+/// Solves Eq. (11), V(i) = π(i)γ((1−δ)V(i+1) + δ·mean V) − (1−π(i)), exactly in
+/// O(p) by unrolling the cycle; returns V(1 … p−1). Throws std::invalid_argument for
+/// an empty vector, probabilities outside [0, 1], γ or δ outside [0, 1], or
+/// γ = 1 (the system is then singular for the optimal policy).
+std::vector<double> cliffwalk_exact_values(const std::vector<double>& correct, double gamma, double delta);
+
+/// V(s0) = the mean of cliffwalk_exact_values (episodes start uniformly).
+double cliffwalk_exact_value(const std::vector<double>& correct, double gamma, double delta);
+
+/// π(f*(x)|x) for every state x = 1 … p−1 of Z_p^* (p < 2^31): `label(x)` is the
+/// ground truth (the experimenter's, from the concept), `agent` must state
+/// probability_plus_one (else std::invalid_argument naming the agent).
+std::vector<double> correct_probabilities(Agent& agent, std::uint64_t p, const std::function<int(std::uint64_t)>& label);
+
+}  // namespace pqrl::learners::agents
