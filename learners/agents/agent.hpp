@@ -16,6 +16,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "dlp/random.hpp"
 #include "envs/dlp_env.hpp"
 
@@ -68,6 +70,11 @@ class Agent {
   virtual std::optional<double> probability_plus_one(const envs::DlpObservation& observation) {
     return std::nullopt;
   }
+
+  /// What the agent learned, for the results file (e.g. the quantum agent's s' and
+  /// training-set sizes); an empty object by default. Never holds a log of a state
+  /// the agent was not entitled to compute.
+  virtual nlohmann::json describe() const { return nlohmann::json::object(); }
 };
 
 /// A DlpEnv that forwards to another one and counts steps, throwing

@@ -43,32 +43,37 @@ Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfi
   evaluation.returns.reserve(config.episodes);
   std::uint64_t judged = 0;
   std::uint64_t correct = 0;
+  bool policy_stated = true;
   for (std::uint64_t episode = 0; episode < config.episodes; ++episode) {
     agent.begin_episode();
     envs::DlpObservation observation = episode == 0 ? env.reset(rng()) : env.reset();
     double ret = 0.0;
     double discount = 1.0;
     for (std::uint64_t t = 0; t < config.max_steps; ++t) {
+      // Which states' labels measure the accuracy: SL every state (i.i.d. uniform),
+      // Cliffwalk only the uniform initial state, Deterministic the test state.
+      const bool judge = observation.x != 0 && observation.label == 0 && (kind != EnvKind::cliffwalk || t == 0);
+      std::optional<double> plus;
+      if (judge && policy_stated) {
+        plus = agent.probability_plus_one(observation);
+        policy_stated = plus.has_value();
+      }
       const int action = agent.act(observation, rng);
       const envs::DlpStepResult result = env.step(action);
       ret += discount * result.reward;
       discount *= gamma;
-      const bool labelled = observation.label != 0;
-      // Which states' labels measure the accuracy: SL every state (i.i.d. uniform),
-      // Cliffwalk only the uniform initial state, Deterministic the test state.
-      const bool judge = observation.x != 0 && !labelled &&
-                         (kind != EnvKind::cliffwalk || t == 0);
       if (judge) {
-        if (auto label = label_from_reward(kind, action, result.reward, false)) {
-          ++judged;
-          correct += *label == envs::label_of_action(action) ? 1 : 0;
-        }
+        const int label = *label_from_reward(kind, action, result.reward, false);
+        ++judged;
+        correct += label == envs::label_of_action(action) ? 1 : 0;
+        if (plus) evaluation.judged_correct_probability.push_back(label > 0 ? *plus : 1.0 - *plus);
       }
       observation = result.observation;
       if (result.done()) break;
     }
     evaluation.returns.push_back(ret);
   }
+  if (!policy_stated) evaluation.judged_correct_probability.clear();
   evaluation.value = mean_ci95(evaluation.returns);
   if (judged > 0) evaluation.accuracy = wilson_ci95(correct, judged);
   return evaluation;

@@ -56,6 +56,10 @@ struct Evaluation {
   std::optional<MeanCi> accuracy;
   /// Per-episode discounted returns, in order (Deterministic-DLP's per-instance values).
   std::vector<double> returns;
+  /// π(correct action | state) at every judged state, in order, where the agent
+  /// states its policy there (probability_plus_one); empty if it did not at some state.
+  /// In Deterministic-DLP this is each instance's exact value π(f*(x_k)|T, x_k).
+  std::vector<double> judged_correct_probability;
 };
 
 /// Runs `config.episodes` episodes: begin_episode(), reset (the first with a seed

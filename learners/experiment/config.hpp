@@ -1,0 +1,128 @@
+#pragma once
+/// \file
+/// Configuration of the separation experiment: the grid (bits × environment × agent
+/// × seed), the master seed every child seed derives from, and the settings of
+/// each environment and agent. A config is plain JSON; fields left out take the
+/// defaults below, unknown fields are refused (a typo must not silently change a run).
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "learners/agents/agent.hpp"
+
+namespace pqrl::learners::experiment {
+
+/// SL-DLP settings (Lemma 4).
+struct SlSettings {
+  double gamma = 0.9;
+  /// Episode length H.
+  int horizon = 1;
+  /// Interaction budget of learn(), in steps.
+  std::uint64_t train_steps = 2048;
+  /// Monte-Carlo evaluation episodes.
+  std::uint64_t eval_episodes = 1000;
+};
+
+/// Cliffwalk-DLP settings (Lemma 5).
+struct CliffwalkSettings {
+  double gamma = 0.9;
+  /// Slip probability δ.
+  double delta = 0.9;
+  /// Truncation of evaluation episodes (γ^horizon bounds the error: 0.9^200 ≈ 7e-10).
+  std::uint64_t horizon = 200;
+  std::uint64_t train_steps = 2048;
+  std::uint64_t eval_episodes = 500;
+  /// The exact value of Eq. (11) is computed for p below this (all p − 1 states visited).
+  std::uint64_t exact_max_p = 1u << 17;
+};
+
+/// Deterministic-DLP settings (Lemma 6).
+struct DeterministicSettings {
+  /// Training states k of the chain; 0: quantum train_size × segments.
+  std::uint64_t chain = 0;
+  /// Instances (T, x_k) evaluated per cell, one episode each.
+  std::uint64_t instances = 50;
+};
+
+/// The simulated quantum agents (Lemmas 4–6 with the explicit SVM of Appendix J).
+struct QuantumSettings {
+  /// "proposed": train size, k and R from the Theorem 2 calculator's proposal at
+  /// (n, epsilon, delta); "manual": the fields below.
+  std::string parameters = "proposed";
+  double epsilon = 0.01;
+  double delta = 0.1;
+  /// Manual parameters: training-set size per classifier, t (k = n − t·log2 n), noise.
+  std::uint64_t train_size = 512;
+  double t = 2.0;
+  std::string noise = "shots";
+  std::uint64_t shots = 1000000;
+  /// Classifiers in the majority vote: SL and Cliffwalk boosting (O(log 1/δ)),
+  /// Deterministic-DLP's M segments.
+  int votes = 3;
+  /// Cap on the training-set size the calculator may propose (keeps runs bounded).
+  std::uint64_t max_train_size = 4096;
+};
+
+/// The DLP-solving classical agent.
+struct DlpSolverSettings {
+  /// Group operations allowed per discrete log (deterministic per state).
+  std::uint64_t max_group_operations = 1u << 18;
+  /// Labelled states it solves to locate s.
+  std::uint64_t train_size = 32;
+};
+
+/// The REINFORCE-trained DNN on the bits of x.
+struct DnnSettings {
+  std::vector<int> hidden = {16, 16};
+  double learning_rate = 0.01;
+  int batch_size = 10;
+};
+
+/// The whole experiment.
+struct ExperimentConfig {
+  std::uint64_t master_seed = 20211206;
+  std::vector<long> bits = {8, 16, 32, 64, 128};
+  std::vector<agents::EnvKind> envs = {agents::EnvKind::sl, agents::EnvKind::cliffwalk,
+                                       agents::EnvKind::deterministic};
+  std::vector<std::string> agents = {"quantum", "dlp-solver", "random", "tabular", "nearest-neighbour",
+                                     "linear", "dnn"};
+  /// Independent seeds (instances) per (bits, env, agent).
+  int seeds = 2;
+  /// Prime family per environment: "safe" (p = 2q+1, DLP hard) or "smooth" (p − 1
+  /// smooth, DLP easy; Cliffwalk needs it beyond small p, its moves need log(i+1)).
+  std::map<std::string, std::string> primes = {{"sl", "safe"}, {"cliffwalk", "smooth"}, {"deterministic", "safe"}};
+  SlSettings sl;
+  CliffwalkSettings cliffwalk;
+  DeterministicSettings deterministic;
+  QuantumSettings quantum;
+  DlpSolverSettings dlp_solver;
+  DnnSettings dnn;
+};
+
+/// Every agent name the experiment knows.
+const std::vector<std::string>& known_agents();
+
+/// Throws std::invalid_argument naming the first bad field (bits < 8 or > 4096,
+/// unknown agent or prime family, γ/δ out of range, empty lists, seeds < 1, ...).
+void validate(const ExperimentConfig& config);
+
+/// The config as JSON (every field, canonical order).
+nlohmann::json to_json(const ExperimentConfig& config);
+/// Reads a config, taking defaults for missing fields; throws std::invalid_argument
+/// for unknown fields or values of the wrong type, naming them.
+ExperimentConfig config_from_json(const nlohmann::json& json);
+
+/// The embedded default: runs in about two minutes on 2 cores.
+ExperimentConfig default_config();
+
+/// 64-bit FNV-1a of a text (stable across platforms: used for seed streams and hashes).
+std::uint64_t fnv1a(const std::string& text);
+/// Hash of the canonical JSON of everything that affects a cell's result (not the grid
+/// lists): cells are reused on resume and merged only under the same hash.
+std::string settings_hash(const ExperimentConfig& config);
+
+}  // namespace pqrl::learners::experiment

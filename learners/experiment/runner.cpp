@@ -1,0 +1,372 @@
+#include "learners/experiment/runner.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "dlp/random.hpp"
+#include "learners/agents/evaluation.hpp"
+#include "learners/experiment/tables.hpp"
+#include "learners/io/atomic_file.hpp"
+
+namespace pqrl::learners::experiment {
+
+namespace agents = learners::agents;
+using nlohmann::json;
+
+std::string CellKey::id() const {
+  return fmt::format("b{:04d}-{}-{}-s{:02d}", bits, agents::env_kind_name(env), agent, seed_index);
+}
+
+std::vector<CellKey> grid(const ExperimentConfig& config) {
+  std::vector<CellKey> cells;
+  for (long bits : config.bits) {
+    for (auto env : config.envs) {
+      for (const auto& agent : config.agents) {
+        for (int s = 0; s < config.seeds; ++s) cells.push_back({bits, env, agent, s});
+      }
+    }
+  }
+  return cells;
+}
+
+CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key) {
+  CellSeeds seeds;
+  const std::uint64_t by_bits = derive_seed(config.master_seed, static_cast<std::uint64_t>(key.bits));
+  const std::uint64_t by_env = derive_seed(by_bits, fnv1a(std::string(agents::env_kind_name(key.env))));
+  seeds.instance = derive_seed(by_env, static_cast<std::uint64_t>(key.seed_index));
+  seeds.agent = derive_seed(seeds.instance, fnv1a(key.agent));
+  seeds.learn = derive_seed(seeds.agent, 1);
+  seeds.eval = derive_seed(seeds.agent, 2);
+  return seeds;
+}
+
+agents::AgentClass agent_class(const std::string& name) {
+  if (name == "quantum") return agents::AgentClass::quantum;
+  if (name == "dlp-solver") return agents::AgentClass::classical_dlp_solver;
+  return agents::AgentClass::classical;
+}
+
+namespace {
+
+json ci_json(const agents::MeanCi& ci) {
+  return {{"mean", ci.mean}, {"half_width", ci.half_width}, {"low", ci.low}, {"high", ci.high}, {"samples", ci.samples}};
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double as_double(const dlp::BigInt& x) { return NTL::conv<double>(x); }
+
+}  // namespace
+
+json run_cell(const ExperimentConfig& config, const CellKey& key, const InstanceFactory& factory,
+              const std::string& version) {
+  const auto start = std::chrono::steady_clock::now();
+  const CellSeeds seeds = cell_seeds(config, key);
+  auto instance = factory(config, key, seeds.instance);
+  const double setup_seconds = seconds_since(start);
+  const double order = as_double(instance->order());
+
+  agents::CheckInput check;
+  check.kind = key.env;
+  check.agent_class = agent_class(key.agent);
+  check.dlp_hard = instance->dlp_hard();
+  json result;
+  json agent_info;
+  double learn_seconds = 0.0;
+  double eval_seconds = 0.0;
+
+  if (key.env != agents::EnvKind::deterministic) {
+    const bool sl = key.env == agents::EnvKind::sl;
+    const std::uint64_t train_steps = sl ? config.sl.train_steps : config.cliffwalk.train_steps;
+    auto env = instance->make_env(derive_seed(seeds.instance, 1));
+    auto agent = instance->make_agent(key.agent, *env, seeds.agent);
+    Rng learn_rng(seeds.learn);
+    auto t0 = std::chrono::steady_clock::now();
+    agents::BudgetedEnv budgeted(*env, train_steps);
+    agent->learn(budgeted, train_steps, learn_rng);
+    learn_seconds = seconds_since(t0);
+    agent_info = agent->describe();
+    agent_info["train_steps_used"] = budgeted.steps();
+
+    t0 = std::chrono::steady_clock::now();
+    Rng eval_rng(seeds.eval);
+    agents::EvaluationConfig evaluation_config;
+    evaluation_config.episodes = sl ? config.sl.eval_episodes : config.cliffwalk.eval_episodes;
+    evaluation_config.max_steps = sl ? static_cast<std::uint64_t>(config.sl.horizon) : config.cliffwalk.horizon;
+    const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng);
+    check.value = evaluation.value;
+    check.accuracy = evaluation.accuracy;
+    result["value"] = ci_json(evaluation.value);
+    if (evaluation.accuracy) result["accuracy"] = ci_json(*evaluation.accuracy);
+    check.coverage = std::min(1.0, static_cast<double>(train_steps) / order);
+    if (sl) {
+      check.gamma = config.sl.gamma;
+      check.sl_horizon = config.sl.horizon;
+    } else {
+      check.gamma = config.cliffwalk.gamma;
+      check.delta = config.cliffwalk.delta;
+      if (order + 1.0 < static_cast<double>(config.cliffwalk.exact_max_p)) {
+        auto labels = instance->small_labels();
+        const auto probe = agent->probability_plus_one({dlp::BigInt(1), 0});
+        if (labels && probe) {
+          const auto correct = agents::correct_probabilities(*agent, dlp::to_u64(instance->order()) + 1, *labels);
+          double acc = 0.0;
+          for (double c : correct) acc += c;
+          acc /= static_cast<double>(correct.size());
+          check.exact_value = agents::cliffwalk_exact_value(correct, check.gamma, check.delta);
+          check.exact_accuracy = acc;
+          result["exact_value"] = *check.exact_value;
+          result["exact_accuracy"] = acc;
+        }
+      }
+    }
+    eval_seconds = seconds_since(t0);
+  } else {
+    // Lemma 6: each instance (T, x_k) is a new environment of the cell's group and
+    // concept; the agent learns from the chain within the episode (budget 0 before).
+    std::vector<double> returns, exact;
+    bool exact_known = true;
+    auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t i = 0; i < config.deterministic.instances; ++i) {
+      auto env = instance->make_env(derive_seed(seeds.instance, 100 + i));
+      auto agent = instance->make_agent(key.agent, *env, derive_seed(seeds.agent, i));
+      Rng rng(derive_seed(seeds.eval, i));
+      agents::BudgetedEnv budgeted(*env, 0);
+      agent->learn(budgeted, 0, rng);
+      // Walk the chain once: k training steps and the test step.
+      agents::EvaluationConfig one{1, std::uint64_t{1} << 40};
+      const auto evaluation = agents::evaluate_agent(*agent, *env, one, rng);
+      returns.push_back(evaluation.returns.front());
+      if (evaluation.judged_correct_probability.size() == 1) {
+        exact.push_back(evaluation.judged_correct_probability.front());
+      } else {
+        exact_known = false;
+      }
+      if (i == 0) agent_info = agent->describe();
+    }
+    eval_seconds = seconds_since(t0);
+    std::uint64_t wins = 0;
+    for (double r : returns) wins += r == 1.0 ? 1 : 0;
+    check.value = agents::wilson_ci95(wins, returns.size());
+    check.accuracy = check.value;
+    check.gamma = 1.0;
+    result["value"] = ci_json(check.value);
+    result["accuracy"] = ci_json(check.value);
+    if (exact_known) {
+      std::uint64_t ones = 0;
+      double sum = 0.0;
+      for (double v : exact) {
+        ones += v == 1.0 ? 1 : 0;
+        sum += v;
+      }
+      check.fraction_value_one = agents::wilson_ci95(ones, exact.size());
+      result["exact_value"] = sum / static_cast<double>(exact.size());
+      result["fraction_value_one"] = ci_json(*check.fraction_value_one);
+    }
+    const double k = static_cast<double>(instance->describe().value("chain", std::uint64_t{0}));
+    check.coverage = std::min(1.0, k / order);
+  }
+
+  const auto reference = agents::reference_values(key.env, check.gamma, check.sl_horizon);
+  result["v_rand"] = reference.v_rand;
+  result["v_opt"] = reference.v_opt;
+  result["coverage"] = check.coverage;
+  json checks = json::array();
+  bool violated = false;
+  for (const auto& c : agents::lemma_checks(check)) {
+    checks.push_back({{"name", c.name}, {"statement", c.statement}, {"bound", c.bound},
+                      {"kind", c.lower ? "lower" : "upper"}, {"measured", c.measured}, {"violated", c.violated}});
+    violated = violated || c.violated;
+  }
+  result["checks"] = checks;
+  result["violated"] = violated;
+
+  return {
+      {"key", {{"bits", key.bits}, {"env", std::string(agents::env_kind_name(key.env))}, {"agent", key.agent},
+               {"seed_index", key.seed_index}}},
+      {"id", key.id()},
+      {"seeds", {{"master", config.master_seed}, {"instance", seeds.instance}, {"agent", seeds.agent},
+                 {"learn", seeds.learn}, {"eval", seeds.eval}}},
+      {"instance", instance->describe()},
+      {"agent", agent_info},
+      {"agent_class", key.agent == "quantum" ? "quantum" : "classical"},
+      {"result", result},
+      {"settings_hash", settings_hash(config)},
+      {"version", version},
+      {"timing", {{"setup_seconds", setup_seconds}, {"learn_seconds", learn_seconds}, {"eval_seconds", eval_seconds},
+                  {"total_seconds", seconds_since(start)}}},
+  };
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto fail = [&] {
+    return std::invalid_argument(fmt::format("learners::experiment::parse_shard: '{}' is not i/N with 0 <= i < N", text));
+  };
+  if (slash == std::string::npos) throw fail();
+  try {
+    std::size_t used_i = 0, used_n = 0;
+    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+    const int i = std::stoi(a, &used_i);
+    const int n = std::stoi(b, &used_n);
+    if (used_i != a.size() || used_n != b.size() || n < 1 || i < 0 || i >= n) throw fail();
+    return {i, n};
+  } catch (const std::logic_error&) {
+    throw fail();
+  }
+}
+
+namespace {
+
+std::filesystem::path cell_path(const std::filesystem::path& out, const CellKey& key) {
+  return out / "cells" / (key.id() + ".json");
+}
+
+// A finished cell of this config, or nullopt (missing, torn, or another config's).
+std::optional<json> load_cell(const std::filesystem::path& path, const std::string& hash) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  try {
+    json cell = json::parse(io::read_file(path));
+    if (cell.value("settings_hash", "") != hash) return std::nullopt;
+    return cell;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory, const RunOptions& options) {
+  validate(config);
+  if (options.jobs < 1) throw std::invalid_argument(fmt::format("learners::experiment::run_experiment: jobs {} < 1", options.jobs));
+  if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count) {
+    throw std::invalid_argument(fmt::format("learners::experiment::run_experiment: shard {}/{} invalid",
+                                            options.shard_index, options.shard_count));
+  }
+  const std::string hash = settings_hash(config);
+  const auto config_file = options.out / "config.json";
+  if (std::filesystem::exists(config_file)) {
+    const json previous = json::parse(io::read_file(config_file));
+    if (previous.value("settings_hash", "") != hash) {
+      throw std::invalid_argument(fmt::format(
+          "learners::experiment::run_experiment: '{}' holds results of other settings (hash {} vs {}); use another --out",
+          options.out.string(), previous.value("settings_hash", ""), hash));
+    }
+  }
+  io::write_file_atomically(config_file, json{{"config", to_json(config)}, {"settings_hash", hash},
+                                              {"version", options.version}}.dump(2) + "\n");
+
+  const auto all = grid(config);
+  std::vector<CellKey> mine;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index) mine.push_back(all[i]);
+  }
+  RunSummary summary;
+  summary.cells_in_shard = mine.size();
+
+  std::vector<CellKey> todo;
+  std::size_t done = 0;
+  for (const auto& key : mine) {
+    if (load_cell(cell_path(options.out, key), hash)) {
+      ++summary.reused;
+      ++done;
+      if (options.progress) options.progress(done, mine.size(), key, 0.0, true);
+    } else {
+      todo.push_back(key);
+    }
+  }
+  if (options.max_new_cells > 0 && todo.size() > options.max_new_cells) todo.resize(options.max_new_cells);
+
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      {
+        std::lock_guard lock(mutex);
+        if (failure) return;
+      }
+      try {
+        const json cell = run_cell(config, todo[i], factory, options.version);
+        io::write_file_atomically(cell_path(options.out, todo[i]), cell.dump(2) + "\n");
+        std::lock_guard lock(mutex);
+        ++done;
+        ++summary.ran;
+        if (options.progress) {
+          options.progress(done, mine.size(), todo[i], cell["timing"]["total_seconds"].get<double>(), false);
+        }
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int jobs = std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1)));
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  std::vector<json> cells;
+  for (const auto& key : mine) {
+    if (auto cell = load_cell(cell_path(options.out, key), hash)) cells.push_back(std::move(*cell));
+  }
+  summary.complete = cells.size() == mine.size();
+  write_tables(results_document(config, std::move(cells)), options.out);
+  return summary;
+}
+
+json merge_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out) {
+  if (dirs.empty()) throw std::invalid_argument("learners::experiment::merge_results: no directories");
+  std::optional<ExperimentConfig> config;
+  std::string hash;
+  std::map<std::string, json> cells;
+  for (const auto& dir : dirs) {
+    const auto file = dir / "config.json";
+    if (!std::filesystem::exists(file)) {
+      throw std::invalid_argument(fmt::format("learners::experiment::merge_results: '{}' has no config.json", dir.string()));
+    }
+    const json saved = json::parse(io::read_file(file));
+    const std::string this_hash = saved.value("settings_hash", "");
+    if (!config) {
+      config = config_from_json(saved.at("config"));
+      hash = this_hash;
+    } else if (this_hash != hash) {
+      throw std::invalid_argument(fmt::format(
+          "learners::experiment::merge_results: '{}' was run with other settings (hash {} vs {} of '{}')", dir.string(),
+          this_hash, hash, dirs.front().string()));
+    }
+    for (const auto& key : grid(*config)) {
+      if (auto cell = load_cell(cell_path(dir, key), hash)) cells.emplace(key.id(), std::move(*cell));
+    }
+  }
+  std::vector<json> list;
+  for (auto& [id, cell] : cells) list.push_back(std::move(cell));
+  json document = results_document(*config, std::move(list));
+  if (out != dirs.front() || !std::filesystem::exists(out / "config.json")) {
+    io::write_file_atomically(out / "config.json", json{{"config", to_json(*config)}, {"settings_hash", hash},
+                                                        {"version", document.value("version", "")}}.dump(2) + "\n");
+  }
+  // The merged directory is itself a complete run directory (it can be merged or resumed again).
+  for (const auto& cell : document.at("cells")) {
+    const auto path = out / "cells" / (cell.at("id").get<std::string>() + ".json");
+    if (!load_cell(path, hash)) io::write_file_atomically(path, cell.dump(2) + "\n");
+  }
+  write_tables(document, out);
+  return document;
+}
+
+}  // namespace pqrl::learners::experiment

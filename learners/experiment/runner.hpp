@@ -1,0 +1,130 @@
+#pragma once
+/// \file
+/// The separation experiment's runner: the grid of (bits × env × agent × seed) cells
+/// in a fixed order, one master seed from which every child seed derives (recorded
+/// in each cell's result), one result file per cell written atomically (so an
+/// interrupted run resumes without redoing finished cells), shards (cell index mod N)
+/// for job arrays, and the merge of shard directories into the same tables.
+///
+/// Seeds: instance = derive(derive(derive(master, bits), fnv1a(env)), seed index), so
+/// all agents of one (bits, env, seed) face the same instance; agent = derive(instance,
+/// fnv1a(agent name)); learn, eval = derive(agent, 1), derive(agent, 2). Adding an
+/// agent, a bit size or a seed to the grid changes no other cell's seeds.
+///
+/// A cell's JSON is identical bit for bit across runs, thread counts and shardings,
+/// except the fields under "timing" (wall-clock seconds).
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "envs/dlp_env.hpp"
+#include "learners/agents/agent.hpp"
+#include "learners/agents/lemma_checks.hpp"
+#include "learners/experiment/config.hpp"
+
+namespace pqrl::learners::experiment {
+
+/// One cell of the grid.
+struct CellKey {
+  long bits = 8;
+  agents::EnvKind env = agents::EnvKind::sl;
+  std::string agent;
+  int seed_index = 0;
+  /// File-name id, e.g. "b032-cliffwalk-quantum-s01".
+  std::string id() const;
+  friend bool operator==(const CellKey&, const CellKey&) = default;
+};
+
+/// Every cell of the config's grid in canonical order (bits, env, agent, seed).
+std::vector<CellKey> grid(const ExperimentConfig& config);
+
+/// The child seeds of one cell (see the file comment).
+struct CellSeeds {
+  std::uint64_t instance = 0;
+  std::uint64_t agent = 0;
+  std::uint64_t learn = 0;
+  std::uint64_t eval = 0;
+};
+CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key);
+
+/// One environment instance family of a cell: a group (p, g) and a concept s, fixed
+/// for the cell, from which environments are made (Deterministic-DLP: a fresh chain
+/// (T, x_k) per seed, same group and concept).
+class Instance {
+ public:
+  virtual ~Instance() = default;
+  /// p, g, the prime family, the concept s, settings: written into the results.
+  virtual nlohmann::json describe() const = 0;
+  /// p − 1 (the number of states), for coverage and exact evaluation.
+  virtual dlp::BigInt order() const = 0;
+  /// True when this instance's discrete logs are beyond the DLP-solving agent's
+  /// budget (a safe prime beyond its reach).
+  virtual bool dlp_hard() const = 0;
+  /// A new environment of this family, seeded with `seed`.
+  virtual std::unique_ptr<envs::DlpEnv> make_env(std::uint64_t seed) = 0;
+  /// The agent `name` for `env` (quantum agents get their simulation oracle on env).
+  virtual std::unique_ptr<agents::Agent> make_agent(const std::string& name, envs::DlpEnv& env, std::uint64_t seed) = 0;
+  /// f*(x) for x ∈ [1, p−1] (the experimenter's ground truth, for the exact value),
+  /// or nullopt where p is too large for it.
+  virtual std::optional<std::function<int(std::uint64_t)>> small_labels() = 0;
+};
+
+/// Builds instances: the experiment's connection to envs/ and the agents.
+using InstanceFactory =
+    std::function<std::unique_ptr<Instance>(const ExperimentConfig&, const CellKey&, std::uint64_t instance_seed)>;
+
+/// Whether an agent name denotes a simulated quantum agent, the DLP solver, or another classical agent.
+agents::AgentClass agent_class(const std::string& name);
+
+/// Runs one cell and returns its result (see the file comment for what it holds).
+nlohmann::json run_cell(const ExperimentConfig& config, const CellKey& key, const InstanceFactory& factory,
+                        const std::string& version);
+
+/// Options of run_experiment.
+struct RunOptions {
+  /// Output directory: cells/<id>.json, config.json, results.{json,csv}, summary.csv, table.txt.
+  std::filesystem::path out;
+  /// Worker threads (≥ 1); results do not depend on it.
+  int jobs = 1;
+  /// Shard i of n (0 ≤ i < n): runs the cells whose grid index ≡ i mod n.
+  int shard_index = 0;
+  int shard_count = 1;
+  /// Stop after running this many new cells (0: no limit); for time-sliced jobs and tests.
+  std::uint64_t max_new_cells = 0;
+  /// Version string recorded in every result.
+  std::string version;
+  /// Called after every finished cell: (done, total, cell key, seconds, reused).
+  std::function<void(std::size_t, std::size_t, const CellKey&, double, bool)> progress;
+};
+
+/// What run_experiment did.
+struct RunSummary {
+  std::size_t cells_in_shard = 0;
+  std::size_t reused = 0;
+  std::size_t ran = 0;
+  /// True when every cell of the shard has a result.
+  bool complete = false;
+};
+
+/// Runs (or resumes) the shard of the grid, then writes the tables of all cells of
+/// the shard found in `options.out`. Throws std::invalid_argument for a bad shard or
+/// jobs, and when out/config.json holds a different config (different settings hash).
+RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory, const RunOptions& options);
+
+/// Parses "i/N" (0 ≤ i < N); throws std::invalid_argument naming the text.
+std::pair<int, int> parse_shard(const std::string& text);
+
+/// Reads every cell result of `dirs` (their cells/ folders; files that do not parse
+/// are ignored, they are cells an interrupted run left unfinished), checks that the
+/// dirs share one settings hash (else std::invalid_argument naming the dirs), and
+/// writes the tables into `out`. Returns the merged results document.
+nlohmann::json merge_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out);
+
+}  // namespace pqrl::learners::experiment
