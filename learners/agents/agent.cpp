@@ -65,8 +65,6 @@ envs::DlpStepResult BudgetedEnv::step(int action) {
   return env_.step(action);
 }
 
-std::optional<dlp::BigInt> BudgetedEnv::recorded_log(const dlp::BigInt& x) const {
-  return envs::SimulationOracleAccess::recorded_log(env_, x);
-}
+std::optional<dlp::BigInt> BudgetedEnv::recorded_log(const dlp::BigInt&) const { return std::nullopt; }
 
 }  // namespace pqrl::learners::agents

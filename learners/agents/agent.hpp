@@ -79,8 +79,10 @@ class Agent {
 
 /// A DlpEnv that forwards to another one and counts steps, throwing
 /// std::logic_error on the step beyond its budget, so that an agent's learn() can
-/// not exceed the interaction it was given. It forwards the environment's record of
-/// logs unchanged (wrapping neither adds nor removes a reader of it).
+/// not exceed the interaction it was given. It does not forward the environment's
+/// record of logs (its recorded_log answers nullopt): a quantum agent's simulation
+/// oracle is attached to the real environment when the agent is made, so the
+/// oracle stays the record's only reader.
 class BudgetedEnv final : public envs::DlpEnv {
  public:
   /// Wraps `env` (not owned; must outlive this object) with a cap of `budget` steps.

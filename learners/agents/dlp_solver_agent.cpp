@@ -1,0 +1,123 @@
+#include "learners/agents/dlp_solver_agent.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "dlp/dlog.hpp"
+#include "learners/agents/collect.hpp"
+
+namespace pqrl::learners::agents {
+
+std::size_t fit_half_interval(const std::vector<dlp::BigInt>& logs, const std::vector<int>& labels,
+                              const dlp::BigInt& order) {
+  if (logs.empty() || logs.size() != labels.size()) {
+    throw std::invalid_argument(fmt::format("learners::agents::fit_half_interval: {} logs, {} labels", logs.size(),
+                                            labels.size()));
+  }
+  const dlp::BigInt half = order / 2;
+  std::size_t best = 0;
+  std::size_t best_mistakes = logs.size() + 1;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    std::size_t mistakes = 0;
+    for (std::size_t j = 0; j < logs.size(); ++j) {
+      dlp::BigInt offset = logs[j] - logs[i];
+      if (offset < 0) offset += order;
+      const int predicted = offset < half ? +1 : -1;
+      mistakes += predicted != labels[j] ? 1 : 0;
+    }
+    if (mistakes < best_mistakes) {
+      best_mistakes = mistakes;
+      best = i;
+    }
+  }
+  return best;
+}
+
+DlpSolverAgent::DlpSolverAgent(dlp::Group group, dlp::BigInt g, DlpSolverConfig config)
+    : group_(std::move(group)), g_(std::move(g)), config_(config) {
+  if (config_.max_group_operations == 0 || config_.train_size == 0) {
+    throw std::invalid_argument(fmt::format("learners::agents::DlpSolverAgent: budget {} and train_size {} must be >= 1",
+                                            config_.max_group_operations, config_.train_size));
+  }
+  if (!group_.is_generator(g_)) {
+    throw std::domain_error(fmt::format("learners::agents::DlpSolverAgent: g = {} does not generate Z_p^*",
+                                        dlp::to_string(g_)));
+  }
+}
+
+std::optional<dlp::BigInt> DlpSolverAgent::solve(const dlp::BigInt& x) {
+  if (auto it = cache_.find(x); it != cache_.end()) return it->second;
+  ++attempted_;
+  auto y = dlp::dlog_with_budget(group_, g_, x, config_.max_group_operations, config_.seed);
+  if (y) ++solved_;
+  cache_.emplace(x, y);
+  return y;
+}
+
+void DlpSolverAgent::fit(const std::vector<LabelledState>& examples) {
+  std::vector<dlp::BigInt> logs;
+  std::vector<int> labels;
+  // At most train_size attempts: on a hard instance every attempt spends the full budget.
+  for (std::size_t i = 0; i < examples.size() && i < config_.train_size; ++i) {
+    if (auto y = solve(examples[i].x)) {
+      logs.push_back(*y);
+      labels.push_back(examples[i].label);
+    }
+  }
+  if (logs.empty()) {
+    gave_up_ = true;
+    s_prime_.reset();
+    return;
+  }
+  s_prime_ = logs[fit_half_interval(logs, labels, group_.order())];
+}
+
+void DlpSolverAgent::learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) {
+  const EnvKind kind = env_kind(env);
+  deterministic_ = kind == EnvKind::deterministic;
+  if (deterministic_) return;
+  CollectOptions options;
+  options.max_examples = config_.train_size;
+  options.distinct = true;
+  options.first_step_only = kind == EnvKind::cliffwalk;
+  fit(collect_labelled_states(env, step_budget, rng, options));
+}
+
+void DlpSolverAgent::begin_episode() {
+  if (!deterministic_) return;
+  chain_.clear();
+  s_prime_.reset();
+  gave_up_ = false;
+}
+
+std::optional<double> DlpSolverAgent::probability_plus_one(const envs::DlpObservation& observation) {
+  if (observation.label != 0) return observation.label > 0 ? 1.0 : 0.0;
+  if (observation.x == 0) return 0.5;
+  if (deterministic_ && !s_prime_ && !gave_up_ && !chain_.empty()) fit(chain_);
+  if (!s_prime_ || gave_up_) return 0.5;
+  const auto y = solve(observation.x);
+  if (!y) return 0.5;
+  dlp::BigInt offset = *y - *s_prime_;
+  if (offset < 0) offset += group_.order();
+  return offset < group_.order() / 2 ? 1.0 : 0.0;
+}
+
+int DlpSolverAgent::act(const envs::DlpObservation& observation, Rng& rng) {
+  if (observation.label != 0) {
+    chain_.push_back({observation.x, observation.label});
+    return envs::action_of_label(observation.label);
+  }
+  const double plus = *probability_plus_one(observation);
+  if (plus == 1.0) return envs::action_plus_one;
+  if (plus == 0.0) return envs::action_minus_one;
+  return static_cast<int>(uniform_below(rng, 2));
+}
+
+nlohmann::json DlpSolverAgent::describe() const {
+  return {{"max_group_operations", config_.max_group_operations}, {"train_size", config_.train_size},
+          {"logs_attempted", attempted_}, {"logs_solved", solved_}, {"gave_up", gave_up_},
+          {"s_prime", s_prime_ ? dlp::to_string(*s_prime_) : std::string()}};
+}
+
+}  // namespace pqrl::learners::agents
