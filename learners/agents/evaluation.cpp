@@ -79,63 +79,6 @@ Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfi
   return evaluation;
 }
 
-std::vector<double> cliffwalk_exact_values(const std::vector<double>& correct, double gamma, double delta) {
-  const char* who = "learners::agents::cliffwalk_exact_values";
-  if (correct.empty()) throw std::invalid_argument(fmt::format("{}: no states", who));
-  if (!(gamma >= 0.0 && gamma < 1.0)) throw std::invalid_argument(fmt::format("{}: gamma {} outside [0, 1)", who, gamma));
-  if (!(delta >= 0.0 && delta <= 1.0)) throw std::invalid_argument(fmt::format("{}: delta {} outside [0, 1]", who, delta));
-  for (std::size_t i = 0; i < correct.size(); ++i) {
-    if (!(correct[i] >= 0.0 && correct[i] <= 1.0)) {
-      throw std::invalid_argument(fmt::format("{}: probability {} of state {} outside [0, 1]", who, correct[i], i + 1));
-    }
-  }
-  // Eq. (11): V_i = a_i V_{i+1} + c_i m + b_i with m = mean V, indices cyclic.
-  // Write every V_i = A_i + B_i m. Around the cycle V_1 = P V_1 + Σ_j w_j e_j with
-  // w_j = Π_{i<j} a_i, P = Π a_i ≤ γ^N < 1, e_j = c_j m + b_j; then walk back.
-  const std::size_t n = correct.size();
-  std::vector<double> a(n), c(n), b(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    a[i] = correct[i] * gamma * (1.0 - delta);
-    c[i] = correct[i] * gamma * delta;
-    b[i] = -(1.0 - correct[i]);
-  }
-  double weight = 1.0, sum_a = 0.0, sum_b = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
-    sum_a += weight * b[j];
-    sum_b += weight * c[j];
-    weight *= a[j];
-  }
-  const double one_minus_p = 1.0 - weight;
-  std::vector<double> big_a(n), big_b(n);
-  big_a[0] = sum_a / one_minus_p;
-  big_b[0] = sum_b / one_minus_p;
-  double next_a = big_a[0], next_b = big_b[0];  // V_{i+1} for i = n-1 is V_1
-  for (std::size_t i = n; i-- > 1;) {
-    big_a[i] = a[i] * next_a + b[i];
-    big_b[i] = a[i] * next_b + c[i];
-    next_a = big_a[i];
-    next_b = big_b[i];
-  }
-  double mean_a = 0.0, mean_b = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mean_a += big_a[i];
-    mean_b += big_b[i];
-  }
-  mean_a /= static_cast<double>(n);
-  mean_b /= static_cast<double>(n);
-  const double m = mean_a / (1.0 - mean_b);
-  std::vector<double> values(n);
-  for (std::size_t i = 0; i < n; ++i) values[i] = big_a[i] + big_b[i] * m;
-  return values;
-}
-
-double cliffwalk_exact_value(const std::vector<double>& correct, double gamma, double delta) {
-  const auto values = cliffwalk_exact_values(correct, gamma, delta);
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
-}
-
 std::vector<double> correct_probabilities(Agent& agent, std::uint64_t p,
                                           const std::function<int(std::uint64_t)>& label) {
   if (p < 3 || p >= (std::uint64_t{1} << 31)) {

@@ -5,8 +5,8 @@
 /// initial-state distribution) with a 95% confidence interval, and the agent's
 /// accuracy as the rewards reveal it (SL-DLP: every step; Cliffwalk-DLP: the first
 /// step of each episode, whose state is uniform; Deterministic-DLP: the test
-/// state). For Cliffwalk-DLP at small p, the exact value of a memoryless policy
-/// from the linear system of Eq. (11), solved directly around the cycle.
+/// state). For Cliffwalk-DLP at small p, correct_probabilities gives π(f*(i)|i) over
+/// the whole cliff for the exact value of Eq. (11) (envs::cliffwalk_exact_values).
 
 #include <cstdint>
 #include <functional>
@@ -66,17 +66,6 @@ struct Evaluation {
 /// drawn from `rng`, then continuing the environment's stream), act until the episode
 /// ends or max_steps. Throws std::invalid_argument when episodes == 0.
 Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config, Rng& rng);
-
-/// Exact Cliffwalk-DLP values of a memoryless policy: `correct[i-1]` = π(f*(i)|i)
-/// for states i = 1 … p−1 in the cliff's order (state p−1 moves on to state 1).
-/// Solves Eq. (11), V(i) = π(i)γ((1−δ)V(i+1) + δ·mean V) − (1−π(i)), exactly in
-/// O(p) by unrolling the cycle; returns V(1 … p−1). Throws std::invalid_argument for
-/// an empty vector, probabilities outside [0, 1], γ or δ outside [0, 1], or
-/// γ = 1 (the system is then singular for the optimal policy).
-std::vector<double> cliffwalk_exact_values(const std::vector<double>& correct, double gamma, double delta);
-
-/// V(s0) = the mean of cliffwalk_exact_values (episodes start uniformly).
-double cliffwalk_exact_value(const std::vector<double>& correct, double gamma, double delta);
 
 /// π(f*(x)|x) for every state x = 1 … p−1 of Z_p^* (p < 2^31): `label(x)` is the
 /// ground truth (the experimenter's, from the concept), `agent` must state

@@ -5,26 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "envs/dlp/cliffwalk_value.hpp"
+
 namespace pqrl::learners::agents {
-
-double cliffwalk_v_rand(double gamma) { return -1.0 / (2.0 - gamma); }
-
-double cliffwalk_upper_bound(double accuracy, double gamma, double delta) {
-  const double denominator = 1.0 - accuracy * gamma * delta;
-  if (denominator <= 0.0) return 0.0;  // Acc·γ·δ = 1: only the trivial bound V ≤ 0
-  return (accuracy - 1.0) / denominator;
-}
-
-double cliffwalk_lower_bound(double accuracy, double gamma) {
-  if (!(gamma < 1.0)) {
-    throw std::invalid_argument(fmt::format("learners::agents::cliffwalk_lower_bound: gamma {} is not < 1", gamma));
-  }
-  return (accuracy - 1.0) / (1.0 - gamma);
-}
-
-double cliffwalk_advantage_bound(double accuracy, double delta, double gamma) {
-  return (accuracy - 1.0) / (1.0 - delta * gamma * accuracy) + 1.0 / (2.0 - gamma);
-}
 
 double sl_horizon_factor(double gamma, int horizon) {
   double factor = 0.0, discount = 1.0;
@@ -38,7 +21,7 @@ double sl_horizon_factor(double gamma, int horizon) {
 ReferenceValues reference_values(EnvKind kind, double gamma, int sl_horizon) {
   switch (kind) {
     case EnvKind::sl: return {0.0, sl_horizon_factor(gamma, sl_horizon)};
-    case EnvKind::cliffwalk: return {cliffwalk_v_rand(gamma), 0.0};
+    case EnvKind::cliffwalk: return {envs::cliffwalk_random_value(gamma), 0.0};
     case EnvKind::deterministic: return {0.5, 1.0};
   }
   return {};
@@ -59,8 +42,10 @@ std::vector<BoundCheck> lemma_checks(const CheckInput& in) {
   std::vector<BoundCheck> checks;
   const ReferenceValues ref = reference_values(in.kind, in.gamma, in.sl_horizon);
   const bool quantum = in.agent_class == AgentClass::quantum;
-  const bool solver_easy = in.agent_class == AgentClass::classical_dlp_solver && !in.dlp_hard;
-  const bool classical_hard = in.agent_class != AgentClass::quantum && !solver_easy && in.coverage <= 0.01;
+  const bool solver = in.agent_class == AgentClass::classical_dlp_solver;
+  const bool solver_easy = solver && in.dlp_easy;
+  const bool classical_hard = in.coverage <= 0.01 && (in.agent_class == AgentClass::classical ||
+                                                      (solver && in.dlp_hard && !in.dlp_easy));
   const double v = in.value.mean;
   const char* who = quantum ? "quantum" : "dlp_solver";
 
@@ -90,8 +75,8 @@ std::vector<BoundCheck> lemma_checks(const CheckInput& in) {
       if (in.gamma < 1.0) {
         if (in.exact_value && in.exact_accuracy) {
           const double acc = *in.exact_accuracy;
-          const double u = cliffwalk_upper_bound(acc, in.gamma, in.delta);
-          const double l = cliffwalk_lower_bound(acc, in.gamma);
+          const double u = envs::cliffwalk_upper_bound(acc, in.gamma, in.delta);
+          const double l = envs::cliffwalk_lower_bound(acc, in.gamma);
           // Exact values: a violation beyond rounding is a bug, not noise.
           checks.push_back(upper("eq12.exact", fmt::format("V_exact <= (Acc-1)/(1-Acc*g*d) = {:.6g}", u), u,
                                  *in.exact_value, *in.exact_value - 1e-9));
@@ -100,14 +85,14 @@ std::vector<BoundCheck> lemma_checks(const CheckInput& in) {
         }
         if (in.accuracy) {
           // Both bounds increase with Acc: compare with the bound at the interval's far end.
-          const double u = cliffwalk_upper_bound(in.accuracy->high, in.gamma, in.delta);
-          const double l = cliffwalk_lower_bound(in.accuracy->low, in.gamma);
+          const double u = envs::cliffwalk_upper_bound(in.accuracy->high, in.gamma, in.delta);
+          const double l = envs::cliffwalk_lower_bound(in.accuracy->low, in.gamma);
           checks.push_back(upper("eq12", fmt::format("V <= (Acc-1)/(1-Acc*g*d) = {:.4g} at Acc = {:.4g}",
-                                                     cliffwalk_upper_bound(in.accuracy->mean, in.gamma, in.delta),
+                                                     envs::cliffwalk_upper_bound(in.accuracy->mean, in.gamma, in.delta),
                                                      in.accuracy->mean),
                                  u, v, in.value.low));
           checks.push_back(lower("eq13", fmt::format("V >= (Acc-1)/(1-g) = {:.4g} at Acc = {:.4g}",
-                                                     cliffwalk_lower_bound(in.accuracy->mean, in.gamma), in.accuracy->mean),
+                                                     envs::cliffwalk_lower_bound(in.accuracy->mean, in.gamma), in.accuracy->mean),
                                  l, v, in.value.high));
         }
       }

@@ -16,6 +16,7 @@
 ///    and Deterministic the lemmas bound the advantage by 1/poly(n), for which we use
 ///    the operational threshold V ≤ V_rand + 0.1·F (SL) and V ≤ 1/2 + 0.1
 ///    (Deterministic), stated as such in the output.
+/// The Appendix H formulas themselves are envs/dlp/cliffwalk_value.hpp's.
 
 #include <optional>
 #include <string>
@@ -25,15 +26,6 @@
 #include "learners/agents/evaluation.hpp"
 
 namespace pqrl::learners::agents {
-
-/// Appendix H: V_rand(s0) = −1/(2−γ) of the uniformly random policy in Cliffwalk-DLP.
-double cliffwalk_v_rand(double gamma);
-/// Eq. (12): V(s0) ≤ (Acc − 1)/(1 − Acc·γ·δ) (for Acc·γ·δ < 1; else 0).
-double cliffwalk_upper_bound(double accuracy, double gamma, double delta);
-/// Eq. (13): V(s0) ≥ (Acc − 1)/(1 − γ), γ < 1 (std::invalid_argument otherwise).
-double cliffwalk_lower_bound(double accuracy, double gamma);
-/// Eq. (14): g(x, δ, γ) = (x − 1)/(1 − δγx) + 1/(2 − γ), the classical advantage bound.
-double cliffwalk_advantage_bound(double accuracy, double delta, double gamma);
 
 /// F = Σ_{t<H} γ^t, the factor by which H-step SL-DLP values scale (Lemma 4's note).
 double sl_horizon_factor(double gamma, int horizon);
@@ -59,9 +51,14 @@ struct CheckInput {
   int sl_horizon = 1;
   /// Fraction of the p − 1 states a classical agent can have seen (≥ 0).
   double coverage = 0.0;
-  /// True when discrete logs of this instance are beyond a classical agent's budget
-  /// (safe prime of ≥ 64 bits): the classical-hardness bounds apply to the DLP solver too.
+  /// True when discrete logs of this instance are far beyond the DLP-solving agent's
+  /// budget (safe prime, expected rho work ≥ 8× the budget): the classical-hardness
+  /// bounds apply to it too.
   bool dlp_hard = true;
+  /// True when they are far within it (smooth p − 1, or expected work ≤ budget/8):
+  /// the DLP solver is then expected to reach the quantum agents' values. Neither
+  /// flag in between (no check for the DLP solver there).
+  bool dlp_easy = false;
   MeanCi value;
   std::optional<MeanCi> accuracy;
   std::optional<double> exact_value;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "dlp/random.hpp"
+#include "envs/dlp/cliffwalk_value.hpp"
 #include "learners/agents/evaluation.hpp"
 #include "learners/experiment/tables.hpp"
 #include "learners/io/atomic_file.hpp"
@@ -78,6 +79,7 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
   check.kind = key.env;
   check.agent_class = agent_class(key.agent);
   check.dlp_hard = instance->dlp_hard();
+  check.dlp_easy = instance->dlp_easy();
   json result;
   json agent_info;
   double learn_seconds = 0.0;
@@ -118,13 +120,11 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
         const auto probe = agent->probability_plus_one({dlp::BigInt(1), 0});
         if (labels && probe) {
           const auto correct = agents::correct_probabilities(*agent, dlp::to_u64(instance->order()) + 1, *labels);
-          double acc = 0.0;
-          for (double c : correct) acc += c;
-          acc /= static_cast<double>(correct.size());
-          check.exact_value = agents::cliffwalk_exact_value(correct, check.gamma, check.delta);
-          check.exact_accuracy = acc;
-          result["exact_value"] = *check.exact_value;
-          result["exact_accuracy"] = acc;
+          const auto exact = envs::cliffwalk_exact_values(correct, check.gamma, check.delta);
+          check.exact_value = exact.initial_value;
+          check.exact_accuracy = exact.accuracy;
+          result["exact_value"] = exact.initial_value;
+          result["exact_accuracy"] = exact.accuracy;
         }
       }
     }

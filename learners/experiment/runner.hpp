@@ -64,9 +64,11 @@ class Instance {
   virtual nlohmann::json describe() const = 0;
   /// p − 1 (the number of states), for coverage and exact evaluation.
   virtual dlp::BigInt order() const = 0;
-  /// True when this instance's discrete logs are beyond the DLP-solving agent's
+  /// True when this instance's discrete logs are far beyond the DLP-solving agent's
   /// budget (a safe prime beyond its reach).
   virtual bool dlp_hard() const = 0;
+  /// True when they are far within it (smooth p − 1, or small p).
+  virtual bool dlp_easy() const = 0;
   /// A new environment of this family, seeded with `seed`.
   virtual std::unique_ptr<envs::DlpEnv> make_env(std::uint64_t seed) = 0;
   /// The agent `name` for `env` (quantum agents get their simulation oracle on env).

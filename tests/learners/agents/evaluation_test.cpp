@@ -1,15 +1,14 @@
-// Evaluation: confidence intervals against published values, the exact Cliffwalk
-// value (Eq. 11) against a dense linear solve and closed forms, and Monte-Carlo
-// estimates from the environment against the exact value.
+// Evaluation: confidence intervals against published values, and Monte-Carlo
+// estimates from the environment against the exact value of Eq. (11).
 #include "learners/agents/evaluation.hpp"
 
-#include <Eigen/Dense>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
+#include "envs/dlp/cliffwalk_value.hpp"
 #include "learners/agents/classical_baselines.hpp"
 #include "tests/learners/agents/tiny_dlp_env.hpp"
 
@@ -41,55 +40,6 @@ TEST(WilsonCi95, PublishedIntervals) {
   EXPECT_THROW(agents::wilson_ci95(3, 2), std::invalid_argument);
 }
 
-// Eq. (11) written as a dense system (I − M) V = b and solved by LU.
-std::vector<double> dense_cliffwalk(const std::vector<double>& pi, double gamma, double delta) {
-  const int n = static_cast<int>(pi.size());
-  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
-  Eigen::VectorXd b(n);
-  for (int i = 0; i < n; ++i) {
-    a(i, (i + 1) % n) -= pi[i] * gamma * (1 - delta);
-    for (int j = 0; j < n; ++j) a(i, j) -= pi[i] * gamma * delta / n;
-    b[i] = -(1 - pi[i]);
-  }
-  const Eigen::VectorXd v = a.partialPivLu().solve(b);
-  return std::vector<double>(v.data(), v.data() + n);
-}
-
-TEST(CliffwalkExact, MatchesADenseSolve) {
-  Rng rng(11);
-  for (double delta : {0.0, 0.3, 0.86, 1.0}) {
-    std::vector<double> pi(82);
-    for (double& x : pi) x = pqrl::uniform01(rng);
-    pi[5] = 1.0;
-    pi[6] = 0.0;
-    const auto fast = agents::cliffwalk_exact_values(pi, 0.9, delta);
-    const auto dense = dense_cliffwalk(pi, 0.9, delta);
-    for (std::size_t i = 0; i < pi.size(); ++i) EXPECT_NEAR(fast[i], dense[i], 1e-12) << delta << " " << i;
-  }
-}
-
-TEST(CliffwalkExact, ClosedForms) {
-  const std::vector<double> half(100, 0.5), one(100, 1.0), zero(100, 0.0);
-  for (double gamma : {0.0, 0.5, 0.9}) {
-    // V_rand = −1/(2−γ) (Appendix H.3), V_opt = 0, always wrong: −1.
-    EXPECT_NEAR(agents::cliffwalk_exact_value(half, gamma, 0.86), -1.0 / (2.0 - gamma), 1e-14);
-    EXPECT_NEAR(agents::cliffwalk_exact_value(one, gamma, 0.86), 0.0, 1e-14);
-    EXPECT_NEAR(agents::cliffwalk_exact_value(zero, gamma, 0.86), -1.0, 1e-14);
-  }
-}
-
-TEST(CliffwalkExact, BadInputNamesIt) {
-  try {
-    agents::cliffwalk_exact_values({0.5, 1.5}, 0.9, 0.9);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("probability 1.5 of state 2"));
-  }
-  EXPECT_THROW(agents::cliffwalk_exact_values({0.5}, 1.0, 0.9), std::invalid_argument);
-  EXPECT_THROW(agents::cliffwalk_exact_values({0.5}, 0.9, -0.1), std::invalid_argument);
-  EXPECT_THROW(agents::cliffwalk_exact_values({}, 0.9, 0.9), std::invalid_argument);
-}
-
 TEST(EvaluateAgent, MonteCarloCliffwalkValueMatchesTheExactOne) {
   // A memoriser that saw part of the cliff: π ∈ {0, 1/2, 1}; its exact value lies
   // strictly between V_rand and 0, and the environment's Monte-Carlo estimate covers it.
@@ -98,7 +48,7 @@ TEST(EvaluateAgent, MonteCarloCliffwalkValueMatchesTheExactOne) {
   Rng rng(5);
   agent.learn(env, 40, rng);
   const auto correct = agents::correct_probabilities(agent, 83, [&](std::uint64_t x) { return env.label(x); });
-  const double exact = agents::cliffwalk_exact_value(correct, 0.9, 0.5);
+  const double exact = pqrl::envs::cliffwalk_exact_values(correct, 0.9, 0.5).initial_value;
   EXPECT_GT(exact, -1.0 / 1.1 + 0.05);
   EXPECT_LT(exact, -0.05);
   const auto evaluation = agents::evaluate_agent(agent, env, {.episodes = 20000, .max_steps = 300}, rng);
