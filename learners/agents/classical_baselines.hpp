@@ -100,7 +100,7 @@ class NearestNeighbourAgent final : public SupervisedBaseline {
 /// Hyper-parameters of LinearAgent.
 struct LinearConfig {
   /// Gradient-descent iterations over the whole data set.
-  int iterations = 200;
+  int iterations = 100;
   /// Step size of gradient descent on the mean logistic loss.
   double learning_rate = 0.5;
   /// L2 penalty on the weights (not the bias).

@@ -60,6 +60,7 @@ void DlpSolverAgent::fit(const std::vector<LabelledState>& examples) {
   std::vector<int> labels;
   // At most train_size attempts: on a hard instance every attempt spends the full budget.
   for (std::size_t i = 0; i < examples.size() && i < config_.train_size; ++i) {
+    if (i == 8 && logs.empty()) break;  // eight budgets spent in vain: the DLP is out of reach
     if (auto y = solve(examples[i].x)) {
       logs.push_back(*y);
       labels.push_back(examples[i].label);

@@ -30,7 +30,7 @@ struct DlpSolverConfig {
   /// Group operations allowed per discrete log (≥ 1).
   std::uint64_t max_group_operations = 1u << 18;
   /// Labelled states whose logs it tries to solve to locate s (≥ 1).
-  std::uint64_t train_size = 32;
+  std::uint64_t train_size = 512;
   /// Seed of the solvers' random walks (the answer never depends on it).
   std::uint64_t seed = 0;
 };

@@ -21,8 +21,9 @@ struct SlSettings {
   double gamma = 0.9;
   /// Episode length H.
   int horizon = 1;
-  /// Interaction budget of learn(), in steps.
-  std::uint64_t train_steps = 2048;
+  /// Interaction budget of learn(), in steps, the same for every agent; 0: what the
+  /// quantum agent needs (its train size × votes).
+  std::uint64_t train_steps = 0;
   /// Monte-Carlo evaluation episodes.
   std::uint64_t eval_episodes = 1000;
 };
@@ -32,10 +33,12 @@ struct CliffwalkSettings {
   double gamma = 0.9;
   /// Slip probability δ.
   double delta = 0.9;
-  /// Truncation of evaluation episodes (γ^horizon bounds the error: 0.9^200 ≈ 7e-10).
-  std::uint64_t horizon = 200;
-  std::uint64_t train_steps = 2048;
-  std::uint64_t eval_episodes = 500;
+  /// Truncation of evaluation episodes: the discounted return misses at most
+  /// γ^horizon/(1−γ) (0.9^100/0.1 ≈ 3e-4).
+  std::uint64_t horizon = 100;
+  /// As SlSettings::train_steps.
+  std::uint64_t train_steps = 0;
+  std::uint64_t eval_episodes = 200;
   /// The exact value of Eq. (11) is computed for p below this (all p − 1 states visited).
   std::uint64_t exact_max_p = 1u << 17;
 };
@@ -45,7 +48,7 @@ struct DeterministicSettings {
   /// Training states k of the chain; 0: quantum train_size × segments.
   std::uint64_t chain = 0;
   /// Instances (T, x_k) evaluated per cell, one episode each.
-  std::uint64_t instances = 50;
+  std::uint64_t instances = 20;
 };
 
 /// The simulated quantum agents (Lemmas 4–6 with the explicit SVM of Appendix J).
@@ -53,8 +56,10 @@ struct QuantumSettings {
   /// "proposed": train size, k and R from the Theorem 2 calculator's proposal at
   /// (n, epsilon, delta); "manual": the fields below.
   std::string parameters = "proposed";
+  /// Accuracy target 1 − ε and failure probability δ of one classifier: Lemma 4's
+  /// "accuracy 0.99 with probability 2/3", boosted by the majority vote.
   double epsilon = 0.01;
-  double delta = 0.1;
+  double delta = 1.0 / 3.0;
   /// Manual parameters: training-set size per classifier, t (k = n − t·log2 n), noise.
   std::uint64_t train_size = 512;
   double t = 2.0;
@@ -72,7 +77,7 @@ struct DlpSolverSettings {
   /// Group operations allowed per discrete log (deterministic per state).
   std::uint64_t max_group_operations = 1u << 18;
   /// Labelled states it solves to locate s.
-  std::uint64_t train_size = 32;
+  std::uint64_t train_size = 128;
 };
 
 /// The REINFORCE-trained DNN on the bits of x.

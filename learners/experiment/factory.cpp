@@ -95,6 +95,9 @@ class DefaultInstance final : public Instance {
   BigInt order() const override { return group_->order(); }
   bool dlp_hard() const override { return hard_; }
   bool dlp_easy() const override { return easy_; }
+  std::uint64_t default_train_steps() const override {
+    return quantum_.train_size * static_cast<std::uint64_t>(config_.quantum.votes);
+  }
 
   std::unique_ptr<envs::DlpEnv> make_env(std::uint64_t) override {
     switch (key_.env) {

@@ -87,7 +87,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
 
   if (key.env != agents::EnvKind::deterministic) {
     const bool sl = key.env == agents::EnvKind::sl;
-    const std::uint64_t train_steps = sl ? config.sl.train_steps : config.cliffwalk.train_steps;
+    std::uint64_t train_steps = sl ? config.sl.train_steps : config.cliffwalk.train_steps;
+    if (train_steps == 0) train_steps = instance->default_train_steps();
     auto env = instance->make_env(derive_seed(seeds.instance, 1));
     auto agent = instance->make_agent(key.agent, *env, seeds.agent);
     Rng learn_rng(seeds.learn);
@@ -96,6 +97,7 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     agent->learn(budgeted, train_steps, learn_rng);
     learn_seconds = seconds_since(t0);
     agent_info = agent->describe();
+    agent_info["train_steps"] = train_steps;
     agent_info["train_steps_used"] = budgeted.steps();
 
     t0 = std::chrono::steady_clock::now();

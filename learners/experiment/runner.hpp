@@ -69,6 +69,9 @@ class Instance {
   virtual bool dlp_hard() const = 0;
   /// True when they are far within it (smooth p − 1, or small p).
   virtual bool dlp_easy() const = 0;
+  /// The learn() budget used where the config says 0: what the quantum agent needs
+  /// (train size × votes), given to every agent alike.
+  virtual std::uint64_t default_train_steps() const = 0;
   /// A new environment of this family, seeded with `seed`.
   virtual std::unique_ptr<envs::DlpEnv> make_env(std::uint64_t seed) = 0;
   /// The agent `name` for `env` (quantum agents get their simulation oracle on env).
