@@ -38,7 +38,7 @@ struct CliffwalkSettings {
   std::uint64_t horizon = 100;
   /// As SlSettings::train_steps.
   std::uint64_t train_steps = 0;
-  std::uint64_t eval_episodes = 200;
+  std::uint64_t eval_episodes = 300;
   /// The exact value of Eq. (11) is computed for p below this (all p − 1 states visited).
   std::uint64_t exact_max_p = 1u << 17;
 };
@@ -48,7 +48,7 @@ struct DeterministicSettings {
   /// Training states k of the chain; 0: quantum train_size × segments.
   std::uint64_t chain = 0;
   /// Instances (T, x_k) evaluated per cell, one episode each.
-  std::uint64_t instances = 20;
+  std::uint64_t instances = 50;
 };
 
 /// The simulated quantum agents (Lemmas 4–6 with the explicit SVM of Appendix J).
@@ -77,7 +77,7 @@ struct DlpSolverSettings {
   /// Group operations allowed per discrete log (deterministic per state).
   std::uint64_t max_group_operations = 1u << 18;
   /// Labelled states it solves to locate s.
-  std::uint64_t train_size = 128;
+  std::uint64_t train_size = 256;
 };
 
 /// The REINFORCE-trained DNN on the bits of x.

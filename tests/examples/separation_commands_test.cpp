@@ -1,0 +1,179 @@
+// `pqrl separation`: the same seed reproduces a whole run bit for bit (apart from the
+// wall-clock "timing" fields), for any --jobs; a run stopped part-way (and one whose
+// cell file was torn) resumes to the same result without redoing finished cells;
+// sharded + merged equals unsharded; bad input exits 2 naming the value.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tests/examples/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using pqrl::testing::run_pqrl;
+using pqrl::testing::slurp;
+using ::testing::HasSubstr;
+
+// A small grid: 2 bit sizes × 3 environments × 4 agents × 2 seeds = 48 cells.
+const char* small_config = R"({
+  "master_seed": 7,
+  "bits": [8, 10],
+  "agents": ["quantum", "dlp-solver", "random", "tabular"],
+  "seeds": 2,
+  "sl": {"eval_episodes": 200},
+  "cliffwalk": {"eval_episodes": 40},
+  "deterministic": {"instances": 4},
+  "quantum": {"max_train_size": 150}
+})";
+
+class SeparationCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("pqrl_separation_test_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    std::ofstream(root_ / "config.json") << small_config;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  std::string run(const std::string& out, const std::string& extra = "") {
+    const auto r = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
+                            (root_ / out).string() + " " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  }
+  // results.json without the wall-clock fields.
+  json results(const std::string& out) {
+    json j = json::parse(slurp(root_ / out / "results.json"));
+    for (auto& cell : j.at("cells")) cell.erase("timing");
+    return j;
+  }
+  fs::path root_;
+};
+
+TEST_F(SeparationCli, SameSeedSameResultsBitForBitForAnyJobs) {
+  const std::string table_a = run("a", "--jobs 1");
+  const std::string table_b = run("b", "--jobs 2");
+  EXPECT_EQ(table_a, table_b);
+  const json a = results("a");
+  EXPECT_EQ(a.at("cells").size(), 48u);
+  EXPECT_EQ(a.dump(), results("b").dump());
+  EXPECT_EQ(slurp(root_ / "a" / "summary.csv"), slurp(root_ / "b" / "summary.csv"));
+  // Every cell records its seeds, derived from the master seed.
+  for (const auto& cell : a.at("cells")) {
+    EXPECT_EQ(cell.at("seeds").at("master"), 7u);
+    EXPECT_NE(cell.at("seeds").at("instance"), cell.at("seeds").at("agent"));
+  }
+  // A different master seed changes the instances.
+  const auto r = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
+                          (root_ / "c").string() + " --master-seed 8 --bits 8 --envs sl --agents random --seeds 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(json::parse(slurp(root_ / "c" / "results.json")).at("cells")[0].at("instance").at("p"),
+            a.at("cells")[0].at("instance").at("p"));
+}
+
+TEST_F(SeparationCli, InterruptedRunResumesToTheSameResult) {
+  run("full");
+  // Stop after 5 cells, as a kill would; then tear one finished cell file and leave a
+  // stray temporary file, as a kill during a write would.
+  const auto r = run_pqrl("separation --config " + (root_ / "config.json").string() + " --out " +
+                          (root_ / "part").string() + " --max-new-cells 5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("stopped with 5 of 48 cells"));
+  std::vector<fs::path> cells;
+  for (const auto& entry : fs::directory_iterator(root_ / "part" / "cells")) cells.push_back(entry.path());
+  ASSERT_EQ(cells.size(), 5u);
+  std::ofstream(cells.front(), std::ios::trunc) << "{\"torn";
+  std::ofstream(root_ / "part" / "cells" / "b0008-sl-quantum-s00.json.tmp.12345") << "garbage";
+  const auto resumed = run_pqrl("separation --json --quiet --config " + (root_ / "config.json").string() + " --out " +
+                                (root_ / "part").string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const json summary = json::parse(resumed.out);
+  EXPECT_EQ(summary.at("reused"), 4u);  // the torn cell is redone, the other four are not
+  EXPECT_EQ(summary.at("ran"), 44u);
+  EXPECT_EQ(summary.at("complete"), true);
+  EXPECT_EQ(results("part").dump(), results("full").dump());
+}
+
+TEST_F(SeparationCli, ShardedAndMergedEqualsUnsharded) {
+  const std::string table = run("full");
+  run("s0", "--shard 0/3");
+  run("s1", "--shard 1/3 --jobs 2");
+  run("s2", "--shard 2/3");
+  EXPECT_EQ(json::parse(slurp(root_ / "s1" / "results.json")).at("cells").size(), 16u);
+  const auto merged = run_pqrl("separation merge " + (root_ / "s0").string() + " " + (root_ / "s1").string() + " " +
+                               (root_ / "s2").string() + " --out " + (root_ / "merged").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(merged.out, table);
+  EXPECT_EQ(results("merged").dump(), results("full").dump());
+  // Merging a directory of other settings is refused, naming it.
+  const auto other = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
+                              (root_ / "other").string() + " --master-seed 9 --bits 8 --envs sl --agents random --seeds 1");
+  ASSERT_EQ(other.exit_code, 0);
+  const auto refused = run_pqrl("separation merge " + (root_ / "s0").string() + " " + (root_ / "other").string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("other settings"));
+}
+
+TEST_F(SeparationCli, TheQuantumAgentSeparatesOnTheSmallGrid) {
+  run("full");
+  const json doc = results("full");
+  for (const auto& row : doc.at("summary")) {
+    const double v = row.at("value").at("mean").get<double>();
+    if (row.at("agent") == "quantum" && row.at("env") == "sl") {
+      EXPECT_GT(v, 0.9);
+    }
+    if (row.at("agent") == "random" && row.at("env") == "sl") {
+      EXPECT_LT(std::abs(v), 0.2);
+    }
+  }
+  // The readable table names every environment and the bound columns.
+  const std::string table = slurp(root_ / "full" / "table.txt");
+  EXPECT_THAT(table, HasSubstr("SL-DLP (Lemma 4)"));
+  EXPECT_THAT(table, HasSubstr("Cliffwalk-DLP (Lemma 5)"));
+  EXPECT_THAT(table, HasSubstr("Deterministic-DLP (Lemma 6)"));
+  EXPECT_THAT(table, HasSubstr("lemma4.quantum >= 0.980"));
+  const std::string csv = slurp(root_ / "full" / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 49);  // header + 48 cells
+}
+
+TEST(SeparationCliInput, BadInputIsExitTwoNamingTheValue) {
+  auto r = run_pqrl("separation --shard 3/3 --out /tmp/pqrl_never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("'3/3'"));
+  r = run_pqrl("separation --agents quantum,oracle --out /tmp/pqrl_never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown agent 'oracle'"));
+  r = run_pqrl("separation --envs sl,maze --out /tmp/pqrl_never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("'maze'"));
+  r = run_pqrl("separation --bits 8,4 --out /tmp/pqrl_never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bits 4"));
+  const auto dir = std::filesystem::temp_directory_path() / ("pqrl_sep_bad_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "c.json") << R"({"sl": {"gama": 0.5}})";
+  r = run_pqrl("separation --config " + (dir / "c.json").string() + " --out /tmp/pqrl_never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown field 'sl.gama'"));
+  std::filesystem::remove_all(dir);
+  EXPECT_FALSE(std::filesystem::exists("/tmp/pqrl_never"));
+}
+
+TEST(SeparationCliInput, PrintConfigShowsTheEmbeddedDefault) {
+  const auto r = run_pqrl("separation --print-config");
+  ASSERT_EQ(r.exit_code, 0);
+  const json config = json::parse(r.out);
+  EXPECT_EQ(config.at("bits"), (std::vector<long>{8, 16, 32, 64, 128}));
+  EXPECT_EQ(config.at("agents").size(), 7u);
+  EXPECT_EQ(config.at("primes").at("cliffwalk"), "smooth");
+}
+
+}  // namespace
