@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
-# The README's main command: set up, build the pqrl command line, run the main job.
+# The README's main command: set up, build the pqrl command line, run the main job —
+# the separation experiment with its embedded default config (about two minutes on
+# 2 cores) — then plot it. Finished cells are reused when run again (delete
+# results/separation to start afresh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh --target pqrl >/dev/null
 pqrl=build/examples/pqrl
-echo "== dlp demo: a 64-bit safe prime, its smallest generator, a discrete log and a label" >&2
-p=$($pqrl prime --bits 64 --safe --seed 1)
-g=$($pqrl generator --p "$p")
-x=123456789
-y=$($pqrl dlog --p "$p" --g "$g" --x "$x")
-label=$($pqrl label --p "$p" --g "$g" --s 42 --x "$x")
-echo "p = $p"
-echo "g = $g"
-echo "log_g($x) = $y"
-echo "f_42($x) = $label"
+out=results/separation
+jobs=${PQRL_JOBS:-$(nproc)}
+echo "== pqrl separation (default config, --jobs $jobs): quantum DLP agents vs classical baselines" >&2
+$pqrl separation --out "$out" --jobs "$jobs"
+plot=$(/usr/bin/python3 examples/plot_separation.py "$out")
+echo
+echo "table: $out/table.txt (also above); every run: $out/results.csv, $out/results.json; summary: $out/summary.csv"
+echo "plot:  $plot"
