@@ -30,8 +30,9 @@ MeanCi wilson_ci95(std::uint64_t successes, std::uint64_t trials) {
   const double denom = 1.0 + z * z / n;
   const double centre = (phat + z * z / (2.0 * n)) / denom;
   const double spread = z * std::sqrt(phat * (1.0 - phat) / n + z * z / (4.0 * n * n)) / denom;
-  const double low = std::max(0.0, centre - spread);
-  const double high = std::min(1.0, centre + spread);
+  // The interval always holds 0 (no success) or 1 (all successes) exactly.
+  const double low = successes == 0 ? 0.0 : std::max(0.0, centre - spread);
+  const double high = successes == trials ? 1.0 : std::min(1.0, centre + spread);
   return {phat, (high - low) / 2.0, low, high, trials};
 }
 

@@ -29,11 +29,15 @@ ReferenceValues reference_values(EnvKind kind, double gamma, int sl_horizon) {
 
 namespace {
 
+// Violations need a margin beyond rounding: a perfect policy's Wilson interval ends at
+// 1 − 1e-17, whose Eq. (12) bound is −1e-17 < 0 = its value.
+constexpr double rounding = 1e-12;
+
 BoundCheck lower(std::string name, std::string statement, double bound, double measured, double high) {
-  return {std::move(name), std::move(statement), bound, true, measured, high < bound};
+  return {std::move(name), std::move(statement), bound, true, measured, high < bound - rounding};
 }
 BoundCheck upper(std::string name, std::string statement, double bound, double measured, double low) {
-  return {std::move(name), std::move(statement), bound, false, measured, low > bound};
+  return {std::move(name), std::move(statement), bound, false, measured, low > bound + rounding};
 }
 
 }  // namespace
@@ -79,7 +83,7 @@ std::vector<BoundCheck> lemma_checks(const CheckInput& in) {
           const double l = envs::cliffwalk_lower_bound(acc, in.gamma);
           // Exact values: a violation beyond rounding is a bug, not noise.
           checks.push_back(upper("eq12.exact", fmt::format("V_exact <= (Acc-1)/(1-Acc*g*d) = {:.6g}", u), u,
-                                 *in.exact_value, *in.exact_value - 1e-9));
+                                 *in.exact_value, *in.exact_value - 1e-9));  // solver round-off
           checks.push_back(lower("eq13.exact", fmt::format("V_exact >= (Acc-1)/(1-g) = {:.6g}", l), l,
                                  *in.exact_value, *in.exact_value + 1e-9));
         }

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "learners/agents/evaluation.hpp"
+
 namespace {
 
 namespace agents = pqrl::learners::agents;
@@ -73,6 +75,18 @@ TEST(LemmaChecks, Eq12AndEq13BracketTheExactValue) {
   EXPECT_FALSE(find(checks, "eq12.exact")->violated);
   in.exact_value = -0.5;  // above the upper bound: a bug somewhere, flagged
   EXPECT_TRUE(find(agents::lemma_checks(in), "eq12.exact")->violated);
+}
+
+TEST(LemmaChecks, APerfectPolicyIsNotFlaggedByRounding) {
+  agents::CheckInput in;
+  in.kind = EnvKind::cliffwalk;
+  in.gamma = 0.9;
+  in.delta = 0.9;
+  in.coverage = 1.0;  // a memoriser that saw every state: no classical-hardness claim
+  in.value = ci(0.0, 0.0);
+  in.accuracy = agents::wilson_ci95(300, 300);
+  EXPECT_EQ(in.accuracy->high, 1.0);
+  for (const auto& c : agents::lemma_checks(in)) EXPECT_FALSE(c.violated) << c.name;
 }
 
 TEST(LemmaChecks, DlpSolverIsJudgedByTheHardnessOfItsInstance) {
