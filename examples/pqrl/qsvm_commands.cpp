@@ -104,6 +104,9 @@ void run_train(const TrainOptions& o) {
 
   const long n = svm::bits_of_order(group.order());
   const auto proposed = svm::proposed({n, 0.05, 0.1});
+  if (!o.t && !proposed.valid_k) {
+    throw UsageError(fmt::format("qsvm train: no proposed k for n = {} bits (k = {} < 1); pass --t", n, proposed.k));
+  }
   const long k = o.t ? svm::k_from_t(n, *o.t) : proposed.k;
   const long m = o.train_size ? *o.train_size : static_cast<long>(proposed.train_size);
   const std::uint64_t shots = o.shots ? *o.shots : static_cast<std::uint64_t>(proposed.shots);
@@ -145,6 +148,12 @@ void run_train(const TrainOptions& o) {
   if (o.json) {
     print_json({{"bits", o.bits},
                 {"seed", o.seed},
+                {"child_seeds",
+                 {{"prime", derive_seed(o.seed, 0)},
+                  {"concept", derive_seed(o.seed, 1)},
+                  {"environment", derive_seed(o.seed, 2)},
+                  {"training_noise", derive_seed(o.seed, 3)},
+                  {"test_noise", derive_seed(o.seed, 4)}}},
                 {"p", dlp::to_string(group.p())},
                 {"g", dlp::to_string(g)},
                 {"n", n},

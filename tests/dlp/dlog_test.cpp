@@ -48,6 +48,26 @@ TEST(Dlog, EveryLogBelow500MatchesBruteForce) {
   }
 }
 
+TEST(Dlog, RhoWalksOnSmallOrdersAlwaysAnswer) {
+  // Orders 2^8..2^13, just above rho's exhaustive-search cut-off: the walks are
+  // short, collisions often useless, restarts frequent. Every x, checked against a
+  // table of logs built by enumeration.
+  for (const std::uint64_t p : {257ULL, 1009ULL, 2003ULL, 4001ULL, 8191ULL}) {
+    const Group group(from_u64(p));
+    const std::uint64_t g = NTL::conv<long>(group.smallest_generator());
+    std::vector<std::uint64_t> log_of(p, 0);
+    std::uint64_t x = 1;
+    for (std::uint64_t k = 0; k + 1 < p; ++k) {
+      log_of[x] = k;
+      x = x * g % p;
+    }
+    for (std::uint64_t e = 1; e < p; ++e) {
+      ASSERT_EQ(dlog(group, from_u64(g), from_u64(e), DlogMethod::rho, e), from_u64(log_of[e]))
+          << "p = " << p << ", x = " << e;
+    }
+  }
+}
+
 // A random instance: prime p of `bits` bits (safe or not), random base g (a
 // generator or a random element), planted log y; returns true log y mod ord(g).
 struct Instance {
@@ -58,7 +78,8 @@ struct Instance {
 };
 
 Instance random_instance(long bits, bool safe, bool generator, pqrl::Rng& rng) {
-  const BigInt p = safe ? pqrl::dlp::random_safe_prime(bits, rng).p : pqrl::dlp::random_prime(bits, rng);
+  const BigInt p =
+      safe ? pqrl::dlp::random_safe_prime(bits, rng).p : pqrl::dlp::random_prime(bits, rng);
   Group group(p);
   BigInt g = generator ? group.random_generator(rng) : pqrl::dlp::random_below(rng, p - 1) + 1;
   const BigInt n = group.element_order(g);
@@ -76,7 +97,8 @@ TEST(Dlog, MethodsAgreeOnRandomInstancesUpTo40Bits) {
         const Instance in = random_instance(bits, safe, /*generator=*/r % 2 == 0, rng);
         for (const DlogMethod method : all_methods) {
           ASSERT_EQ(dlog(in.group, in.g, in.x, method, 17 * bits + r), in.y)
-              << "p = " << in.group.p() << ", g = " << in.g << ", x = " << in.x << ", method " << to_string(method);
+              << "p = " << in.group.p() << ", g = " << in.g << ", x = " << in.x << ", method "
+              << to_string(method);
         }
       }
     }
@@ -86,7 +108,8 @@ TEST(Dlog, MethodsAgreeOnRandomInstancesUpTo40Bits) {
 TEST(Dlog, RhoAnswerDoesNotDependOnTheSeed) {
   pqrl::Rng rng(5);
   const Instance in = random_instance(36, true, true, rng);
-  for (std::uint64_t seed = 0; seed < 8; ++seed) EXPECT_EQ(dlog(in.group, in.g, in.x, DlogMethod::rho, seed), in.y);
+  for (std::uint64_t seed = 0; seed < 8; ++seed)
+    EXPECT_EQ(dlog(in.group, in.g, in.x, DlogMethod::rho, seed), in.y);
 }
 
 TEST(Dlog, WorksAtTheTopOfTheFastPath) {
@@ -146,7 +169,8 @@ TEST(Dlog, PrimePowerOrders) {
   EXPECT_EQ(found, 6);
   const Group fermat(BigInt(65537));  // 2^16 + 1: one prime power
   EXPECT_EQ(fermat.factorization(), (pqrl::dlp::Factorization{{BigInt(2), 16}}));
-  for (long y : {0L, 1L, 12345L, 65535L}) EXPECT_EQ(dlog(fermat, BigInt(3), fermat.pow(BigInt(3), BigInt(y))), y);
+  for (long y : {0L, 1L, 12345L, 65535L})
+    EXPECT_EQ(dlog(fermat, BigInt(3), fermat.pow(BigInt(3), BigInt(y))), y);
 }
 
 TEST(Dlog, LargeGroupsUseTheGenericPath) {
@@ -216,7 +240,8 @@ TEST(Dlog, BudgetRunsOutOnThe768BitOakleyPrime) {
   const BigInt x = group.pow(BigInt(2), pqrl::dlp::random_below(rng, p - 1));
   EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, BigInt(2), x, 100000), std::nullopt);
   const BigInt g = group.smallest_generator();
-  EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, g, group.pow(g, BigInt(12345)), 100000), std::nullopt);
+  EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, g, group.pow(g, BigInt(12345)), 100000),
+            std::nullopt);
   // The 2-part alone is cheap: −1 = g^((p−1)/2) is solved within the budget.
   EXPECT_EQ(pqrl::dlp::dlog_with_budget(group, g, p - 1, 100000), (p - 1) / 2);
 }
@@ -231,8 +256,9 @@ TEST(Dlog, BadInputsAreDomainErrorsNamingTheValue) {
   EXPECT_THAT([&] { dlog(group, BigInt(0), BigInt(5)); },
               ThrowsMessage<std::domain_error>(HasSubstr("g = 0 outside [1, p-1]")));
   // −1 has order 2: only 1 and −1 are its powers.
-  EXPECT_THAT([&] { dlog(group, BigInt(1018), BigInt(5)); },
-              ThrowsMessage<std::domain_error>(HasSubstr("x = 5 is not a power of g = 1018 (order 2)")));
+  EXPECT_THAT(
+      [&] { dlog(group, BigInt(1018), BigInt(5)); },
+      ThrowsMessage<std::domain_error>(HasSubstr("x = 5 is not a power of g = 1018 (order 2)")));
   EXPECT_EQ(dlog(group, BigInt(1018), BigInt(1018)), 1);
   EXPECT_EQ(dlog(group, BigInt(1), BigInt(1)), 0);
   // BSGS on a 50-bit order would need a 2^25-entry table.
