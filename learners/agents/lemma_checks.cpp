@@ -69,12 +69,16 @@ std::vector<BoundCheck> lemma_checks(const CheckInput& in) {
     }
     case EnvKind::cliffwalk: {
       const bool lemma_regime = in.delta >= 0.86 && in.gamma <= 0.9;
+      // Where the exact Eq. (11) value is known it is the measurement (no interval).
+      const double measured = in.exact_value.value_or(v);
+      const double high = in.exact_value.value_or(in.value.high);
+      const double low = in.exact_value.value_or(in.value.low);
       if ((quantum || solver_easy) && lemma_regime) {
-        checks.push_back(lower(fmt::format("lemma5.{}", who), "V >= V_opt - 0.1 = -0.1", ref.v_opt - 0.1, v, in.value.high));
+        checks.push_back(lower(fmt::format("lemma5.{}", who), "V >= V_opt - 0.1 = -0.1", ref.v_opt - 0.1, measured, high));
       }
       if (classical_hard && lemma_regime) {
         checks.push_back(upper("lemma5.classical", fmt::format("V <= V_rand + 0.1 = {:.4g}", ref.v_rand + 0.1),
-                               ref.v_rand + 0.1, v, in.value.low));
+                               ref.v_rand + 0.1, measured, low));
       }
       if (in.gamma < 1.0) {
         if (in.exact_value && in.exact_accuracy) {

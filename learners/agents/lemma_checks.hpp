@@ -5,7 +5,8 @@
 /// raised where a measured value breaks a bound it should respect.
 ///
 /// A bound is *violated* only when the whole 95% interval of the measurement lies on
-/// the wrong side of it (so a flag is evidence, not noise). Which bounds apply:
+/// the wrong side of it (so a flag is evidence, not noise); where the exact Eq. (11)
+/// value is known (Cliffwalk at small p), the exact value itself is compared. Which bounds apply:
 ///  - every agent in Cliffwalk-DLP: V ≤ Eq. (12)(Acc) and V ≥ Eq. (13)(Acc), from the
 ///    agent's own accuracy (these hold for any policy);
 ///  - quantum agents: Lemma 4 (SL: V ≥ 0.98·F, F = Σ_{t<H} γ^t), Lemma 5 (Cliffwalk,

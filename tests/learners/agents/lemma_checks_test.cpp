@@ -77,6 +77,20 @@ TEST(LemmaChecks, Eq12AndEq13BracketTheExactValue) {
   EXPECT_TRUE(find(agents::lemma_checks(in), "eq12.exact")->violated);
 }
 
+TEST(LemmaChecks, TheExactCliffwalkValueIsJudgedWithoutInterval) {
+  agents::CheckInput in;
+  in.kind = EnvKind::cliffwalk;
+  in.agent_class = AgentClass::quantum;
+  in.gamma = 0.9;
+  in.delta = 0.9;
+  in.value = ci(-0.09, 0.05);  // Monte Carlo alone would not flag
+  in.exact_value = -0.113;
+  in.exact_accuracy = 0.99;
+  const auto checks = agents::lemma_checks(in);
+  EXPECT_TRUE(find(checks, "lemma5.quantum")->violated);
+  EXPECT_EQ(find(checks, "lemma5.quantum")->measured, -0.113);
+}
+
 TEST(LemmaChecks, APerfectPolicyIsNotFlaggedByRounding) {
   agents::CheckInput in;
   in.kind = EnvKind::cliffwalk;
