@@ -1,11 +1,12 @@
 // `pqrl separation`: the same seed reproduces a whole run bit for bit (apart from the
 // wall-clock "timing" fields), for any --jobs; a run stopped part-way (and one whose
-// cell file was torn) resumes to the same result without redoing finished cells;
+// cell file was torn, or a SIGKILLed one) resumes to the same result without redoing finished cells;
 // sharded + merged equals unsharded; bad input exits 2 naming the value.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -100,6 +101,18 @@ TEST_F(SeparationCli, InterruptedRunResumesToTheSameResult) {
   EXPECT_EQ(summary.at("ran"), 44u);
   EXPECT_EQ(summary.at("complete"), true);
   EXPECT_EQ(results("part").dump(), results("full").dump());
+}
+
+TEST_F(SeparationCli, SigkilledRunResumesToTheSameResult) {
+  run("full");
+  // SIGKILL at an arbitrary moment (possibly mid-write); whatever was left, the resumed
+  // run must end with exactly the uninterrupted results.
+  const std::string command = "timeout -s KILL 0.3 " + std::string(PQRL_CLI_PATH) + " separation --quiet --jobs 2 --config " +
+                              (root_ / "config.json").string() + " --out " + (root_ / "killed").string() +
+                              " >/dev/null 2>&1";
+  (void)std::system(command.c_str());
+  run("killed");
+  EXPECT_EQ(results("killed").dump(), results("full").dump());
 }
 
 TEST_F(SeparationCli, ShardedAndMergedEqualsUnsharded) {
