@@ -4,7 +4,14 @@
 # The module's name is the ctest label: ctest -L dlp runs every dlp test.
 function(pqrl_add_test_executable target label)
   add_executable(${target} ${ARGN})
-  target_link_libraries(${target} PRIVATE pqrl::learners GTest::gtest GTest::gtest_main GTest::gmock
+  # dlp's tests link dlp alone (the sanitizer build compiles nothing else); the others
+  # link learners, since their oracles may come from a later module.
+  if(label STREQUAL "dlp")
+    set(library pqrl::dlp)
+  else()
+    set(library pqrl::learners)
+  endif()
+  target_link_libraries(${target} PRIVATE ${library} GTest::gtest GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
   pqrl_apply_build_flags(${target})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
