@@ -19,15 +19,10 @@ CliffwalkDlp::CliffwalkDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, Cliff
 
 DlpObservation CliffwalkDlp::reset(std::uint64_t seed) {
   rng_ = Rng(seed);
-  started_ = true;
   return reset();
 }
 
 DlpObservation CliffwalkDlp::reset() {
-  if (!started_) {
-    rng_ = Rng(0);
-    started_ = true;
-  }
   current_ = draw_point(rng_);
   elapsed_ = 0;
   done_ = false;

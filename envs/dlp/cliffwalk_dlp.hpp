@@ -69,10 +69,9 @@ class CliffwalkDlp final : public ConceptEnv {
   int label_of_state(const dlp::BigInt& x);
 
   CliffwalkDlpConfig config_;
-  Rng rng_{0};
+  Rng rng_{0};  // reset() before any reset(seed) continues the stream of seed 0
   dlp::LabelledPoint current_;
   int elapsed_ = 0;
-  bool started_ = false;
   bool done_ = true;
   std::uint64_t slips_ = 0;
   std::uint64_t solved_ = 0;

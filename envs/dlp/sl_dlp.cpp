@@ -14,15 +14,10 @@ SlDlp::SlDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, SlDlpConfig config)
 
 DlpObservation SlDlp::reset(std::uint64_t seed) {
   rng_ = Rng(seed);
-  started_ = true;
   return reset();
 }
 
 DlpObservation SlDlp::reset() {
-  if (!started_) {
-    rng_ = Rng(0);
-    started_ = true;
-  }
   current_ = draw_point(rng_);
   elapsed_ = 0;
   done_ = false;

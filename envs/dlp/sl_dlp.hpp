@@ -41,10 +41,9 @@ class SlDlp final : public ConceptEnv {
 
  private:
   SlDlpConfig config_;
-  Rng rng_{0};
+  Rng rng_{0};  // reset() before any reset(seed) continues the stream of seed 0
   dlp::LabelledPoint current_;
   int elapsed_ = 0;
-  bool started_ = false;
   bool done_ = true;
 };
 
