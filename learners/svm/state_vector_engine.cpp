@@ -10,6 +10,23 @@
 
 namespace pqrl::learners::svm {
 
+namespace {
+// Both Eq. (17) and Eq. (18) are uniform superpositions over a run
+// start, start·g, …, start·g^(length−1) mod p; basis states sorted for the overlap merge.
+SparseState uniform_run(std::uint64_t start, std::uint64_t length, std::uint64_t g, std::uint64_t p) {
+  SparseState state;
+  state.basis.reserve(length);
+  std::uint64_t z = start;
+  for (std::uint64_t i = 0; i < length; ++i) {
+    state.basis.push_back(z);
+    z = z * g % p;
+  }
+  std::sort(state.basis.begin(), state.basis.end());
+  state.amplitude.assign(length, 1.0 / std::sqrt(static_cast<double>(length)));
+  return state;
+}
+}  // namespace
+
 using dlp::BigInt;
 
 double SparseState::norm_squared() const {
@@ -78,17 +95,7 @@ SparseState StateVectorEngine::feature_state(const BigInt& x) const {
   if (x < 1 || x >= p_) {
     throw std::invalid_argument(fmt::format("learners::svm::StateVectorEngine::feature_state: x = {} outside [1, p-1]", dlp::to_string(x)));
   }
-  const std::uint64_t length = std::uint64_t{1} << k_;
-  SparseState state;
-  state.basis.reserve(length);
-  std::uint64_t z = dlp::to_u64(x);
-  for (std::uint64_t i = 0; i < length; ++i) {
-    state.basis.push_back(z);
-    z = z * g_ % p_;
-  }
-  std::sort(state.basis.begin(), state.basis.end());
-  state.amplitude.assign(length, 1.0 / std::sqrt(static_cast<double>(length)));
-  return state;
+  return uniform_run(dlp::to_u64(x), std::uint64_t{1} << k_, g_, p_);
 }
 
 SparseState StateVectorEngine::variational_state(const BigInt& g_s_prime) const {
@@ -96,17 +103,7 @@ SparseState StateVectorEngine::variational_state(const BigInt& g_s_prime) const 
     throw std::invalid_argument(fmt::format("learners::svm::StateVectorEngine::variational_state: g^s' = {} outside [1, p-1]",
                                             dlp::to_string(g_s_prime)));
   }
-  const std::uint64_t length = (p_ - 1) / 2;
-  SparseState state;
-  state.basis.reserve(length);
-  std::uint64_t z = dlp::to_u64(g_s_prime);
-  for (std::uint64_t i = 0; i < length; ++i) {
-    state.basis.push_back(z);
-    z = z * g_ % p_;
-  }
-  std::sort(state.basis.begin(), state.basis.end());
-  state.amplitude.assign(length, 1.0 / std::sqrt(static_cast<double>(length)));
-  return state;
+  return uniform_run(dlp::to_u64(g_s_prime), (p_ - 1) / 2, g_, p_);
 }
 
 double StateVectorEngine::overlap(const BigInt& x, const BigInt& g_s_prime) const {
