@@ -12,6 +12,7 @@ option(PQRL_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_BUILD_EXAMPLES "Build the pqrl command line and examples" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PQRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +31,9 @@ find_package(Threads REQUIRED)
 # environments must reproduce Gymnasium's float64 results bit for bit.
 set(pqrl_compile_flags -Wall -Wextra -Wpedantic -Wno-unused-parameter -ffp-contract=off -fno-fast-math)
 set(pqrl_link_flags)
+if(PQRL_WARNINGS_AS_ERRORS)
+  list(APPEND pqrl_compile_flags -Werror)
+endif()
 if(PQRL_SANITIZE)
   list(APPEND pqrl_compile_flags -fsanitize=address,undefined -fno-omit-frame-pointer
        -fno-sanitize-recover=undefined)
@@ -43,7 +47,39 @@ endfunction()
 
 include(GNUInstallDirs)
 
+# Every public header is included as <pqrl/MODULE/...>. In the build tree that prefix
+# is a folder of links to the module folders; installed, it is include/pqrl/.
+set(pqrl_build_include_dir ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${pqrl_build_include_dir}/pqrl)
+
+# pqrl_add_module(NAME DEPENDS ... PRIVATE_HEADERS ...): the library pqrl::NAME from every
+# .cpp below NAME/ (subfolders included), linked PUBLIC to DEPENDS; its headers, except
+# the PRIVATE_HEADERS (paths relative to NAME/), are installed under include/pqrl/NAME.
+function(pqrl_add_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS;PRIVATE_HEADERS")
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(pqrl_${name} STATIC ${sources})
+  add_library(pqrl::${name} ALIAS pqrl_${name})
+  set_target_properties(pqrl_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME pqrl_${name})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${name} ${pqrl_build_include_dir}/pqrl/${name} SYMBOLIC)
+  target_include_directories(pqrl_${name} PUBLIC
+    $<BUILD_INTERFACE:${pqrl_build_include_dir}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(pqrl_${name} PUBLIC cxx_std_20)
+  target_link_libraries(pqrl_${name} PUBLIC ${arg_DEPENDS})
+  pqrl_apply_build_flags(pqrl_${name})
+  set(excludes)
+  foreach(header ${arg_PRIVATE_HEADERS})
+    list(APPEND excludes PATTERN ${header} EXCLUDE)
+  endforeach()
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${name}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pqrl/${name}
+          FILES_MATCHING PATTERN "*.hpp" ${excludes})
+endfunction()
+
+# The module graph, bottom up: core -> {dlp, quantum} -> envs -> learners.
+add_subdirectory(core)
 add_subdirectory(dlp)
+add_subdirectory(quantum)
 add_subdirectory(envs)
 add_subdirectory(learners)
 
@@ -59,17 +95,14 @@ if(PQRL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# --- install and export: find_package(pqrl) gives pqrl::dlp, pqrl::envs, pqrl::learners
+# --- install and export: find_package(pqrl) gives pqrl::core, pqrl::dlp, pqrl::quantum,
+# pqrl::envs and pqrl::learners, from an install prefix or from this build tree.
 include(CMakePackageConfigHelpers)
-install(TARGETS pqrl_dlp pqrl_envs pqrl_learners
+install(TARGETS pqrl_core pqrl_dlp pqrl_quantum pqrl_envs pqrl_learners
   EXPORT pqrlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(module dlp envs learners)
-  install(DIRECTORY ${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${module}
-          FILES_MATCHING PATTERN "*.hpp")
-endforeach()
 install(EXPORT pqrlTargets NAMESPACE pqrl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pqrl)
 configure_package_config_file(cmake/pqrlConfig.cmake.in
   ${PROJECT_BINARY_DIR}/pqrlConfig.cmake
@@ -79,4 +112,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/pqrlConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/pqrlConfig.cmake ${PROJECT_BINARY_DIR}/pqrlConfigVersion.cmake
   cmake/FindGMP.cmake cmake/FindNTL.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pqrl)
+# find_package(pqrl) from this build tree: the targets, and the find modules beside them.
 export(EXPORT pqrlTargets NAMESPACE pqrl:: FILE ${PROJECT_BINARY_DIR}/pqrlTargets.cmake)
+configure_file(cmake/FindGMP.cmake ${PROJECT_BINARY_DIR}/FindGMP.cmake COPYONLY)
+configure_file(cmake/FindNTL.cmake ${PROJECT_BINARY_DIR}/FindNTL.cmake COPYONLY)

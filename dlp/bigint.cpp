@@ -1,4 +1,4 @@
-#include "dlp/bigint.hpp"
+#include "pqrl/dlp/bigint.hpp"
 
 #include <fmt/format.h>
 
@@ -27,7 +27,7 @@ std::string to_string(const BigInt& value) {
 
 std::uint64_t to_u64(const BigInt& value) {
   if (NTL::sign(value) < 0 || NTL::NumBits(value) > 64) {
-    throw std::out_of_range(fmt::format("pqrl::dlp::to_u64: {} is outside [0, 2^64)", to_string(value)));
+    throw std::out_of_range(fmt::format("to_u64: {} is outside [0, 2^64)", to_string(value)));
   }
   unsigned char bytes[8] = {};
   NTL::BytesFromZZ(bytes, value, 8);  // little-endian
@@ -49,7 +49,8 @@ BigInt random_bits(Rng& rng, long bits) {
   std::vector<unsigned char> bytes(static_cast<std::size_t>(words) * 8);
   for (long w = 0; w < words; ++w) {
     const std::uint64_t word = rng();
-    for (int i = 0; i < 8; ++i) bytes[static_cast<std::size_t>(w * 8 + i)] = static_cast<unsigned char>(word >> (8 * i));
+    for (int i = 0; i < 8; ++i)
+      bytes[static_cast<std::size_t>(w * 8 + i)] = static_cast<unsigned char>(word >> (8 * i));
   }
   BigInt result = NTL::ZZFromBytes(bytes.data(), static_cast<long>(bytes.size()));
   NTL::trunc(result, result, bits);
@@ -59,7 +60,8 @@ BigInt random_bits(Rng& rng, long bits) {
 
 BigInt random_below(Rng& rng, const BigInt& n) {
   if (NTL::sign(n) <= 0) {
-    throw std::invalid_argument(fmt::format("pqrl::dlp::random_below: bound {} must be positive", to_string(n)));
+    throw std::invalid_argument(
+        fmt::format("random_below: bound {} must be positive", to_string(n)));
   }
   const long bits = NTL::NumBits(n);
   while (true) {
@@ -70,7 +72,7 @@ BigInt random_below(Rng& rng, const BigInt& n) {
 
 BigInt random_bits_exact(Rng& rng, long bits) {
   if (bits < 1) {
-    throw std::invalid_argument(fmt::format("pqrl::dlp::random_bits_exact: bits {} must be at least 1", bits));
+    throw std::invalid_argument(fmt::format("random_bits_exact: bits {} must be at least 1", bits));
   }
   BigInt result = random_bits(rng, bits);
   NTL::SetBit(result, bits - 1);

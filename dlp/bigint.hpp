@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
 
 namespace pqrl::dlp {
 

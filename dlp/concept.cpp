@@ -1,11 +1,11 @@
-#include "dlp/concept.hpp"
+#include "pqrl/dlp/concept.hpp"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 #include <utility>
 
-#include "dlp/dlog.hpp"
+#include "pqrl/dlp/dlog.hpp"
 
 namespace pqrl::dlp {
 
@@ -14,7 +14,7 @@ namespace {
 Group checked_group(Group group) {
   if (group.p() < 3) {
     throw std::domain_error(
-        fmt::format("pqrl::dlp::Concept: p = {} must be an odd prime", to_string(group.p())));
+        fmt::format("concept: p = {} must be an odd prime", to_string(group.p())));
   }
   return group;
 }
@@ -24,13 +24,12 @@ Group checked_group(Group group) {
 Concept::Concept(Group group, BigInt g, BigInt s)
     : group_(checked_group(std::move(group))), g_(std::move(g)), s_(std::move(s)) {
   if (!group_.is_generator(g_)) {  // also rejects g ∉ [1, p−1]
-    throw std::domain_error(
-        fmt::format("pqrl::dlp::Concept: g = {} does not generate Z_p^* for p = {}", to_string(g_),
-                    to_string(group_.p())));
+    throw std::domain_error(fmt::format("concept: g = {} does not generate Z_p^* for p = {}",
+                                        to_string(g_), to_string(group_.p())));
   }
   if (s_ < 0 || s_ > group_.p() - 2) {
-    throw std::out_of_range(fmt::format("pqrl::dlp::Concept: s = {} outside [0, p-2] (p = {})",
-                                        to_string(s_), to_string(group_.p())));
+    throw std::out_of_range(fmt::format("concept: s = {} outside [0, p-2] (p = {})", to_string(s_),
+                                        to_string(group_.p())));
   }
   half_minus_one_ = (group_.p() - 3) / 2;
 }
@@ -41,7 +40,7 @@ int Concept::label_of_log(const BigInt& y) const {
 }
 
 int Concept::label(const BigInt& x) const {
-  group_.check_element(x, "pqrl::dlp::Concept::label", "x");
+  group_.check_element(x, "concept", "x");
   return label_of_log(dlog(group_, g_, x));
 }
 

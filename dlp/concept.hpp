@@ -13,9 +13,9 @@
 /// may see. The log y of a sampled point is a SampledLog, a separate, explicitly
 /// named type, so that passing it on is always a visible decision.
 
-#include "dlp/bigint.hpp"
-#include "dlp/group.hpp"
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/dlp/group.hpp"
 
 namespace pqrl::dlp {
 

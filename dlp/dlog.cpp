@@ -1,4 +1,4 @@
-#include "dlp/dlog.hpp"
+#include "pqrl/dlp/dlog.hpp"
 
 #include <fmt/format.h>
 
@@ -9,8 +9,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "dlp/int128.hpp"
-#include "dlp/montgomery.hpp"
+#include "pqrl/dlp/int128.hpp"
+#include "pqrl/dlp/montgomery.hpp"
 
 namespace pqrl::dlp {
 
@@ -176,7 +176,7 @@ std::uint64_t bsgs(const Arith& ar, const typename Arith::Elem& gamma,
     y = ar.mul(y, giant);
     ops.spend(1);
   }
-  throw std::logic_error("pqrl::dlp::dlog: baby-step giant-step found no log of an element of <g>");
+  throw std::logic_error("dlog: baby-step giant-step found no log of an element of <g>");
 }
 
 // ---------------------------------------------------------------------------
@@ -224,7 +224,7 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
       cur = ar.mul(cur, gamma);
       ops.spend(1);
     }
-    throw std::logic_error("pqrl::dlp::dlog: exhaustive search found no log of an element of <g>");
+    throw std::logic_error("dlog: exhaustive search found no log of an element of <g>");
   }
   constexpr int r = 32;     // multipliers (index: the top 5 bits of the hash)
   constexpr int walks = 8;  // interleaved walks
@@ -336,7 +336,7 @@ BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma,
   if (use_bsgs) {
     if (NTL::NumBits(q) > static_cast<long>(bsgs_max_order_bits)) {
       throw std::domain_error(
-          fmt::format("pqrl::dlp::dlog: baby-step giant-step on the prime order {} needs more than "
+          fmt::format("dlog: baby-step giant-step on the prime order {} needs more than "
                       "2^22 table entries "
                       "(order limit 2^44); use rho",
                       to_string(q)));
@@ -391,7 +391,7 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
     case DlogMethod::bsgs:
       if (NTL::NumBits(n) > static_cast<long>(bsgs_max_order_bits)) {
         throw std::domain_error(
-            fmt::format("pqrl::dlp::dlog: baby-step giant-step on the order {} of g needs more "
+            fmt::format("dlog: baby-step giant-step on the order {} of g needs more "
                         "than 2^22 table entries "
                         "(order limit 2^44); use rho or pohlig-hellman",
                         to_string(n)));
@@ -404,19 +404,19 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
     case DlogMethod::pohlig_hellman:
       return pohlig_hellman(ar, ge, xe, order_factorization, part_method, rng, ops);
   }
-  throw std::invalid_argument("pqrl::dlp::dlog: unknown method");
+  throw std::invalid_argument("dlog: unknown method");
 }
 
 BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
                     DlogMethod part_method, std::uint64_t seed, OpCounter& ops) {
-  group.check_element(g, "pqrl::dlp::dlog", "g");
-  group.check_element(x, "pqrl::dlp::dlog", "x");
+  group.check_element(g, "dlog", "g");
+  group.check_element(x, "dlog", "x");
   const Factorization order_factorization = group.element_order_factorization(g);
   const BigInt n = product(order_factorization);
   if (group.pow(x, n) != 1) {
     throw std::domain_error(
-        fmt::format("pqrl::dlp::dlog: x = {} is not a power of g = {} (order {}) mod p = {}",
-                    to_string(x), to_string(g), to_string(n), to_string(group.p())));
+        fmt::format("dlog: x = {} is not a power of g = {} (order {}) mod p = {}", to_string(x),
+                    to_string(g), to_string(n), to_string(group.p())));
   }
   BigInt y;
   const auto p_word = group.p_u64();
@@ -426,9 +426,8 @@ BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMe
     y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, seed, ops);
   }
   if (group.pow(g, y) != x) {
-    throw std::logic_error(fmt::format("pqrl::dlp::dlog: internal error, {}^{} != {} mod {}",
-                                       to_string(g), to_string(y), to_string(x),
-                                       to_string(group.p())));
+    throw std::logic_error(fmt::format("dlog: internal error, {}^{} != {} mod {}", to_string(g),
+                                       to_string(y), to_string(x), to_string(group.p())));
   }
   return y;
 }
@@ -454,9 +453,9 @@ DlogMethod parse_dlog_method(std::string_view text) {
        {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho, DlogMethod::pohlig_hellman}) {
     if (text == to_string(m)) return m;
   }
-  throw std::invalid_argument(fmt::format(
-      "pqrl::dlp::parse_dlog_method: method '{}' is not one of auto, bsgs, rho, pohlig-hellman",
-      std::string(text)));
+  throw std::invalid_argument(
+      fmt::format("parse_dlog_method: method '{}' is not one of auto, bsgs, rho, pohlig-hellman",
+                  std::string(text)));
 }
 
 BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
@@ -468,8 +467,7 @@ BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod met
 BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x,
                            DlogMethod part_method, std::uint64_t seed) {
   if (part_method == DlogMethod::pohlig_hellman) {
-    throw std::invalid_argument(
-        "pqrl::dlp::dlog_pohlig_hellman: part method must be auto, bsgs or rho");
+    throw std::invalid_argument("dlog_pohlig_hellman: part method must be auto, bsgs or rho");
   }
   OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
   return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, seed, unlimited);

@@ -18,8 +18,8 @@
 #include <optional>
 #include <string_view>
 
-#include "dlp/bigint.hpp"
-#include "dlp/group.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/dlp/group.hpp"
 
 namespace pqrl::dlp {
 

@@ -1,4 +1,4 @@
-#include "dlp/factorization.hpp"
+#include "pqrl/dlp/factorization.hpp"
 
 #include <fmt/format.h>
 
@@ -6,8 +6,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "dlp/montgomery.hpp"
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/montgomery.hpp"
+#include "pqrl/dlp/primality.hpp"
 
 namespace pqrl::dlp {
 
@@ -121,7 +121,7 @@ BigInt split(const BigInt& n, const FactorLimits& limits, const BigInt& original
     }
   }
   throw std::domain_error(
-      fmt::format("pqrl::dlp::factor: cannot split the composite cofactor {} of {} within {} "
+      fmt::format("factor: cannot split the composite cofactor {} of {} within {} "
                   "Pollard-Brent iterations; "
                   "pass the factorization instead",
                   to_string(n), to_string(original), limits.rho_iterations_per_cofactor));
@@ -143,8 +143,7 @@ void add_factor(std::vector<BigInt>& primes, const BigInt& n, const FactorLimits
 
 Factorization factor(const BigInt& n, const FactorLimits& limits) {
   if (n < 1)
-    throw std::domain_error(
-        fmt::format("pqrl::dlp::factor: n = {} must be at least 1", to_string(n)));
+    throw std::domain_error(fmt::format("factor: n = {} must be at least 1", to_string(n)));
   Factorization result;
   BigInt rest = n;
   auto divide_out = [&](std::uint64_t d) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dlp/bigint.hpp"
+#include "pqrl/dlp/bigint.hpp"
 
 namespace pqrl::dlp {
 

@@ -1,12 +1,12 @@
-#include "dlp/group.hpp"
+#include "pqrl/dlp/group.hpp"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 #include <utility>
 
-#include "dlp/montgomery.hpp"
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/montgomery.hpp"
+#include "pqrl/dlp/primality.hpp"
 
 namespace pqrl::dlp {
 
@@ -20,16 +20,15 @@ BigInt validated_prime(BigInt p, const char* who) {
 
 }  // namespace
 
-Group::Group(BigInt p) : p_(validated_prime(std::move(p), "pqrl::dlp::Group")) {
+Group::Group(BigInt p) : p_(validated_prime(std::move(p), "group")) {
   factorization_ = factor(p_ - 1);
   if (NTL::NumBits(p_) <= 64) p_u64_ = to_u64(p_);
 }
 
 Group::Group(BigInt p, Factorization p_minus_1)
-    : p_(validated_prime(std::move(p), "pqrl::dlp::Group")), factorization_(std::move(p_minus_1)) {
-  check_factorization(
-      p_ - 1, factorization_,
-      fmt::format("pqrl::dlp::Group: the factorization of p - 1 for p = {}", to_string(p_)));
+    : p_(validated_prime(std::move(p), "group")), factorization_(std::move(p_minus_1)) {
+  check_factorization(p_ - 1, factorization_,
+                      fmt::format("group: the factorization of p - 1 for p = {}", to_string(p_)));
   if (NTL::NumBits(p_) <= 64) p_u64_ = to_u64(p_);
 }
 
@@ -46,9 +45,8 @@ BigInt Group::pow(const BigInt& base, const BigInt& exponent) const {
   BigInt b = base % p_;  // NTL's % is in [0, p)
   if (exponent < 0) {
     if (NTL::IsZero(b)) {
-      throw std::domain_error(
-          fmt::format("pqrl::dlp::Group::pow: base {} is not invertible mod p = {}",
-                      to_string(base), to_string(p_)));
+      throw std::domain_error(fmt::format("group: base {} is not invertible mod p = {}",
+                                          to_string(base), to_string(p_)));
     }
     b = NTL::InvMod(b, p_);
     return pow(b, -exponent);
@@ -60,7 +58,7 @@ BigInt Group::pow(const BigInt& base, const BigInt& exponent) const {
 }
 
 bool Group::is_generator(const BigInt& g) const {
-  check_element(g, "pqrl::dlp::Group::is_generator", "g");
+  check_element(g, "group", "g");
   const BigInt n = order();
   for (const PrimePower& pp : factorization_) {
     if (pow(g, n / pp.prime) == 1) return false;
@@ -73,8 +71,7 @@ BigInt Group::smallest_generator() const {
     if (is_generator(g)) return g;
   }
   // Z_p^* is cyclic, so the loop always returns.
-  throw std::logic_error(
-      fmt::format("pqrl::dlp::Group::smallest_generator: none found for p = {}", to_string(p_)));
+  throw std::logic_error(fmt::format("group: none found for p = {}", to_string(p_)));
 }
 
 BigInt Group::random_generator(Rng& rng) const {
@@ -85,7 +82,7 @@ BigInt Group::random_generator(Rng& rng) const {
 }
 
 Factorization Group::element_order_factorization(const BigInt& x) const {
-  check_element(x, "pqrl::dlp::Group::element_order", "x");
+  check_element(x, "group", "x");
   Factorization result;
   const BigInt n = order();
   for (const PrimePower& pp : factorization_) {

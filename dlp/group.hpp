@@ -10,9 +10,9 @@
 
 #include <optional>
 
-#include "dlp/bigint.hpp"
-#include "dlp/factorization.hpp"
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/dlp/factorization.hpp"
 
 namespace pqrl::dlp {
 

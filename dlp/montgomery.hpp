@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "dlp/int128.hpp"
+#include "pqrl/dlp/int128.hpp"
 
 namespace pqrl::dlp::detail {
 

@@ -1,11 +1,11 @@
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/primality.hpp"
 
 #include <fmt/format.h>
 
 #include <array>
 #include <stdexcept>
 
-#include "dlp/montgomery.hpp"
+#include "pqrl/dlp/montgomery.hpp"
 
 namespace pqrl::dlp {
 
@@ -73,12 +73,12 @@ bool is_prime_u64(std::uint64_t n) noexcept {
 
 bool is_strong_probable_prime(const BigInt& n, const BigInt& base) {
   if (n <= 3 || NTL::IsOdd(n) == 0) {
-    throw std::domain_error(fmt::format(
-        "pqrl::dlp::is_strong_probable_prime: n = {} must be odd and > 3", to_string(n)));
+    throw std::domain_error(
+        fmt::format("is_strong_probable_prime: n = {} must be odd and > 3", to_string(n)));
   }
   if (base < 2 || base > n - 2) {
     throw std::domain_error(
-        fmt::format("pqrl::dlp::is_strong_probable_prime: base {} outside [2, n-2] for n = {}",
+        fmt::format("is_strong_probable_prime: base {} outside [2, n-2] for n = {}",
                     to_string(base), to_string(n)));
   }
   const BigInt n_minus_1 = n - 1;
@@ -96,8 +96,8 @@ bool is_strong_probable_prime(const BigInt& n, const BigInt& base) {
 
 bool is_strong_lucas_probable_prime(const BigInt& n) {
   if (n <= 2 || NTL::IsOdd(n) == 0) {
-    throw std::domain_error(fmt::format(
-        "pqrl::dlp::is_strong_lucas_probable_prime: n = {} must be odd and > 2", to_string(n)));
+    throw std::domain_error(
+        fmt::format("is_strong_lucas_probable_prime: n = {} must be odd and > 2", to_string(n)));
   }
   // A perfect square has Jacobi(D/n) ≠ −1 for every D, so Selfridge's search would not end.
   const BigInt root = NTL::SqrRoot(n);

@@ -14,7 +14,7 @@
 
 #include <cstdint>
 
-#include "dlp/bigint.hpp"
+#include "pqrl/dlp/bigint.hpp"
 
 namespace pqrl::dlp {
 

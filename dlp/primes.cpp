@@ -1,4 +1,4 @@
-#include "dlp/primes.hpp"
+#include "pqrl/dlp/primes.hpp"
 
 #include <fmt/format.h>
 
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dlp/montgomery.hpp"
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/montgomery.hpp"
+#include "pqrl/dlp/primality.hpp"
 
 namespace pqrl::dlp {
 
@@ -74,7 +74,7 @@ PrimeWithFactorization small_safe_prime(long bits, Rng& rng) {
 BigInt random_prime(long bits, Rng& rng) {
   if (bits < 2 || bits > max_bits) {
     throw std::invalid_argument(
-        fmt::format("pqrl::dlp::random_prime: bits {} outside [2, {}]", bits, max_bits));
+        fmt::format("random_prime: bits {} outside [2, {}]", bits, max_bits));
   }
   while (true) {
     BigInt candidate = random_bits_exact(rng, bits);
@@ -86,7 +86,7 @@ BigInt random_prime(long bits, Rng& rng) {
 PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
   if (bits < 3 || bits > max_bits) {
     throw std::invalid_argument(
-        fmt::format("pqrl::dlp::random_safe_prime: bits {} outside [3, {}]", bits, max_bits));
+        fmt::format("random_safe_prime: bits {} outside [3, {}]", bits, max_bits));
   }
   if (bits < sieve_min_bits) return small_safe_prime(bits, rng);
   // Candidates q ≡ 5 (mod 6) (q odd, and q ≢ 1 mod 3 so that 3 ∤ 2q + 1) in a window
@@ -134,15 +134,14 @@ PrimeWithFactorization random_safe_prime(long bits, Rng& rng) {
 
 PrimeWithFactorization random_smooth_prime(long bits, std::uint64_t smoothness_bound, Rng& rng) {
   if (smoothness_bound < 16 || smoothness_bound >= (std::uint64_t{1} << 63)) {
-    throw std::invalid_argument(
-        fmt::format("pqrl::dlp::random_smooth_prime: smoothness bound {} outside [16, 2^63)",
-                    smoothness_bound));
+    throw std::invalid_argument(fmt::format(
+        "random_smooth_prime: smoothness bound {} outside [16, 2^63)", smoothness_bound));
   }
   const long bound_bits = bits_of(smoothness_bound);
   if (bits < bound_bits + 2 || bits > 4096) {
-    throw std::invalid_argument(fmt::format(
-        "pqrl::dlp::random_smooth_prime: bits {} outside [{}, 4096] for smoothness bound {}", bits,
-        bound_bits + 2, smoothness_bound));
+    throw std::invalid_argument(
+        fmt::format("random_smooth_prime: bits {} outside [{}, 4096] for smoothness bound {}", bits,
+                    bound_bits + 2, smoothness_bound));
   }
   const std::uint64_t largest = smoothness_bound - 1;  // prime factors are < bound
   const BigInt p_low = NTL::power2_ZZ(bits - 1);       // p ∈ [2^(bits−1), 2^bits − 1]

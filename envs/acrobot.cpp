@@ -1,10 +1,10 @@
-#include "envs/acrobot.hpp"
+#include "pqrl/envs/acrobot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "envs/checks.hpp"
+#include "pqrl/envs/checks.hpp"
 
 namespace pqrl::envs {
 
@@ -65,23 +65,26 @@ std::array<double, 5> Acrobot::derivatives(const std::array<double, 5>& s) {
   const double dtheta2 = s[3];
   // Gymnasium's expressions, evaluated left to right exactly as Python does.
   const double d1 = m1 * gym_square(lc1) +
-                    m2 * (gym_square(l1) + gym_square(lc2) + 2 * l1 * lc2 * std::cos(theta2)) + i1 + i2;
+                    m2 * (gym_square(l1) + gym_square(lc2) + 2 * l1 * lc2 * std::cos(theta2)) + i1 +
+                    i2;
   const double d2 = m2 * (gym_square(lc2) + l1 * lc2 * std::cos(theta2)) + i2;
   const double phi2 = m2 * lc2 * g * std::cos(theta1 + theta2 - pi / 2.0);
   const double phi1 = -m2 * l1 * lc2 * gym_square(dtheta2) * std::sin(theta2) -
                       2 * m2 * l1 * lc2 * dtheta2 * dtheta1 * std::sin(theta2) +
                       (m1 * lc1 + m2 * l1) * g * std::cos(theta1 - pi / 2) + phi2;
   // The "book" dynamics (Gymnasium's default book_or_nips = "book").
-  const double ddtheta2 = (a + d2 / d1 * phi1 - m2 * l1 * lc2 * gym_square(dtheta1) * std::sin(theta2) - phi2) /
-                          (m2 * gym_square(lc2) + i2 - gym_square(d2) / d1);
+  const double ddtheta2 =
+      (a + d2 / d1 * phi1 - m2 * l1 * lc2 * gym_square(dtheta1) * std::sin(theta2) - phi2) /
+      (m2 * gym_square(lc2) + i2 - gym_square(d2) / d1);
   const double ddtheta1 = -(d2 * ddtheta2 + phi1) / d1;
   return {dtheta1, dtheta2, ddtheta1, ddtheta2, 0.0};
 }
 
 StepResult Acrobot::step(int action) {
-  detail::check_running("envs::Acrobot::step", running_);
-  detail::check_action("envs::Acrobot::step", action, 3);
-  const std::array<double, 5> y0{s_[0], s_[1], s_[2], s_[3], available_torque[static_cast<std::size_t>(action)]};
+  detail::check_running("Acrobot-v1", running_);
+  detail::check_action("Acrobot-v1", action, 3);
+  const std::array<double, 5> y0{s_[0], s_[1], s_[2], s_[3],
+                                 available_torque[static_cast<std::size_t>(action)]};
   // Gymnasium's rk4 over t = [0, dt]: dt = t[1] − t[0], dt2 = dt / 2.0,
   // y = y0 + dt / 6.0 * (k1 + 2 k2 + 2 k3 + k4), elementwise and left to right.
   const double h = dt - 0.0;
@@ -123,7 +126,7 @@ Eigen::VectorXd Acrobot::state() const {
 }
 
 Eigen::VectorXd Acrobot::set_state(const Eigen::VectorXd& state) {
-  detail::check_state("envs::Acrobot::set_state", state, 4);
+  detail::check_state("Acrobot-v1", state, 4);
   for (std::size_t i = 0; i < 4; ++i) s_[i] = state[static_cast<Eigen::Index>(i)];
   running_ = true;
   return observation();
@@ -132,8 +135,8 @@ Eigen::VectorXd Acrobot::set_state(const Eigen::VectorXd& state) {
 Eigen::VectorXd Acrobot::observation() const {
   Eigen::VectorXd o(6);
   o << detail::to_float32(std::cos(s_[0])), detail::to_float32(std::sin(s_[0])),
-      detail::to_float32(std::cos(s_[1])), detail::to_float32(std::sin(s_[1])), detail::to_float32(s_[2]),
-      detail::to_float32(s_[3]);
+      detail::to_float32(std::cos(s_[1])), detail::to_float32(std::sin(s_[1])),
+      detail::to_float32(s_[2]), detail::to_float32(s_[3]);
   return o;
 }
 

@@ -10,8 +10,8 @@
 
 #include <array>
 
-#include "dlp/random.hpp"
-#include "envs/env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/env.hpp"
 
 namespace pqrl::envs {
 
@@ -40,7 +40,8 @@ class Acrobot final : public Env {
   /// Each state component uniform in [−0.1, 0.1), rounded to float32 (as Gymnasium does).
   Eigen::VectorXd reset(std::uint64_t seed) override;
   Eigen::VectorXd reset() override;
-  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉ {0, 1, 2}.
+  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉
+  /// {0, 1, 2}.
   StepResult step(int action) override;
   int num_actions() const override { return 3; }
   /// (±1, ±1, ±1, ±1, ±4π, ±9π) as float32.

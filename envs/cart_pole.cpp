@@ -1,10 +1,10 @@
-#include "envs/cart_pole.hpp"
+#include "pqrl/envs/cart_pole.hpp"
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-#include "envs/checks.hpp"
+#include "pqrl/envs/checks.hpp"
 
 namespace pqrl::envs {
 
@@ -28,13 +28,14 @@ Eigen::VectorXd CartPole::reset() {
 }
 
 StepResult CartPole::step(int action) {
-  detail::check_running("envs::CartPole::step", running_);
-  detail::check_action("envs::CartPole::step", action, 2);
+  detail::check_running("CartPole-v1", running_);
+  detail::check_action("CartPole-v1", action, 2);
   const double force = action == 1 ? force_mag : -force_mag;
   const double costheta = std::cos(theta_);
   const double sintheta = std::sin(theta_);
   // Gymnasium's expressions, operation for operation (np.square(v) is v * v).
-  const double temp = (force + pole_mass_length * (theta_dot_ * theta_dot_) * sintheta) / total_mass;
+  const double temp =
+      (force + pole_mass_length * (theta_dot_ * theta_dot_) * sintheta) / total_mass;
   const double thetaacc = (gravity * sintheta - costheta * temp) /
                           (length * (4.0 / 3.0 - mass_pole * (costheta * costheta) / total_mass));
   const double xacc = temp - pole_mass_length * thetaacc * costheta / total_mass;
@@ -43,8 +44,8 @@ StepResult CartPole::step(int action) {
   x_dot_ = x_dot_ + tau * xacc;
   theta_ = theta_ + tau * theta_dot_;
   theta_dot_ = theta_dot_ + tau * thetaacc;
-  const bool terminated = x_ < -x_threshold || x_ > x_threshold || theta_ < -theta_threshold_radians ||
-                          theta_ > theta_threshold_radians;
+  const bool terminated = x_ < -x_threshold || x_ > x_threshold ||
+                          theta_ < -theta_threshold_radians || theta_ > theta_threshold_radians;
   running_ = !terminated;
   return {observation(), 1.0, terminated, false};
 }
@@ -52,7 +53,8 @@ StepResult CartPole::step(int action) {
 BoxSpace CartPole::observation_space() const {
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::VectorXd high(4);
-  high << detail::to_float32(x_threshold * 2), inf, detail::to_float32(theta_threshold_radians * 2), inf;
+  high << detail::to_float32(x_threshold * 2), inf, detail::to_float32(theta_threshold_radians * 2),
+      inf;
   return {-high, high};
 }
 
@@ -63,7 +65,7 @@ Eigen::VectorXd CartPole::state() const {
 }
 
 Eigen::VectorXd CartPole::set_state(const Eigen::VectorXd& state) {
-  detail::check_state("envs::CartPole::set_state", state, 4);
+  detail::check_state("CartPole-v1", state, 4);
   x_ = state[0];
   x_dot_ = state[1];
   theta_ = state[2];

@@ -6,8 +6,8 @@
 /// float64 state and float32 observation as Gymnasium, bit for bit (the build uses
 /// no FP contraction). Reset draws come from our own Rng, not numpy's.
 
-#include "dlp/random.hpp"
-#include "envs/env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/env.hpp"
 
 namespace pqrl::envs {
 
@@ -38,7 +38,8 @@ class CartPole final : public Env {
   /// Each state component uniform in [−0.05, 0.05).
   Eigen::VectorXd reset(std::uint64_t seed) override;
   Eigen::VectorXd reset() override;
-  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉ {0, 1}.
+  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉
+  /// {0, 1}.
   StepResult step(int action) override;
   int num_actions() const override { return 2; }
   /// Gymnasium's bounds: (±4.8, ±∞, ±24π/360·2, ±∞).

@@ -1,10 +1,10 @@
 #pragma once
 /// \file
 /// Boundary checks shared by the environments of envs/, so every environment words
-/// its errors the same way ("envs::CartPole::step: action 3 outside [0, 2)").
+/// its errors the same way ("CartPole-v1: action 3 outside [0, 2)").
 
-#include <Eigen/Core>
 #include <fmt/format.h>
+#include <Eigen/Core>
 
 #include <cmath>
 #include <stdexcept>
@@ -23,7 +23,8 @@ inline void check_running(std::string_view where, bool running) {
 /// Throws std::out_of_range unless 0 <= action < num_actions.
 inline void check_action(std::string_view where, int action, int num_actions) {
   if (action < 0 || action >= num_actions) {
-    throw std::out_of_range(fmt::format("{}: action {} outside [0, {})", where, action, num_actions));
+    throw std::out_of_range(
+        fmt::format("{}: action {} outside [0, {})", where, action, num_actions));
   }
 }
 

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "envs/env.hpp"
-#include "envs/pqc_labeller.hpp"
+#include "pqrl/envs/env.hpp"
+#include "pqrl/envs/pqc_labeller.hpp"
 
 namespace pqrl::envs {
 
@@ -30,7 +30,8 @@ class CliffwalkPqc final : public Env {
   std::string id() const override { return "Cliffwalk-PQC"; }
   Eigen::VectorXd reset(std::uint64_t seed) override;
   Eigen::VectorXd reset() override;
-  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉ {0, 1}.
+  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉
+  /// {0, 1}.
   StepResult step(int action) override;
   int num_actions() const override { return 2; }
   /// [0, 2π]².

@@ -1,8 +1,8 @@
-#include "envs/cognitive_radio.hpp"
+#include "pqrl/envs/cognitive_radio.hpp"
 
 #include <cmath>
 
-#include "envs/checks.hpp"
+#include "pqrl/envs/checks.hpp"
 
 namespace pqrl::envs {
 
@@ -10,11 +10,11 @@ CognitiveRadio::CognitiveRadio(int num_channels, int max_collisions)
     : num_channels_(num_channels), max_collisions_(max_collisions) {
   if (num_channels < 2) {
     throw std::invalid_argument(
-        fmt::format("envs::CognitiveRadio: {} channels; need at least 2", num_channels));
+        fmt::format("CognitiveRadio: {} channels; need at least 2", num_channels));
   }
   if (max_collisions < 0) {
-    throw std::invalid_argument(
-        fmt::format("envs::CognitiveRadio: max_collisions {} is negative (0 means no limit)", max_collisions));
+    throw std::invalid_argument(fmt::format(
+        "CognitiveRadio: max_collisions {} is negative (0 means no limit)", max_collisions));
   }
 }
 
@@ -28,8 +28,8 @@ Eigen::VectorXd CognitiveRadio::reset() {
 }
 
 StepResult CognitiveRadio::step(int action) {
-  detail::check_running("envs::CognitiveRadio::step", running_);
-  detail::check_action("envs::CognitiveRadio::step", action, num_channels_);
+  detail::check_running("CognitiveRadio", running_);
+  detail::check_action("CognitiveRadio", action, num_channels_);
   const bool collision = action == occupied_channel();
   if (collision) ++collisions_;
   ++t_;
@@ -49,12 +49,12 @@ Eigen::VectorXd CognitiveRadio::state() const {
 }
 
 Eigen::VectorXd CognitiveRadio::set_state(const Eigen::VectorXd& state) {
-  constexpr const char* where = "envs::CognitiveRadio::set_state";
+  constexpr const char* where = "CognitiveRadio";
   detail::check_state(where, state, 2);
   for (Eigen::Index i = 0; i < 2; ++i) {
     if (state[i] < 0 || state[i] != std::floor(state[i]) || state[i] > 1e15) {
-      throw std::invalid_argument(
-          fmt::format("{}: state component {} is {}, not a non-negative integer", where, i, state[i]));
+      throw std::invalid_argument(fmt::format(
+          "{}: state component {} is {}, not a non-negative integer", where, i, state[i]));
     }
   }
   if (state[1] > state[0]) {
@@ -62,8 +62,8 @@ Eigen::VectorXd CognitiveRadio::set_state(const Eigen::VectorXd& state) {
         fmt::format("{}: {} collisions in only {} steps", where, state[1], state[0]));
   }
   if (max_collisions_ > 0 && state[1] >= max_collisions_) {
-    throw std::invalid_argument(fmt::format("{}: {} collisions already reach the limit {}", where, state[1],
-                                            max_collisions_));
+    throw std::invalid_argument(fmt::format("{}: {} collisions already reach the limit {}", where,
+                                            state[1], max_collisions_));
   }
   t_ = static_cast<long long>(state[0]);
   collisions_ = static_cast<long long>(state[1]);

@@ -3,7 +3,7 @@
 /// CognitiveRadio (Chen et al. 2020, the supplementary's Ref. [5] and Appendix E.3):
 /// n radio channels, one occupied at a time, the occupied one cycling round-robin.
 
-#include "envs/env.hpp"
+#include "pqrl/envs/env.hpp"
 
 namespace pqrl::envs {
 
@@ -15,13 +15,15 @@ namespace pqrl::envs {
 /// horizon of 100 is a TimeLimit (make("CognitiveRadio") adds it).
 class CognitiveRadio final : public Env {
  public:
-  /// `num_channels` ≥ 2, `max_collisions` ≥ 0 (0: no limit); throws std::invalid_argument otherwise.
+  /// `num_channels` ≥ 2, `max_collisions` ≥ 0 (0: no limit); throws std::invalid_argument
+  /// otherwise.
   explicit CognitiveRadio(int num_channels, int max_collisions = 0);
 
   std::string id() const override { return "CognitiveRadio"; }
   Eigen::VectorXd reset(std::uint64_t seed) override;
   Eigen::VectorXd reset() override;
-  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉ [0, n).
+  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉
+  /// [0, n).
   StepResult step(int action) override;
   int num_actions() const override { return num_channels_; }
   /// [0, 1]^n.

@@ -1,4 +1,4 @@
-#include "envs/env.hpp"
+#include "pqrl/envs/env.hpp"
 
 #include <fmt/format.h>
 
@@ -7,11 +7,11 @@
 namespace pqrl::envs {
 
 Eigen::VectorXd Env::state() const {
-  throw std::logic_error(fmt::format("envs::Env::state: {} does not expose its state", id()));
+  throw std::logic_error(fmt::format("environment: {} does not expose its state", id()));
 }
 
 Eigen::VectorXd Env::set_state(const Eigen::VectorXd&) {
-  throw std::logic_error(fmt::format("envs::Env::set_state: {} does not support setting its state", id()));
+  throw std::logic_error(fmt::format("environment: {} does not support setting its state", id()));
 }
 
 Eigen::VectorXd TimeLimit::set_state(const Eigen::VectorXd& state) {
@@ -23,9 +23,10 @@ Eigen::VectorXd TimeLimit::set_state(const Eigen::VectorXd& state) {
 
 TimeLimit::TimeLimit(std::unique_ptr<Env> env, int max_steps)
     : env_(std::move(env)), max_steps_(max_steps) {
-  if (!env_) throw std::invalid_argument("envs::TimeLimit: null environment");
+  if (!env_) throw std::invalid_argument("time limit: null environment");
   if (max_steps < 1) {
-    throw std::invalid_argument(fmt::format("envs::TimeLimit: max_steps {} must be at least 1", max_steps));
+    throw std::invalid_argument(
+        fmt::format("time limit: max_steps {} must be at least 1", max_steps));
   }
 }
 
@@ -44,7 +45,7 @@ Eigen::VectorXd TimeLimit::reset() {
 StepResult TimeLimit::step(int action) {
   if (done_) {
     throw std::logic_error(fmt::format(
-        "envs::TimeLimit::step: episode of {} has ended (or was never reset); call reset()", env_->id()));
+        "time limit: episode of {} has ended (or was never reset); call reset()", env_->id()));
   }
   StepResult result = env_->step(action);
   ++elapsed_;

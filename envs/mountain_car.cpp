@@ -1,9 +1,9 @@
-#include "envs/mountain_car.hpp"
+#include "pqrl/envs/mountain_car.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "envs/checks.hpp"
+#include "pqrl/envs/checks.hpp"
 
 namespace pqrl::envs {
 
@@ -29,8 +29,8 @@ Eigen::VectorXd MountainCar::reset() {
 }
 
 StepResult MountainCar::step(int action) {
-  detail::check_running("envs::MountainCar::step", running_);
-  detail::check_action("envs::MountainCar::step", action, 3);
+  detail::check_running("MountainCar-v0", running_);
+  detail::check_action("MountainCar-v0", action, 3);
   // Gymnasium: velocity += (action - 1) * force + cos(3 * position) * (-gravity),
   // i.e. the two terms are summed first; then clip, move, clip, left wall.
   velocity_ = velocity_ + ((action - 1) * force + std::cos(3 * position_) * (-gravity));
@@ -58,7 +58,7 @@ Eigen::VectorXd MountainCar::state() const {
 }
 
 Eigen::VectorXd MountainCar::set_state(const Eigen::VectorXd& state) {
-  detail::check_state("envs::MountainCar::set_state", state, 2);
+  detail::check_state("MountainCar-v0", state, 2);
   position_ = state[0];
   velocity_ = state[1];
   running_ = true;

@@ -5,8 +5,8 @@
 /// give the same float64 state and float32 observation bit for bit. Optionally with
 /// the paper's modified reward (Table 1 of the supplementary, "−1 + height").
 
-#include "dlp/random.hpp"
-#include "envs/env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/env.hpp"
 
 namespace pqrl::envs {
 
@@ -39,7 +39,8 @@ class MountainCar final : public Env {
   /// p uniform in [−0.6, −0.4), v = 0.
   Eigen::VectorXd reset(std::uint64_t seed) override;
   Eigen::VectorXd reset() override;
-  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉ {0, 1, 2}.
+  /// Throws std::logic_error before reset / after termination, std::out_of_range for an action ∉
+  /// {0, 1, 2}.
   StepResult step(int action) override;
   int num_actions() const override { return 3; }
   /// [−1.2, 0.6] × [−0.07, 0.07] (as float32, like Gymnasium's Box).

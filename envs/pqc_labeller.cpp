@@ -1,4 +1,4 @@
-#include "envs/pqc_labeller.hpp"
+#include "pqrl/envs/pqc_labeller.hpp"
 
 #include <fmt/format.h>
 
@@ -11,47 +11,48 @@ namespace pqrl::envs {
 
 namespace {
 
-using Complex = std::complex<double>;
-using Amplitudes = std::array<Complex, 4>;
-using Matrix2 = std::array<Complex, 4>;
-
-// Rz(b)·Ry(a): Ry(a) = [[c, −s], [s, c]] with c = cos(a/2), s = sin(a/2), then
-// Rz(b) = diag(e^{−ib/2}, e^{ib/2}) scales the rows.
-Matrix2 rz_ry(double a, double b) {
-  const double c = std::cos(a / 2);
-  const double s = std::sin(a / 2);
-  const Complex bottom(std::cos(b / 2), std::sin(b / 2));
-  const Complex top = std::conj(bottom);
-  return {top * c, top * -s, bottom * s, bottom * c};
-}
-
-// Applies the 2×2 matrix m to qubit q (qubit 0 = most significant bit).
-void apply(Amplitudes& psi, int q, const Matrix2& m) {
-  const int stride = q == 0 ? 2 : 1;
-  for (int i : {0, q == 0 ? 1 : 2}) {
-    const Complex a0 = psi[static_cast<std::size_t>(i)];
-    const Complex a1 = psi[static_cast<std::size_t>(i + stride)];
-    psi[static_cast<std::size_t>(i)] = m[0] * a0 + m[1] * a1;
-    psi[static_cast<std::size_t>(i + stride)] = m[2] * a0 + m[3] * a1;
+// The circuit of the file comment on the parameter vector [φ (20), λ (16)]: the
+// encoding angles are p[20 + k]·s_q, so one Simulator binds φ and λ once and each
+// state s only rebinds the input.
+quantum::Circuit labeller_circuit() {
+  constexpr int n = PqcLabeller::num_qubits;
+  quantum::Circuit c(n, PqcLabeller::num_phi + PqcLabeller::num_lambda, n);
+  for (int q = 0; q < n; ++q) c.h(q);
+  auto variational = [&](int l) {
+    for (int q = 0; q < n; ++q) {
+      const int k = (l * n + q) * 2;
+      c.ry(q, quantum::Angle::trainable(k));
+      c.rz(q, quantum::Angle::trainable(k + 1));
+    }
+  };
+  for (int l = 0; l < PqcLabeller::depth; ++l) {
+    variational(l);
+    c.cz(0, 1);
+    for (int q = 0; q < n; ++q) {
+      const int k = PqcLabeller::num_phi + (l * n + q) * 2;
+      c.ry(q, quantum::Angle::scaled_input(k, q));
+      c.rz(q, quantum::Angle::scaled_input(k + 1, q));
+    }
   }
+  variational(PqcLabeller::depth);
+  return c;
 }
 
 }  // namespace
 
-PqcLabeller::PqcLabeller(const Eigen::VectorXd& phi, const Eigen::VectorXd& lambda) : phi_(phi), lambda_(lambda) {
+PqcLabeller::PqcLabeller(const Eigen::VectorXd& phi, const Eigen::VectorXd& lambda)
+    : phi_(phi), lambda_(lambda), simulator_(labeller_circuit()) {
   if (phi.size() != num_phi || lambda.size() != num_lambda) {
-    throw std::invalid_argument(fmt::format("envs::PqcLabeller: {} phi and {} lambda parameters, expected {} and {}",
-                                            phi.size(), lambda.size(), num_phi, num_lambda));
+    throw std::invalid_argument(
+        fmt::format("PQC labeller: {} phi and {} lambda parameters, expected {} and {}", phi.size(),
+                    lambda.size(), num_phi, num_lambda));
   }
   if (!phi.allFinite() || !lambda.allFinite()) {
-    throw std::invalid_argument("envs::PqcLabeller: parameters must be finite");
+    throw std::invalid_argument("PQC labeller: parameters must be finite");
   }
-  for (int l = 0; l <= depth; ++l) {
-    for (int q = 0; q < num_qubits; ++q) {
-      const int k = (l * num_qubits + q) * 2;
-      variational_[static_cast<std::size_t>(l * num_qubits + q)] = rz_ry(phi_[k], phi_[k + 1]);
-    }
-  }
+  Eigen::VectorXd parameters(num_phi + num_lambda);
+  parameters << phi_, lambda_;
+  simulator_.bind_parameters({parameters.data(), static_cast<std::size_t>(parameters.size())});
 }
 
 PqcLabeller PqcLabeller::from_seed(std::uint64_t seed) {
@@ -62,22 +63,15 @@ PqcLabeller PqcLabeller::from_seed(std::uint64_t seed) {
 }
 
 std::array<std::complex<double>, 4> PqcLabeller::amplitudes(double s0, double s1) const {
-  Amplitudes psi{Complex(0.5), Complex(0.5), Complex(0.5), Complex(0.5)};  // H⊗H|00⟩
   const double s[2] = {s0, s1};
-  for (int l = 0; l < depth; ++l) {
-    for (int q = 0; q < num_qubits; ++q) apply(psi, q, variational_[static_cast<std::size_t>(l * num_qubits + q)]);
-    psi[3] = -psi[3];  // CZ(0, 1)
-    for (int q = 0; q < num_qubits; ++q) {
-      const int k = (l * num_qubits + q) * 2;
-      apply(psi, q, rz_ry(lambda_[k] * s[q], lambda_[k + 1] * s[q]));
-    }
-  }
-  for (int q = 0; q < num_qubits; ++q) apply(psi, q, variational_[static_cast<std::size_t>(depth * num_qubits + q)]);
-  return psi;
+  simulator_.bind_input(s);
+  simulator_.run();
+  const auto& psi = simulator_.state().amplitudes();
+  return {psi[0], psi[1], psi[2], psi[3]};
 }
 
 std::array<double, 2> PqcLabeller::probabilities(double s0, double s1) const {
-  const Amplitudes psi = amplitudes(s0, s1);
+  const auto psi = amplitudes(s0, s1);
   return {std::norm(psi[0]) + std::norm(psi[3]), std::norm(psi[1]) + std::norm(psi[2])};
 }
 
@@ -86,7 +80,9 @@ int PqcLabeller::label(double s0, double s1) const {
   return p[0] >= p[1] ? 0 : 1;
 }
 
-double PqcLabeller::margin_of(double s0, double s1) const { return std::abs(probabilities(s0, s1)[0] - 0.5); }
+double PqcLabeller::margin_of(double s0, double s1) const {
+  return std::abs(probabilities(s0, s1)[0] - 0.5);
+}
 
 double pqc_state_range() { return 2 * std::numbers::pi; }
 
@@ -105,7 +101,8 @@ void check_margin(std::string_view where, const PqcLabeller& labeller, double ma
     }
   }
   throw std::invalid_argument(
-      fmt::format("{}: margin {} leaves no state (the largest margin on a 64x64 grid is {})", where, margin, best));
+      fmt::format("{}: margin {} leaves no state (the largest margin on a 64x64 grid is {})", where,
+                  margin, best));
 }
 
 LabelledPqcState draw_labelled_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng) {
@@ -117,7 +114,8 @@ LabelledPqcState draw_labelled_pqc_state(const PqcLabeller& labeller, double mar
     // The same expressions as margin_of() and label(), on one evaluation.
     if (std::abs(p[0] - 0.5) >= margin) return {Eigen::Vector2d(s0, s1), p[0] >= p[1] ? 0 : 1};
   }
-  throw std::runtime_error(fmt::format("envs::draw_pqc_state: no state of margin {} in {} draws", margin, max_draws));
+  throw std::runtime_error(
+      fmt::format("draw_pqc_state: no state of margin {} in {} draws", margin, max_draws));
 }
 
 Eigen::Vector2d draw_pqc_state(const PqcLabeller& labeller, double margin, Rng& rng) {

@@ -22,7 +22,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/quantum/simulator.hpp"
 
 namespace pqrl::envs {
 
@@ -60,8 +61,10 @@ class PqcLabeller {
  private:
   Eigen::VectorXd phi_;
   Eigen::VectorXd lambda_;
-  // Each variational pair Rz(b)·Ry(a) as a 2×2 matrix (row-major), one per (layer, qubit).
-  std::array<std::array<std::complex<double>, 4>, (depth + 1) * num_qubits> variational_{};
+  // Bound to [φ, λ] once; each evaluation rebinds the input only. Mutable because
+  // evaluation is logically const; a labeller (like the environment holding it) is
+  // therefore not to be shared between threads: copies are independent.
+  mutable quantum::Simulator simulator_;
 };
 
 /// The side of the square [0, 2π)² states are drawn from.

@@ -1,15 +1,15 @@
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <stdexcept>
 
-#include "envs/acrobot.hpp"
-#include "envs/cart_pole.hpp"
-#include "envs/cliffwalk_pqc.hpp"
-#include "envs/cognitive_radio.hpp"
-#include "envs/sl_pqc.hpp"
+#include "pqrl/envs/acrobot.hpp"
+#include "pqrl/envs/cart_pole.hpp"
+#include "pqrl/envs/cliffwalk_pqc.hpp"
+#include "pqrl/envs/cognitive_radio.hpp"
+#include "pqrl/envs/sl_pqc.hpp"
 
 namespace pqrl::envs {
 
@@ -26,8 +26,8 @@ constexpr Entry entries[] = {
 };
 
 [[noreturn]] void unknown(std::string_view where, std::string_view id) {
-  throw std::invalid_argument(
-      fmt::format("{}: unknown environment '{}' (known: {})", where, id, fmt::join(env_ids(), ", ")));
+  throw std::invalid_argument(fmt::format("{}: unknown environment '{}' (known: {})", where, id,
+                                          fmt::join(env_ids(), ", ")));
 }
 
 std::unique_ptr<Env> make_raw(std::string_view id, const EnvOptions& options) {
@@ -38,8 +38,9 @@ std::unique_ptr<Env> make_raw(std::string_view id, const EnvOptions& options) {
   if (id == "Cliffwalk-PQC") {
     return std::make_unique<CliffwalkPqc>(options.pqc_seed, options.margin, options.path_length);
   }
-  if (id == "CognitiveRadio") return std::make_unique<CognitiveRadio>(options.num_channels, options.max_collisions);
-  unknown("envs::make", id);
+  if (id == "CognitiveRadio")
+    return std::make_unique<CognitiveRadio>(options.num_channels, options.max_collisions);
+  unknown("environment", id);
 }
 
 int time_limit_of(std::string_view where, std::string_view id) {
@@ -51,12 +52,13 @@ int time_limit_of(std::string_view where, std::string_view id) {
 
 }  // namespace
 
-int standard_time_limit(std::string_view id) { return time_limit_of("envs::standard_time_limit", id); }
+int standard_time_limit(std::string_view id) { return time_limit_of("standard_time_limit", id); }
 
 std::unique_ptr<Env> make(std::string_view id, const EnvOptions& options) {
-  const int limit = time_limit_of("envs::make", id);
+  const int limit = time_limit_of("environment", id);
   if (options.max_steps && *options.max_steps < 1) {
-    throw std::invalid_argument(fmt::format("envs::make: max_steps {} must be at least 1", *options.max_steps));
+    throw std::invalid_argument(
+        fmt::format("environment: max_steps {} must be at least 1", *options.max_steps));
   }
   return std::make_unique<TimeLimit>(make_raw(id, options), options.max_steps.value_or(limit));
 }
@@ -71,7 +73,7 @@ MountainCarReward parse_mountain_car_reward(std::string_view text) {
   if (text == "standard") return MountainCarReward::standard;
   if (text == "height") return MountainCarReward::height;
   throw std::invalid_argument(
-      fmt::format("envs::parse_mountain_car_reward: '{}' is neither 'standard' nor 'height'", text));
+      fmt::format("parse_mountain_car_reward: '{}' is neither 'standard' nor 'height'", text));
 }
 
 }  // namespace pqrl::envs

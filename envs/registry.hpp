@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "envs/env.hpp"
-#include "envs/mountain_car.hpp"
+#include "pqrl/envs/env.hpp"
+#include "pqrl/envs/mountain_car.hpp"
 
 namespace pqrl::envs {
 

@@ -1,13 +1,15 @@
-#include "envs/sl_pqc.hpp"
+#include "pqrl/envs/sl_pqc.hpp"
 
-#include "envs/checks.hpp"
+#include "pqrl/envs/checks.hpp"
 
 namespace pqrl::envs {
 
-SlPqc::SlPqc(std::uint64_t pqc_seed, double margin) : SlPqc(PqcLabeller::from_seed(pqc_seed), margin) {}
+SlPqc::SlPqc(std::uint64_t pqc_seed, double margin)
+    : SlPqc(PqcLabeller::from_seed(pqc_seed), margin) {}
 
-SlPqc::SlPqc(PqcLabeller labeller, double margin) : labeller_(std::move(labeller)), margin_(margin), rng_(0) {
-  check_margin("envs::SlPqc", labeller_, margin_);
+SlPqc::SlPqc(PqcLabeller labeller, double margin)
+    : labeller_(std::move(labeller)), margin_(margin), rng_(0) {
+  check_margin("SL-PQC", labeller_, margin_);
 }
 
 Eigen::VectorXd SlPqc::reset(std::uint64_t seed) {
@@ -24,8 +26,8 @@ Eigen::VectorXd SlPqc::reset() {
 }
 
 StepResult SlPqc::step(int action) {
-  detail::check_running("envs::SlPqc::step", running_);
-  detail::check_action("envs::SlPqc::step", action, 2);
+  detail::check_running("SL-PQC", running_);
+  detail::check_action("SL-PQC", action, 2);
   const double reward = action == label_ ? 1.0 : -1.0;
   const auto drawn = draw_labelled_pqc_state(labeller_, margin_, rng_);
   s_ = drawn.s;
@@ -38,7 +40,7 @@ BoxSpace SlPqc::observation_space() const {
 }
 
 Eigen::VectorXd SlPqc::set_state(const Eigen::VectorXd& state) {
-  detail::check_state("envs::SlPqc::set_state", state, 2);
+  detail::check_state("SL-PQC", state, 2);
   s_ = state;
   label_ = labeller_.label(s_[0], s_[1]);
   running_ = true;

@@ -3,9 +3,9 @@
 /// SL-PQC (Sec. 4.2 of the paper; our reading): supervised learning of a PQC-generated
 /// labelling function cast as an episodic RL task.
 
-#include "dlp/random.hpp"
-#include "envs/env.hpp"
-#include "envs/pqc_labeller.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/env.hpp"
+#include "pqrl/envs/pqc_labeller.hpp"
 
 namespace pqrl::envs {
 

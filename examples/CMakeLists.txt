@@ -4,6 +4,7 @@ file(GLOB pqrl_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pqrl/*.
 add_executable(pqrl ${pqrl_cli_sources})
 target_link_libraries(pqrl PRIVATE pqrl::learners CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 pqrl_apply_build_flags(pqrl)
+target_include_directories(pqrl PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pqrl PRIVATE PQRL_VERSION="${PROJECT_VERSION}")
 install(TARGETS pqrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

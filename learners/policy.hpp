@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
 
 namespace pqrl::learners {
 
@@ -64,6 +64,7 @@ class Policy {
 };
 
 /// Draws an action from π(·|s); `probabilities` is a reusable buffer that holds π(·|s) afterwards.
-int sample_action(Policy& policy, const Eigen::VectorXd& s, Rng& rng, Eigen::VectorXd& probabilities);
+int sample_action(Policy& policy, const Eigen::VectorXd& s, Rng& rng,
+                  Eigen::VectorXd& probabilities);
 
 }  // namespace pqrl::learners

@@ -2,7 +2,7 @@
 # Installs the Debian packages pqrl needs (idempotent: does nothing when all are present).
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config clang-format
   libgmp-dev libntl-dev libeigen3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev

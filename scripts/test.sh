@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
-# The README's test command: set up, build everything, run every test; then an
-# AddressSanitizer + UndefinedBehaviorSanitizer build runs the dlp tests.
+# The README's test command: set up, check the formatting, build everything with
+# warnings as errors, run every test; then an AddressSanitizer + UndefinedBehaviorSanitizer
+# build runs every unit test suite (core, dlp, quantum, envs, learners).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=${PQRL_JOBS:-$(nproc)}
-bash scripts/build.sh
+
+echo "== clang-format: every committed C++ file as .clang-format says" >&2
+bash scripts/format.sh --check
+
+PQRL_CMAKE_ARGS="-DPQRL_WARNINGS_AS_ERRORS=ON ${PQRL_CMAKE_ARGS:-}" bash scripts/build.sh
 (cd build && ctest --output-on-failure -j "$jobs")
 
-echo "== sanitizer build (ASan + UBSan): dlp tests" >&2
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPQRL_SANITIZE=ON \
-  -DPQRL_BUILD_EXAMPLES=OFF -DPQRL_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-asan -j "$jobs" --target pqrl_dlp_tests
-(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$jobs" -L dlp)
+echo "== sanitizer build (ASan + UBSan): every unit test suite" >&2
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPQRL_SANITIZE=ON -DPQRL_WARNINGS_AS_ERRORS=ON \
+  -DPQRL_BUILD_EXAMPLES=OFF -DPQRL_BUILD_BENCHMARKS=OFF ${PQRL_CMAKE_ARGS:-} >/dev/null
+cmake --build build-asan -j "$jobs"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$jobs" -L 'core|dlp|quantum|envs|learners')

@@ -4,12 +4,13 @@
 # The module's name is the ctest label: ctest -L dlp runs every dlp test.
 function(pqrl_add_test_executable target label)
   add_executable(${target} ${ARGN})
-  # dlp's tests link dlp alone (the sanitizer build compiles nothing else); the others
-  # link learners, since their oracles may come from a later module.
-  if(label STREQUAL "dlp")
-    set(library pqrl::dlp)
-  else()
+  # Each module's tests link that module alone (so the envs tests cannot lean on
+  # learners, and the sanitizer build of one module compiles nothing above it); the
+  # command-line tests link learners.
+  if(label STREQUAL "examples")
     set(library pqrl::learners)
+  else()
+    set(library pqrl::${label})
   endif()
   target_link_libraries(${target} PRIVATE ${library} GTest::gtest GTest::gtest_main GTest::gmock
                                           nlohmann_json::nlohmann_json)
@@ -38,7 +39,9 @@ function(pqrl_add_test_suite module)
   set(pqrl_${module}_test_targets ${targets} PARENT_SCOPE)
 endfunction()
 
+pqrl_add_test_suite(core)
 pqrl_add_test_suite(dlp)
+pqrl_add_test_suite(quantum)
 pqrl_add_test_suite(envs)
 pqrl_add_test_suite(learners)
 
@@ -55,12 +58,15 @@ endif()
 # The installed package works for a downstream project: install into a scratch
 # prefix, then configure, build and run tests/package/consumer against it.
 if(NOT PQRL_SANITIZE)
-  add_test(NAME package.find_package_consumer
-    COMMAND ${CMAKE_COMMAND}
-      -DPQRL_BINARY_DIR=${PROJECT_BINARY_DIR}
-      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
-      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
-      -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
-  set_tests_properties(package.find_package_consumer PROPERTIES LABELS package TIMEOUT 600)
+  foreach(mode install build-tree)
+    add_test(NAME package.find_package_consumer.${mode}
+      COMMAND ${CMAKE_COMMAND}
+        -DMODE=${mode}
+        -DPQRL_BINARY_DIR=${PROJECT_BINARY_DIR}
+        -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test_${mode}
+        -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+    set_tests_properties(package.find_package_consumer.${mode} PROPERTIES LABELS package TIMEOUT 600)
+  endforeach()
 endif()

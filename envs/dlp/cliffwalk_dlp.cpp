@@ -1,19 +1,21 @@
-#include "envs/dlp/cliffwalk_dlp.hpp"
+#include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 
-#include "dlp/dlog.hpp"
+#include "pqrl/dlp/dlog.hpp"
 
 namespace pqrl::envs {
 
-CliffwalkDlp::CliffwalkDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, CliffwalkDlpConfig config)
-    : ConceptEnv(make_concept("envs::CliffwalkDlp", std::move(group), std::move(g), std::move(s))), config_(config) {
-  check_unit_interval("envs::CliffwalkDlp", "delta", config_.delta);
-  check_unit_interval("envs::CliffwalkDlp", "gamma", config_.gamma);
+CliffwalkDlp::CliffwalkDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s,
+                           CliffwalkDlpConfig config)
+    : ConceptEnv(make_concept("Cliffwalk-DLP", std::move(group), std::move(g), std::move(s))),
+      config_(config) {
+  check_unit_interval("Cliffwalk-DLP", "delta", config_.delta);
+  check_unit_interval("Cliffwalk-DLP", "gamma", config_.gamma);
   if (config_.horizon && *config_.horizon < 1) {
-    throw std::invalid_argument(fmt::format("envs::CliffwalkDlp: horizon {} < 1", *config_.horizon));
+    throw std::invalid_argument(fmt::format("Cliffwalk-DLP: horizon {} < 1", *config_.horizon));
   }
 }
 
@@ -31,12 +33,14 @@ DlpObservation CliffwalkDlp::reset() {
 
 int CliffwalkDlp::label_of_state(const dlp::BigInt& x) {
   if (auto y = recorded_log(x)) return concept_.label_of_log(*y);
-  auto y = dlp::dlog_with_budget(concept_.group(), concept_.g(), x, config_.max_group_operations_per_log);
+  auto y = dlp::dlog_with_budget(concept_.group(), concept_.g(), x,
+                                 config_.max_group_operations_per_log);
   if (!y) {
-    throw std::runtime_error(fmt::format(
-        "envs::CliffwalkDlp::step: log_g({}) needs more than {} group operations (p = {}); use delta = 1, a smooth "
-        "p - 1, or a larger max_group_operations_per_log",
-        dlp::to_string(x), config_.max_group_operations_per_log, dlp::to_string(p())));
+    throw std::runtime_error(
+        fmt::format("Cliffwalk-DLP: log_g({}) needs more than {} group operations (p = "
+                    "{}); use delta = 1, a smooth "
+                    "p - 1, or a larger max_group_operations_per_log",
+                    dlp::to_string(x), config_.max_group_operations_per_log, dlp::to_string(p())));
   }
   ++solved_;
   record(x, *y);
@@ -44,7 +48,7 @@ int CliffwalkDlp::label_of_state(const dlp::BigInt& x) {
 }
 
 DlpStepResult CliffwalkDlp::step(int action) {
-  if (done_) throw std::logic_error("envs::CliffwalkDlp::step: the episode is over (call reset first)");
+  if (done_) throw std::logic_error("Cliffwalk-DLP: the episode is over (call reset first)");
   const int label = label_of_action(action);  // throws std::out_of_range for a bad action
   DlpStepResult result;
   ++elapsed_;
@@ -66,7 +70,8 @@ DlpStepResult CliffwalkDlp::step(int action) {
     }
     result.observation = {current_.x, 0};
   }
-  if (!result.terminated && config_.horizon && elapsed_ >= *config_.horizon) result.truncated = true;
+  if (!result.terminated && config_.horizon && elapsed_ >= *config_.horizon)
+    result.truncated = true;
   done_ = result.done();
   return result;
 }

@@ -25,8 +25,8 @@
 #include <optional>
 #include <string>
 
-#include "dlp/random.hpp"
-#include "envs/dlp/concept_env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/dlp/concept_env.hpp"
 
 namespace pqrl::envs {
 

@@ -1,11 +1,11 @@
-#include "envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/envs/dlp/cliffwalk_value.hpp"
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include <stdexcept>
 
-#include "envs/dlp/concept_env.hpp"
+#include "pqrl/envs/dlp/concept_env.hpp"
 
 namespace pqrl::envs {
 
@@ -23,7 +23,9 @@ void check_probabilities(std::span<const double> pi, const char* who) {
 void check_discount(double gamma, double delta, const char* who) {
   check_unit_interval(who, "gamma", gamma);
   check_unit_interval(who, "delta", delta);
-  if (gamma >= 1.0) throw std::invalid_argument(fmt::format("{}: gamma {} must be < 1 for a finite linear system", who, gamma));
+  if (gamma >= 1.0)
+    throw std::invalid_argument(
+        fmt::format("{}: gamma {} must be < 1 for a finite linear system", who, gamma));
 }
 
 double mean(std::span<const double> v) {
@@ -35,41 +37,44 @@ double mean(std::span<const double> v) {
 }  // namespace
 
 double cliffwalk_random_value(double gamma) {
-  check_unit_interval("envs::cliffwalk_random_value", "gamma", gamma);
+  check_unit_interval("cliffwalk_random_value", "gamma", gamma);
   return -1.0 / (2.0 - gamma);
 }
 
 double cliffwalk_upper_bound(double accuracy, double gamma, double delta) {
-  const char* who = "envs::cliffwalk_upper_bound";
+  const char* who = "cliffwalk_upper_bound";
   check_unit_interval(who, "accuracy", accuracy);
   check_unit_interval(who, "gamma", gamma);
   check_unit_interval(who, "delta", delta);
   const double denominator = 1.0 - accuracy * gamma * delta;
   if (denominator <= 0.0) {
-    throw std::domain_error(fmt::format("{}: Acc*gamma*delta = 1 (accuracy {}, gamma {}, delta {})", who, accuracy, gamma, delta));
+    throw std::domain_error(fmt::format("{}: Acc*gamma*delta = 1 (accuracy {}, gamma {}, delta {})",
+                                        who, accuracy, gamma, delta));
   }
   return (accuracy - 1.0) / denominator;
 }
 
 double cliffwalk_lower_bound(double accuracy, double gamma) {
-  const char* who = "envs::cliffwalk_lower_bound";
+  const char* who = "cliffwalk_lower_bound";
   check_unit_interval(who, "accuracy", accuracy);
   check_unit_interval(who, "gamma", gamma);
-  if (gamma >= 1.0) throw std::invalid_argument(fmt::format("{}: gamma {} must be < 1", who, gamma));
+  if (gamma >= 1.0)
+    throw std::invalid_argument(fmt::format("{}: gamma {} must be < 1", who, gamma));
   return (accuracy - 1.0) / (1.0 - gamma);
 }
 
 double cliffwalk_hardness_gap(double x, double delta, double gamma) {
-  const char* who = "envs::cliffwalk_hardness_gap";
+  const char* who = "cliffwalk_hardness_gap";
   check_unit_interval(who, "x", x);
   check_unit_interval(who, "delta", delta);
   check_unit_interval(who, "gamma", gamma);
-  if (x == 1.0 && delta == 1.0 && gamma == 1.0) throw std::domain_error(fmt::format("{}: undefined at (1, 1, 1)", who));
+  if (x == 1.0 && delta == 1.0 && gamma == 1.0)
+    throw std::domain_error(fmt::format("{}: undefined at (1, 1, 1)", who));
   return (x - 1.0) / (1.0 - delta * gamma * x) + 1.0 / (2.0 - gamma);
 }
 
 CliffwalkValues cliffwalk_exact_values(std::span<const double> pi, double gamma, double delta) {
-  const char* who = "envs::cliffwalk_exact_values";
+  const char* who = "cliffwalk_exact_values";
   check_probabilities(pi, who);
   check_discount(gamma, delta, who);
   const std::size_t n = pi.size();
@@ -101,8 +106,9 @@ CliffwalkValues cliffwalk_exact_values(std::span<const double> pi, double gamma,
   return result;
 }
 
-CliffwalkValues cliffwalk_exact_values_dense(std::span<const double> pi, double gamma, double delta) {
-  const char* who = "envs::cliffwalk_exact_values_dense";
+CliffwalkValues cliffwalk_exact_values_dense(std::span<const double> pi, double gamma,
+                                             double delta) {
+  const char* who = "cliffwalk_exact_values_dense";
   check_probabilities(pi, who);
   check_discount(gamma, delta, who);
   const auto n = static_cast<Eigen::Index>(pi.size());
@@ -126,7 +132,8 @@ CliffwalkValues cliffwalk_exact_values_dense(std::span<const double> pi, double 
 std::vector<int> all_labels(const dlp::Concept& target) {
   const dlp::BigInt& p = target.group().p();
   if (NTL::NumBits(p) > 26) {
-    throw std::invalid_argument(fmt::format("envs::all_labels: p = {} too large (p < 2^26)", dlp::to_string(p)));
+    throw std::invalid_argument(
+        fmt::format("all_labels: p = {} too large (p < 2^26)", dlp::to_string(p)));
   }
   const std::uint64_t pw = dlp::to_u64(p);
   const std::uint64_t g = dlp::to_u64(target.g());

@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "dlp/concept.hpp"
+#include "pqrl/dlp/concept.hpp"
 
 namespace pqrl::envs {
 
@@ -47,11 +47,13 @@ struct CliffwalkValues {
 /// Solves Eq. (11) in O(p) by unrolling the cycle (V is affine in the mean).
 /// `correct_probability[i−1]` = π(i) ∈ [0, 1]; γ ∈ [0, 1), δ ∈ [0, 1]. Throws
 /// std::invalid_argument for an empty span, a value outside [0, 1] or γ = 1.
-CliffwalkValues cliffwalk_exact_values(std::span<const double> correct_probability, double gamma, double delta);
+CliffwalkValues cliffwalk_exact_values(std::span<const double> correct_probability, double gamma,
+                                       double delta);
 
 /// The same by a dense LU solve of (I − γ·diag(π)·((1−δ)S + δ/N·11ᵀ))V = π − 1
 /// (a second method for the tests); at most 4096 states, else std::invalid_argument.
-CliffwalkValues cliffwalk_exact_values_dense(std::span<const double> correct_probability, double gamma, double delta);
+CliffwalkValues cliffwalk_exact_values_dense(std::span<const double> correct_probability,
+                                             double gamma, double delta);
 
 /// f_s(x) for every x = 1…p−1 (index x−1), by walking y = 0…p−2 through g^y:
 /// O(p) time and memory, for evaluation at small p only (p < 2^26, else

@@ -1,4 +1,4 @@
-#include "envs/dlp/concept_env.hpp"
+#include "pqrl/envs/dlp/concept_env.hpp"
 
 #include <fmt/format.h>
 
@@ -9,12 +9,12 @@ namespace pqrl::envs {
 
 dlp::Concept make_concept(const std::string& who, dlp::Group group, dlp::BigInt g, dlp::BigInt s) {
   if (g < 1 || g >= group.p() || !group.is_generator(g)) {
-    throw std::domain_error(fmt::format("{}: g = {} is not a generator of Z_p^* (p = {})", who, dlp::to_string(g),
-                                        dlp::to_string(group.p())));
+    throw std::domain_error(fmt::format("{}: g = {} is not a generator of Z_p^* (p = {})", who,
+                                        dlp::to_string(g), dlp::to_string(group.p())));
   }
   if (s < 0 || s > group.p() - 2) {
-    throw std::invalid_argument(fmt::format("{}: secret s = {} outside [0, p-2] (p = {})", who, dlp::to_string(s),
-                                            dlp::to_string(group.p())));
+    throw std::invalid_argument(fmt::format("{}: secret s = {} outside [0, p-2] (p = {})", who,
+                                            dlp::to_string(s), dlp::to_string(group.p())));
   }
   return dlp::Concept(std::move(group), std::move(g), std::move(s));
 }

@@ -1,4 +1,4 @@
-#include "envs/dlp/deterministic_dlp.hpp"
+#include "pqrl/envs/dlp/deterministic_dlp.hpp"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,12 @@
 
 namespace pqrl::envs {
 
-DeterministicDlp::DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, DeterministicDlpConfig config)
-    : ConceptEnv(make_concept("envs::DeterministicDlp", std::move(group), std::move(g), std::move(s))), config_(config) {
-  if (config_.k < 1) throw std::invalid_argument(fmt::format("envs::DeterministicDlp: k {} < 1", config_.k));
+DeterministicDlp::DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s,
+                                   DeterministicDlpConfig config)
+    : ConceptEnv(make_concept("Deterministic-DLP", std::move(group), std::move(g), std::move(s))),
+      config_(config) {
+  if (config_.k < 1)
+    throw std::invalid_argument(fmt::format("Deterministic-DLP: k {} < 1", config_.k));
 }
 
 DlpObservation DeterministicDlp::reset(std::uint64_t seed) {
@@ -42,7 +45,7 @@ DlpObservation DeterministicDlp::observe() const {
 }
 
 DlpStepResult DeterministicDlp::step(int action) {
-  if (done_) throw std::logic_error("envs::DeterministicDlp::step: the episode is over (call reset first)");
+  if (done_) throw std::logic_error("Deterministic-DLP: the episode is over (call reset first)");
   const int label = label_of_action(action);  // throws std::out_of_range for a bad action
   DlpStepResult result;
   if (position_ < config_.k) {

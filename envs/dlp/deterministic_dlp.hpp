@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "envs/dlp/concept_env.hpp"
+#include "pqrl/envs/dlp/concept_env.hpp"
 
 namespace pqrl::envs {
 
@@ -34,7 +34,8 @@ class DeterministicDlp final : public ConceptEnv {
  public:
   /// Throws std::domain_error for a non-generator g, std::invalid_argument for
   /// s ∉ [0, p−2] or k < 1 (naming the value).
-  DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, DeterministicDlpConfig config = {});
+  DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s,
+                   DeterministicDlpConfig config = {});
 
   std::string id() const override { return "Deterministic-DLP"; }
   double gamma() const override { return 1.0; }

@@ -1,4 +1,4 @@
-#include "envs/dlp/sl_dlp.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
 
 #include <fmt/format.h>
 
@@ -7,9 +7,11 @@
 namespace pqrl::envs {
 
 SlDlp::SlDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, SlDlpConfig config)
-    : ConceptEnv(make_concept("envs::SlDlp", std::move(group), std::move(g), std::move(s))), config_(config) {
-  check_unit_interval("envs::SlDlp", "gamma", config_.gamma);
-  if (config_.horizon < 1) throw std::invalid_argument(fmt::format("envs::SlDlp: horizon {} < 1", config_.horizon));
+    : ConceptEnv(make_concept("SL-DLP", std::move(group), std::move(g), std::move(s))),
+      config_(config) {
+  check_unit_interval("SL-DLP", "gamma", config_.gamma);
+  if (config_.horizon < 1)
+    throw std::invalid_argument(fmt::format("SL-DLP: horizon {} < 1", config_.horizon));
 }
 
 DlpObservation SlDlp::reset(std::uint64_t seed) {
@@ -25,7 +27,7 @@ DlpObservation SlDlp::reset() {
 }
 
 DlpStepResult SlDlp::step(int action) {
-  if (done_) throw std::logic_error("envs::SlDlp::step: the episode is over (call reset first)");
+  if (done_) throw std::logic_error("SL-DLP: the episode is over (call reset first)");
   const int label = label_of_action(action);  // throws std::out_of_range for a bad action
   DlpStepResult result;
   result.reward = label == current_.label ? 1.0 : -1.0;

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <string>
 
-#include "dlp/random.hpp"
-#include "envs/dlp/concept_env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/dlp/concept_env.hpp"
 
 namespace pqrl::envs {
 

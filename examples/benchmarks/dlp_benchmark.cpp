@@ -9,9 +9,9 @@
 
 #include <cstdint>
 
-#include "dlp/dlog.hpp"
-#include "dlp/group.hpp"
-#include "dlp/primes.hpp"
+#include "pqrl/dlp/dlog.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primes.hpp"
 
 namespace {
 

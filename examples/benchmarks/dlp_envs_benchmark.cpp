@@ -5,10 +5,10 @@
 // Run: build/examples/bench_dlp_envs
 #include <benchmark/benchmark.h>
 
-#include "dlp/concept.hpp"
-#include "dlp/primes.hpp"
-#include "envs/dlp/cliffwalk_dlp.hpp"
-#include "envs/dlp/sl_dlp.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
 
 namespace {
 
@@ -23,7 +23,8 @@ struct Instance {
 
 Instance make(long bits, bool smooth) {
   pqrl::Rng rng(static_cast<std::uint64_t>(bits) * 2 + (smooth ? 1 : 0));
-  auto prime = smooth ? pqrl::dlp::random_smooth_prime(bits, 1 << 16, rng) : pqrl::dlp::random_safe_prime(bits, rng);
+  auto prime = smooth ? pqrl::dlp::random_smooth_prime(bits, 1 << 16, rng)
+                      : pqrl::dlp::random_safe_prime(bits, rng);
   pqrl::dlp::Group group(prime.p, prime.p_minus_1);
   BigInt g = group.random_generator(rng);
   BigInt s = pqrl::dlp::random_below(rng, group.order());
@@ -32,7 +33,8 @@ Instance make(long bits, bool smooth) {
 
 // The correct action from the environment's record (what only the oracle may read).
 int correct_action(const envs::DlpEnv& env, const pqrl::dlp::Concept& target, const BigInt& x) {
-  return envs::action_of_label(target.label_of_log(*envs::SimulationOracleAccess::recorded_log(env, x)));
+  return envs::action_of_label(
+      target.label_of_log(*envs::SimulationOracleAccess::recorded_log(env, x)));
 }
 
 void cliffwalk(benchmark::State& state, bool smooth, double delta) {

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "envs/pqc_labeller.hpp"
-#include "envs/registry.hpp"
+#include "pqrl/envs/pqc_labeller.hpp"
+#include "pqrl/envs/registry.hpp"
 
 namespace {
 
@@ -18,7 +18,8 @@ void step_env(benchmark::State& state, const std::string& id) {
   const int n = env->num_actions();
   for (auto _ : state) {
     // A fixed, cheap action pattern; episodes restart when they end.
-    const auto r = env->step(static_cast<int>((t * 2654435761u >> 7) % static_cast<std::uint64_t>(n)));
+    const auto r =
+        env->step(static_cast<int>((t * 2654435761u >> 7) % static_cast<std::uint64_t>(n)));
     benchmark::DoNotOptimize(r.observation.data());
     if (r.done()) env->reset();
     ++t;

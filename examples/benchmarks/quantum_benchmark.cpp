@@ -9,15 +9,16 @@
 #include <cstring>
 #include <vector>
 
-#include "learners/policies/pqc_policy.hpp"
-#include "learners/quantum/adjoint.hpp"
-#include "learners/quantum/observable.hpp"
-#include "learners/quantum/parameter_shift.hpp"
-#include "learners/quantum/simulator.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/quantum/adjoint.hpp"
+#include "pqrl/quantum/observable.hpp"
+#include "pqrl/quantum/parameter_shift.hpp"
+#include "pqrl/quantum/simulator.hpp"
 
 namespace {
 
 using namespace pqrl::learners;
+namespace quantum = pqrl::quantum;
 
 policies::PqcModel ansatz_model(int qubits) {
   if (qubits == 4) return policies::preset_model("cartpole-softmax", 5);
@@ -36,7 +37,8 @@ struct Fixture {
         simulator(policies::build_circuit(model)),
         adjoint(qubits),
         observable(quantum::DiagonalObservable::z_sum(
-            qubits, std::vector<quantum::ZTerm>{{1.0, qubits == 4 ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 1}}})),
+            qubits, std::vector<quantum::ZTerm>{{1.0, qubits == 4 ? std::vector<int>{0, 1, 2, 3}
+                                                                  : std::vector<int>{0, 1}}})),
         gradient(static_cast<std::size_t>(simulator.circuit().num_parameters())),
         input(static_cast<std::size_t>(qubits)) {
     pqrl::Rng rng(7);
@@ -89,7 +91,8 @@ void BM_ParameterShiftGradient(benchmark::State& state) {
     next_input(f.input);
     f.simulator.bind_input(f.input);
     f.simulator.run();
-    benchmark::DoNotOptimize(quantum::parameter_shift_gradient(f.simulator, f.observable.span(), f.gradient));
+    benchmark::DoNotOptimize(
+        quantum::parameter_shift_gradient(f.simulator, f.observable.span(), f.gradient));
     benchmark::ClobberMemory();
   }
 }
@@ -131,11 +134,29 @@ void BM_PolicyGradLogProb(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_ForwardExpectation)->Arg(4)->Arg(2)->Arg(6)->Arg(10)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ForwardAdjointGradient)->Arg(4)->Arg(2)->Arg(6)->Arg(10)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForwardExpectation)
+    ->Arg(4)
+    ->Arg(2)
+    ->Arg(6)
+    ->Arg(10)
+    ->Arg(16)
+    ->Arg(20)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForwardAdjointGradient)
+    ->Arg(4)
+    ->Arg(2)
+    ->Arg(6)
+    ->Arg(10)
+    ->Arg(16)
+    ->Arg(20)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ParameterShiftGradient)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StreamStatePerGate)->Arg(20)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ForwardExpectation)->Name("BM_ForwardExpectation24")->Arg(24)->Iterations(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForwardExpectation)
+    ->Name("BM_ForwardExpectation24")
+    ->Arg(24)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PolicyProbabilities)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PolicyGradLogProb)->Unit(benchmark::kMicrosecond);
 

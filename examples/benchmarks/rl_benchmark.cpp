@@ -7,12 +7,12 @@
 #include <chrono>
 #include <ctime>
 
-#include "dlp/random.hpp"
-#include "envs/registry.hpp"
-#include "learners/policies/dnn_policy.hpp"
-#include "learners/policies/pqc_policy.hpp"
-#include "learners/policies/presets.hpp"
-#include "learners/rl/reinforce.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/registry.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/presets.hpp"
+#include "pqrl/learners/rl/reinforce.hpp"
 
 namespace {
 
@@ -47,7 +47,8 @@ void train_cartpole(benchmark::State& state, long episodes, int threads) {
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = process_cpu_seconds();
     pqrl::Rng init(pqrl::derive_seed(1, 0));
-    const auto policy = policies::make_pqc_policy(policies::preset_model("cartpole-softmax", 5), init);
+    const auto policy =
+        policies::make_pqc_policy(policies::preset_model("cartpole-softmax", 5), init);
     rl::ReinforceTrainer trainer(*env, *policy, cartpole_config(episodes, threads));
     trainer.run();
     steps = 0;
@@ -68,17 +69,27 @@ void train_cartpole(benchmark::State& state, long episodes, int threads) {
 void BM_Cartpole1000EpisodesSoftmaxDepth5(benchmark::State& state) {
   train_cartpole(state, 1000, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_Cartpole1000EpisodesSoftmaxDepth5)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Cartpole1000EpisodesSoftmaxDepth5)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 void BM_Cartpole100EpisodesSoftmaxDepth5(benchmark::State& state) {
   train_cartpole(state, 100, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_Cartpole100EpisodesSoftmaxDepth5)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Cartpole100EpisodesSoftmaxDepth5)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 /// One agent step of the trainer's inner loop: π(·|s), sample, ∇ log π (cached forward).
 void BM_SoftmaxPqcStepCartpoleDepth5(benchmark::State& state) {
   pqrl::Rng init(3);
-  const auto policy = policies::make_pqc_policy(policies::preset_model("cartpole-softmax", 5), init);
+  const auto policy =
+      policies::make_pqc_policy(policies::preset_model("cartpole-softmax", 5), init);
   pqrl::Rng rng(4);
   Eigen::VectorXd s(4), probs, grad;
   s << 0.1, -0.2, 0.3, 0.05;
@@ -93,7 +104,8 @@ BENCHMARK(BM_SoftmaxPqcStepCartpoleDepth5);
 /// The same step for the paper's DNN (2 inputs, 4 hidden layers of 16, 2 actions).
 void BM_DnnStepPaperNetwork(benchmark::State& state) {
   pqrl::Rng init(3);
-  policies::DnnPolicy policy(policies::DnnConfig{2, {16, 16, 16, 16}, 2, policies::Activation::relu, 1.0}, init);
+  policies::DnnPolicy policy(
+      policies::DnnConfig{2, {16, 16, 16, 16}, 2, policies::Activation::relu, 1.0}, init);
   pqrl::Rng rng(4);
   Eigen::VectorXd s(2), probs, grad;
   s << 0.1, -0.2;

@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "dlp/concept.hpp"
-#include "dlp/primes.hpp"
-#include "learners/svm/argmin_training.hpp"
-#include "learners/svm/geometry.hpp"
-#include "learners/svm/state_vector_engine.hpp"
-#include "learners/svm/theorem2.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/state_vector_engine.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
 
 namespace {
 
@@ -47,7 +47,8 @@ void argmin(benchmark::State& state, std::uint64_t shots) {
   const auto params = svm::proposed({32, 0.05, 0.1});
   svm::ArgminConfig config;
   config.k = params.k;
-  config.noise = {svm::NoiseKind::shots, shots == 0 ? static_cast<std::uint64_t>(params.shots) : shots};
+  config.noise = {svm::NoiseKind::shots,
+                  shots == 0 ? static_cast<std::uint64_t>(params.shots) : shots};
   config.threads = 2;
   std::uint64_t seed = 0;
   for (auto _ : state) {
@@ -55,19 +56,29 @@ void argmin(benchmark::State& state, std::uint64_t shots) {
     benchmark::DoNotOptimize(svm::train_argmin(oracle, points, config));
   }
   state.SetComplexityN(state.range(0));
-  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(state.range(0)) * static_cast<double>(state.range(0)),
-                                                 benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["pairs/s"] =
+      benchmark::Counter(static_cast<double>(state.range(0)) * static_cast<double>(state.range(0)),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_ArgminProposedShots(benchmark::State& state) { argmin(state, 0); }
 void BM_Argmin30Shots(benchmark::State& state) { argmin(state, 30); }
-BENCHMARK(BM_ArgminProposedShots)->RangeMultiplier(2)->Range(256, 16384)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Argmin30Shots)->RangeMultiplier(2)->Range(256, 16384)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ArgminProposedShots)
+    ->RangeMultiplier(2)
+    ->Range(256, 16384)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Argmin30Shots)
+    ->RangeMultiplier(2)
+    ->Range(256, 16384)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_OverlapAnalytic(benchmark::State& state) {
   const long bits = state.range(0);
   pqrl::Rng rng(2);
-  const BigInt N = bits == 32 ? safe_group(32).order() : pqrl::dlp::random_bits_exact(rng, bits) * 2;
+  const BigInt N =
+      bits == 32 ? safe_group(32).order() : pqrl::dlp::random_bits_exact(rng, bits) * 2;
   const svm::QsvmGeometry geometry(N, svm::bits_of_order(N) - 8);
   std::vector<BigInt> logs;
   for (int i = 0; i < 1024; ++i) logs.push_back(pqrl::dlp::random_below(rng, N));
@@ -88,7 +99,8 @@ void BM_OverlapAnalyticWord(benchmark::State& state) {
   for (int i = 0; i < 1024; ++i) logs.push_back(pqrl::uniform_below(rng, N));
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(svm::cyclic_intersection(logs[i % 1024], std::uint64_t{1} << 30, logs[(i * 7 + 3) % 1024], N / 2, N));
+    benchmark::DoNotOptimize(svm::cyclic_intersection(logs[i % 1024], std::uint64_t{1} << 30,
+                                                      logs[(i * 7 + 3) % 1024], N / 2, N));
     ++i;
   }
   state.SetItemsProcessed(state.iterations());
@@ -121,7 +133,8 @@ void BM_OverlapStateVectorBitmap(benchmark::State& state) {
   const auto support = engine.variational_support(12345 % pqrl::dlp::to_u64(group.p()));
   pqrl::Rng rng(5);
   std::vector<std::uint64_t> xs;
-  for (int i = 0; i < 64; ++i) xs.push_back(1 + pqrl::uniform_below(rng, pqrl::dlp::to_u64(group.p()) - 1));
+  for (int i = 0; i < 64; ++i)
+    xs.push_back(1 + pqrl::uniform_below(rng, pqrl::dlp::to_u64(group.p()) - 1));
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(engine.common_support(xs[i % 64], support));
@@ -148,8 +161,10 @@ class ExponentReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     for (const auto& [family, pts] : real_) {
-      std::printf("%s: real time ~ |X|^%.3f, main-thread CPU time ~ |X|^%.3f (least squares over %zu sizes)\n",
-                  family.c_str(), slope(pts), slope(cpu_[family]), pts.size());
+      std::printf(
+          "%s: real time ~ |X|^%.3f, main-thread CPU time ~ |X|^%.3f (least squares over %zu "
+          "sizes)\n",
+          family.c_str(), slope(pts), slope(cpu_[family]), pts.size());
     }
   }
 

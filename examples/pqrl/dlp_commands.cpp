@@ -7,14 +7,14 @@
 #include <optional>
 #include <string>
 
-#include "dlp/bigint.hpp"
-#include "dlp/concept.hpp"
-#include "dlp/dlog.hpp"
-#include "dlp/factorization.hpp"
-#include "dlp/group.hpp"
-#include "dlp/primality.hpp"
-#include "dlp/primes.hpp"
 #include "examples/pqrl/cli.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/dlog.hpp"
+#include "pqrl/dlp/factorization.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primality.hpp"
+#include "pqrl/dlp/primes.hpp"
 
 namespace pqrl::cli {
 

@@ -6,8 +6,8 @@
 #include <memory>
 #include <optional>
 
-#include "envs/registry.hpp"
 #include "examples/pqrl/cli.hpp"
+#include "pqrl/envs/registry.hpp"
 
 namespace pqrl::cli {
 
@@ -36,12 +36,17 @@ struct EnvFlags {
 };
 
 void add_env_flags(CLI::App* command, EnvFlags& flags) {
-  command->add_option("--reward", flags.reward, "MountainCar-v0 reward: standard (-1) or height (-1 + height)");
-  command->add_option("--max-steps", flags.max_steps, "time limit (default: the environment's standard one)");
+  command->add_option("--reward", flags.reward,
+                      "MountainCar-v0 reward: standard (-1) or height (-1 + height)");
+  command->add_option("--max-steps", flags.max_steps,
+                      "time limit (default: the environment's standard one)");
   command->add_option("--channels", flags.channels, "CognitiveRadio: number of channels n");
-  command->add_option("--max-collisions", flags.max_collisions, "CognitiveRadio: end after this many collisions (0: never)");
-  command->add_option("--margin", flags.margin, "SL-PQC / Cliffwalk-PQC: margin of the shown states");
-  command->add_option("--pqc-seed", flags.pqc_seed, "SL-PQC / Cliffwalk-PQC: seed of the generating PQC");
+  command->add_option("--max-collisions", flags.max_collisions,
+                      "CognitiveRadio: end after this many collisions (0: never)");
+  command->add_option("--margin", flags.margin,
+                      "SL-PQC / Cliffwalk-PQC: margin of the shown states");
+  command->add_option("--pqc-seed", flags.pqc_seed,
+                      "SL-PQC / Cliffwalk-PQC: seed of the generating PQC");
   command->add_option("--path-length", flags.path_length, "Cliffwalk-PQC: states on the path");
 }
 
@@ -57,7 +62,8 @@ void add_env_commands(CLI::App& app) {
 
   auto* list = env->add_subcommand("list", "Print the environment ids (one per line)");
   auto list_json = std::make_shared<bool>(false);
-  list->add_flag("--json", *list_json, "print one JSON object with each id's dimensions and time limit");
+  list->add_flag("--json", *list_json,
+                 "print one JSON object with each id's dimensions and time limit");
   list->callback([list_json] {
     if (!*list_json) {
       for (const auto& id : envs::env_ids()) std::cout << id << '\n';
@@ -74,11 +80,12 @@ void add_env_commands(CLI::App& app) {
     print_json({{"envs", entries}});
   });
 
-  auto* replay = env->add_subcommand(
-      "replay",
-      "Set the state, apply the actions, print one JSON object per step: {\"t\": action index from 0, \"obs\", "
-      "\"state\" (after the step), \"reward\", \"terminated\", \"truncated\"}; stops after the step that ends "
-      "the episode");
+  auto* replay = env->add_subcommand("replay",
+                                     "Set the state, apply the actions, print one JSON object per "
+                                     "step: {\"t\": action index from 0, \"obs\", "
+                                     "\"state\" (after the step), \"reward\", \"terminated\", "
+                                     "\"truncated\"}; stops after the step that ends "
+                                     "the episode");
   struct ReplayArgs {
     std::string id;
     std::string state;
@@ -88,8 +95,9 @@ void add_env_commands(CLI::App& app) {
   };
   auto args = std::make_shared<ReplayArgs>();
   replay->add_option("--env", args->id, "environment id (see pqrl env list)")->required();
-  replay->add_option("--state", args->state,
-                     "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
+  replay->add_option(
+      "--state", args->state,
+      "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
   replay->add_option("--seed", args->seed, "without --state: start from reset(seed)");
   replay->add_option("--actions", args->actions, "comma-separated actions a0,a1,...")->required();
   add_env_flags(replay, args->flags);
@@ -99,14 +107,16 @@ void add_env_commands(CLI::App& app) {
     std::vector<int> actions;
     for (std::size_t i = 0; i < raw_actions.size(); ++i) {
       if (raw_actions[i] < 0 || raw_actions[i] >= environment->num_actions()) {
-        throw std::out_of_range(fmt::format("--actions: action {} (item {}) outside [0, {}) for {}", raw_actions[i],
-                                            i, environment->num_actions(), args->id));
+        throw std::out_of_range(fmt::format("--actions: action {} (item {}) outside [0, {}) for {}",
+                                            raw_actions[i], i, environment->num_actions(),
+                                            args->id));
       }
       actions.push_back(static_cast<int>(raw_actions[i]));
     }
     if (!args->state.empty()) {
       const auto values = parse_double_list(args->state, "--state");
-      environment->set_state(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+      environment->set_state(Eigen::Map<const Eigen::VectorXd>(
+          values.data(), static_cast<Eigen::Index>(values.size())));
     } else if (args->seed) {
       environment->reset(*args->seed);
     } else {

@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     if (argc > 1 && argv[1][0] != '-') {
       const std::string name = argv[1];
       bool known = false;
-      for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) known |= sub->check_name(name);
+      for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
+        known |= sub->check_name(name);
       if (!known) {
         print_error(fmt::format("unknown command '{}' (see pqrl --help)", name));
         return 2;

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "examples/pqrl/cli.hpp"
-#include "learners/io/atomic_file.hpp"
-#include "learners/policies/pqc_policy.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
 
 namespace pqrl::cli {
 
@@ -28,7 +28,8 @@ struct ModelOptions {
 
 void add_model_options(CLI::App* cmd, ModelOptions& o) {
   auto* preset = cmd->add_option("--preset", o.preset, "preset name (see `pqrl pqc presets`)");
-  auto* model = cmd->add_option("--model", o.model_file, "JSON model file (format of `pqrl pqc preset`)");
+  auto* model =
+      cmd->add_option("--model", o.model_file, "JSON model file (format of `pqrl pqc preset`)");
   preset->excludes(model);
   cmd->add_option("--depth", o.depth, "depth D of a preset (default: the preset's)");
   cmd->add_option("--qubits", o.qubits, "qubits of cognitive-radio-softmax (2…5)");
@@ -37,7 +38,7 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
 nlohmann::json read_json_file(const std::string& path, const char* what) {
   std::string text;
   try {
-    text = learners::io::read_file(path);
+    text = pqrl::read_file(path);
   } catch (const std::exception& e) {
     throw UsageError(fmt::format("{}: cannot read '{}': {}", what, path, e.what()));
   }
@@ -49,17 +50,19 @@ nlohmann::json read_json_file(const std::string& path, const char* what) {
 }
 
 pol::PqcModel load_model(const ModelOptions& o) {
-  if (o.preset.empty() == o.model_file.empty()) throw UsageError("pqc: give exactly one of --preset NAME, --model FILE");
+  if (o.preset.empty() == o.model_file.empty())
+    throw UsageError("pqc: give exactly one of --preset NAME, --model FILE");
   if (!o.preset.empty()) return pol::preset_model(o.preset, o.depth, o.qubits);
-  if (o.depth != 0 || o.qubits != 0) throw UsageError("pqc: --depth and --qubits apply to presets, not to --model");
+  if (o.depth != 0 || o.qubits != 0)
+    throw UsageError("pqc: --depth and --qubits apply to presets, not to --model");
   return pol::model_from_json(read_json_file(o.model_file, "--model"));
 }
 
 // "ry q1 lambda[2]*s[1]": the flat parameter index named by its group.
-std::string describe_gate(const pol::PqcLayout& l, const learners::quantum::Op& op) {
-  using learners::quantum::AngleSource;
-  std::string text = fmt::format("{} q{}", learners::quantum::gate_name(op.gate), op.qubit0);
-  if (learners::quantum::is_two_qubit(op.gate)) text += fmt::format(" q{}", op.qubit1);
+std::string describe_gate(const pol::PqcLayout& l, const quantum::Op& op) {
+  using quantum::AngleSource;
+  std::string text = fmt::format("{} q{}", quantum::gate_name(op.gate), op.qubit0);
+  if (quantum::is_two_qubit(op.gate)) text += fmt::format(" q{}", op.qubit1);
   if (op.angle.source == AngleSource::parameter || op.angle.source == AngleSource::scaled_input) {
     const Eigen::Index k = op.angle.parameter;
     if (k < l.theta_offset) {
@@ -90,7 +93,8 @@ void add_eval(CLI::App* pqc) {
   auto beta = std::make_shared<std::optional<double>>();
   auto json = std::make_shared<bool>(false);
   add_model_options(cmd, *o);
-  cmd->add_option("--params", *params_file, "JSON {\"phi\", \"theta\", \"lambda\", \"w\"} (default: seeded initialisation)");
+  cmd->add_option("--params", *params_file,
+                  "JSON {\"phi\", \"theta\", \"lambda\", \"w\"} (default: seeded initialisation)");
   cmd->add_option("--input", *input_text, "input s0,s1,… (one per qubit)")->required();
   cmd->add_option("--action", *action, "action a of the gradient (default 0)");
   cmd->add_option("--shots", *shots, "estimate from R measurements per circuit (default: exact)");
@@ -101,7 +105,8 @@ void add_eval(CLI::App* pqc) {
   cmd->callback([=] {
     pol::PqcModel model = load_model(*o);
     if (beta->has_value()) {
-      if (model.kind != pol::PolicyKind::softmax) throw UsageError("pqc eval: --beta applies to softmax policies only");
+      if (model.kind != pol::PolicyKind::softmax)
+        throw UsageError("pqc eval: --beta applies to softmax policies only");
       model.beta = **beta;
       pol::validate(model);
     }
@@ -115,9 +120,11 @@ void add_eval(CLI::App* pqc) {
     auto policy = pol::make_pqc_policy(model, params);
     const std::vector<double> s_list = parse_double_list(*input_text, "--input");
     if (static_cast<int>(s_list.size()) != model.qubits) {
-      throw UsageError(fmt::format("--input: {} values, the model has {} qubits", s_list.size(), model.qubits));
+      throw UsageError(
+          fmt::format("--input: {} values, the model has {} qubits", s_list.size(), model.qubits));
     }
-    const Eigen::VectorXd s = Eigen::Map<const Eigen::VectorXd>(s_list.data(), static_cast<Eigen::Index>(s_list.size()));
+    const Eigen::VectorXd s =
+        Eigen::Map<const Eigen::VectorXd>(s_list.data(), static_cast<Eigen::Index>(s_list.size()));
     if (*action < 0 || *action >= model.num_actions()) {
       throw UsageError(fmt::format("--action: {} outside [0, {})", *action, model.num_actions()));
     }
@@ -155,7 +162,8 @@ void add_eval(CLI::App* pqc) {
 }
 
 void add_info(CLI::App* pqc) {
-  auto* cmd = pqc->add_subcommand("info", "Print the circuit (gates in order) and the parameter counts");
+  auto* cmd =
+      pqc->add_subcommand("info", "Print the circuit (gates in order) and the parameter counts");
   auto o = std::make_shared<ModelOptions>();
   auto json = std::make_shared<bool>(false);
   add_model_options(cmd, *o);
@@ -181,19 +189,21 @@ void add_info(CLI::App* pqc) {
                   {"gates", gates}});
       return;
     }
-    std::cout << fmt::format("{} qubits, depth {}, {} topology{}, {} policy, {} actions\n", model.qubits, model.depth,
-                             pol::topology_name(model.topology),
+    std::cout << fmt::format("{} qubits, depth {}, {} topology{}, {} policy, {} actions\n",
+                             model.qubits, model.depth, pol::topology_name(model.topology),
                              model.trainable_entanglement ? " (trainable Rzz)" : " (CZ)",
                              pol::policy_kind_name(model.kind), model.num_actions());
     std::cout << fmt::format("parameters {}:", l.total);
-    for (const auto& g : pol::parameter_groups(l)) std::cout << fmt::format(" {} {}", g.name, g.size);
+    for (const auto& g : pol::parameter_groups(l))
+      std::cout << fmt::format(" {} {}", g.name, g.size);
     std::cout << fmt::format("\ngates {}:\n", gates.size());
     for (const auto& g : gates) std::cout << g << '\n';
   });
 }
 
 void add_preset(CLI::App* pqc) {
-  auto* cmd = pqc->add_subcommand("preset", "Print a preset model as JSON (the --model file format)");
+  auto* cmd =
+      pqc->add_subcommand("preset", "Print a preset model as JSON (the --model file format)");
   auto name = std::make_shared<std::string>();
   auto depth = std::make_shared<int>(0);
   auto qubits = std::make_shared<int>(0);
@@ -224,7 +234,8 @@ void add_preset(CLI::App* pqc) {
 }
 
 void add_pqc_commands(CLI::App& app) {
-  auto* pqc = app.add_subcommand("pqc", "Parametrized quantum circuit policies (SOFTMAX-PQC, RAW-PQC)");
+  auto* pqc =
+      app.add_subcommand("pqc", "Parametrized quantum circuit policies (SOFTMAX-PQC, RAW-PQC)");
   pqc->require_subcommand(1);
   add_eval(pqc);
   add_info(pqc);

@@ -8,14 +8,14 @@
 #include <optional>
 #include <string>
 
-#include "dlp/group.hpp"
-#include "dlp/primes.hpp"
-#include "envs/dlp/sl_dlp.hpp"
 #include "examples/pqrl/cli.hpp"
-#include "learners/svm/argmin_training.hpp"
-#include "learners/svm/geometry.hpp"
-#include "learners/svm/simulation_oracle.hpp"
-#include "learners/svm/theorem2.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
+#include "pqrl/learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/simulation_oracle.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
 
 namespace pqrl::cli {
 
@@ -26,7 +26,11 @@ namespace svm = learners::svm;
 nlohmann::json to_json(const svm::ParameterSet& set) {
   nlohmann::json conditions = nlohmann::json::array();
   for (const auto& c : set.conditions) {
-    conditions.push_back({{"name", c.name}, {"statement", c.statement}, {"lhs", c.lhs}, {"rhs", c.rhs}, {"holds", c.holds}});
+    conditions.push_back({{"name", c.name},
+                          {"statement", c.statement},
+                          {"lhs", c.lhs},
+                          {"rhs", c.rhs},
+                          {"holds", c.holds}});
   }
   return {{"c", set.c},
           {"t", set.t},
@@ -41,9 +45,10 @@ nlohmann::json to_json(const svm::ParameterSet& set) {
 }
 
 void add_theorem2_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("theorem2",
-                                 "Theorem 2 (Appendix K): c, t, |X|, R, Delta, k per the theorem, Lemmas 7-8 and "
-                                 "Corollary 1; joint feasibility; proposed parameters that meet the target");
+  auto* cmd = app.add_subcommand(
+      "theorem2",
+      "Theorem 2 (Appendix K): c, t, |X|, R, Delta, k per the theorem, Lemmas 7-8 and "
+      "Corollary 1; joint feasibility; proposed parameters that meet the target");
   auto n = std::make_shared<long>(0);
   auto epsilon = std::make_shared<double>(0.0);
   auto delta = std::make_shared<double>(0.0);
@@ -67,8 +72,8 @@ void add_theorem2_command(CLI::App& app) {
     } else {
       const auto& p = report.proposed;
       std::cout << fmt::format("{} ({}); proposed k={} t={:.4g} train_size={} shots={}",
-                               report.jointly_satisfiable ? "satisfiable" : "unsatisfiable", report.binding, p.k, p.t,
-                               p.train_size, p.shots)
+                               report.jointly_satisfiable ? "satisfiable" : "unsatisfiable",
+                               report.binding, p.k, p.t, p.train_size, p.shots)
                 << '\n';
     }
   });
@@ -89,7 +94,8 @@ struct TrainOptions {
 void run_train(const TrainOptions& o) {
   if (o.bits < 3) throw UsageError(fmt::format("qsvm train: --bits {} < 3", o.bits));
   if (o.test_size < 1) throw UsageError(fmt::format("qsvm train: --test-size {} < 1", o.test_size));
-  if (o.train_size && *o.train_size < 1) throw UsageError(fmt::format("qsvm train: --train-size {} < 1", *o.train_size));
+  if (o.train_size && *o.train_size < 1)
+    throw UsageError(fmt::format("qsvm train: --train-size {} < 1", *o.train_size));
   const auto kind = svm::parse_noise_kind(o.noise);
   const auto engine = svm::parse_overlap_engine(o.engine);
   const auto start = std::chrono::steady_clock::now();
@@ -105,7 +111,8 @@ void run_train(const TrainOptions& o) {
   const long n = svm::bits_of_order(group.order());
   const auto proposed = svm::proposed({n, 0.05, 0.1});
   if (!o.t && !proposed.valid_k) {
-    throw UsageError(fmt::format("qsvm train: no proposed k for n = {} bits (k = {} < 1); pass --t", n, proposed.k));
+    throw UsageError(fmt::format("qsvm train: no proposed k for n = {} bits (k = {} < 1); pass --t",
+                                 n, proposed.k));
   }
   const long k = o.t ? svm::k_from_t(n, *o.t) : proposed.k;
   const long m = o.train_size ? *o.train_size : static_cast<long>(proposed.train_size);
@@ -141,7 +148,8 @@ void run_train(const TrainOptions& o) {
     const int label = classifier.predict(obs.x, test_noise);
     correct += env.step(envs::action_of_label(label)).reward > 0 ? 1 : 0;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const svm::QsvmGeometry geometry(group.order(), k);
   const double distance = svm::cyclic_distance(trained.s_prime, s, group.order());
   const double accuracy = static_cast<double>(correct) / static_cast<double>(o.test_size);
@@ -172,8 +180,8 @@ void run_train(const TrainOptions& o) {
                 {"noiseless_accuracy", geometry.noiseless_accuracy(trained.s_prime, s)},
                 {"seconds", seconds}});
   } else {
-    std::cout << fmt::format("s'={} distance={:.6g} training_loss={:.6g} test_accuracy={:.6g}", dlp::to_string(trained.s_prime),
-                             distance, trained.loss, accuracy)
+    std::cout << fmt::format("s'={} distance={:.6g} training_loss={:.6g} test_accuracy={:.6g}",
+                             dlp::to_string(trained.s_prime), distance, trained.loss, accuracy)
               << '\n';
   }
 }
@@ -181,19 +189,23 @@ void run_train(const TrainOptions& o) {
 void add_qsvm_commands(CLI::App& app) {
   auto* qsvm = app.add_subcommand("qsvm", "Explicit quantum SVM of Appendix J (simulated)");
   qsvm->require_subcommand(1);
-  auto* train = qsvm->add_subcommand(
-      "train",
-      "Train by argmin (Appendix K) on a fresh DLP concept through SL-DLP; print s', |s'-s|/(p-1), the training "
-      "loss and the test accuracy. Defaults: the parameters `pqrl theorem2` proposes for eps = 0.05, delta = 0.1");
+  auto* train = qsvm->add_subcommand("train",
+                                     "Train by argmin (Appendix K) on a fresh DLP concept through "
+                                     "SL-DLP; print s', |s'-s|/(p-1), the training "
+                                     "loss and the test accuracy. Defaults: the parameters `pqrl "
+                                     "theorem2` proposes for eps = 0.05, delta = 0.1");
   auto o = std::make_shared<TrainOptions>();
   train->add_option("--bits", o->bits, "bits of the safe prime p")->required();
   train->add_option("--seed", o->seed, "master seed (prime, concept, data, noise)")->required();
-  train->add_option_function<double>("--t", [o](double v) { o->t = v; }, "k = floor(n - t log2 n)");
-  train->add_option_function<long>("--train-size", [o](long v) { o->train_size = v; }, "training-set size |X|");
-  train->add_option_function<std::uint64_t>("--shots", [o](std::uint64_t v) { o->shots = v; },
-                                            "circuit evaluations R per inner product");
+  train->add_option_function<double>(
+      "--t", [o](double v) { o->t = v; }, "k = floor(n - t log2 n)");
+  train->add_option_function<long>(
+      "--train-size", [o](long v) { o->train_size = v; }, "training-set size |X|");
+  train->add_option_function<std::uint64_t>(
+      "--shots", [o](std::uint64_t v) { o->shots = v; }, "circuit evaluations R per inner product");
   train->add_option("--noise", o->noise, "noise model: shots (default), bounded or none");
-  train->add_option("--engine", o->engine, "overlap engine: analytic (default) or statevector (bits <= 20)");
+  train->add_option("--engine", o->engine,
+                    "overlap engine: analytic (default) or statevector (bits <= 20)");
   train->add_option("--test-size", o->test_size, "number of test states (default 1000)");
   train->add_flag("--json", o->json, "print one JSON object");
   train->callback([o] { run_train(*o); });

@@ -14,11 +14,11 @@
 #include <vector>
 
 #include "examples/pqrl/cli.hpp"
-#include "learners/experiment/config.hpp"
-#include "learners/experiment/factory.hpp"
-#include "learners/experiment/runner.hpp"
-#include "learners/experiment/tables.hpp"
-#include "learners/io/atomic_file.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/learners/experiment/config.hpp"
+#include "pqrl/learners/experiment/factory.hpp"
+#include "pqrl/learners/experiment/runner.hpp"
+#include "pqrl/learners/experiment/tables.hpp"
 
 namespace pqrl::cli {
 
@@ -62,7 +62,7 @@ experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
   if (!o.config_file.empty()) {
     nlohmann::json json;
     try {
-      json = nlohmann::json::parse(learners::io::read_file(o.config_file));
+      json = nlohmann::json::parse(pqrl::read_file(o.config_file));
     } catch (const nlohmann::json::exception& e) {
       throw UsageError(fmt::format("--config: '{}' is not JSON ({})", o.config_file, e.what()));
     } catch (const std::runtime_error& e) {
@@ -72,11 +72,13 @@ experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
   }
   if (!o.bits.empty()) {
     config.bits.clear();
-    for (long long b : parse_int_list(o.bits, "--bits")) config.bits.push_back(static_cast<long>(b));
+    for (long long b : parse_int_list(o.bits, "--bits"))
+      config.bits.push_back(static_cast<long>(b));
   }
   if (!o.envs.empty()) {
     config.envs.clear();
-    for (const auto& name : split_names(o.envs, "--envs")) config.envs.push_back(learners::agents::parse_env_kind(name));
+    for (const auto& name : split_names(o.envs, "--envs"))
+      config.envs.push_back(learners::agents::parse_env_kind(name));
   }
   if (!o.agents.empty()) config.agents = split_names(o.agents, "--agents");
   if (o.seeds != 0) config.seeds = o.seeds;
@@ -86,7 +88,8 @@ experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
       config.master_seed = std::stoull(o.master_seed, &used);
       if (used != o.master_seed.size()) throw std::invalid_argument("trailing text");
     } catch (const std::logic_error&) {
-      throw UsageError(fmt::format("--master-seed: '{}' is not a non-negative integer", o.master_seed));
+      throw UsageError(
+          fmt::format("--master-seed: '{}' is not a non-negative integer", o.master_seed));
     }
   }
   experiment::validate(config);
@@ -96,12 +99,16 @@ experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
 // One progress line on stderr: rewritten in place on a terminal, else one line every few seconds.
 class Progress {
  public:
-  explicit Progress(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
-  void update(std::size_t done, std::size_t total, const experiment::CellKey& key, double seconds, bool reused) {
+  explicit Progress(bool quiet)
+      : quiet_(quiet), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
+  void update(std::size_t done, std::size_t total, const experiment::CellKey& key, double seconds,
+              bool reused) {
     if (quiet_) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const std::string line = fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed)", done, total,
-                                         key.id(), reused ? "reused" : "done", seconds, elapsed);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const std::string line =
+        fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed)", done, total, key.id(),
+                    reused ? "reused" : "done", seconds, elapsed);
     if (tty_) {
       std::cerr << '\r' << line << "\x1b[K" << (done == total ? "\n" : "") << std::flush;
     } else if (done == total || elapsed - last_ >= 5.0) {
@@ -121,8 +128,10 @@ void print_outcome(const nlohmann::json& document, const std::filesystem::path& 
   if (json) {
     nlohmann::json j = extra;
     j["out"] = out.string();
-    j["files"] = {{"results_json", (out / "results.json").string()}, {"results_csv", (out / "results.csv").string()},
-                  {"summary_csv", (out / "summary.csv").string()}, {"table", (out / "table.txt").string()}};
+    j["files"] = {{"results_json", (out / "results.json").string()},
+                  {"results_csv", (out / "results.csv").string()},
+                  {"summary_csv", (out / "summary.csv").string()},
+                  {"table", (out / "table.txt").string()}};
     j["summary"] = document.at("summary");
     print_json(j);
   } else {
@@ -132,10 +141,12 @@ void print_outcome(const nlohmann::json& document, const std::filesystem::path& 
 
 void add_separation_commands(CLI::App& app) {
   auto o = std::make_shared<SeparationOptions>();
-  auto* sep = app.add_subcommand("separation",
-                                 "The separation experiment: quantum DLP agents against classical baselines "
-                                 "(bits x env x agent x seed), with an embedded default config");
-  sep->add_option("--config", o->config_file, "JSON config file (fields left out take the defaults)");
+  auto* sep = app.add_subcommand(
+      "separation",
+      "The separation experiment: quantum DLP agents against classical baselines "
+      "(bits x env x agent x seed), with an embedded default config");
+  sep->add_option("--config", o->config_file,
+                  "JSON config file (fields left out take the defaults)");
   sep->add_option("--bits", o->bits, "bit sizes of p, e.g. 8,16,32,64,128");
   sep->add_option("--envs", o->envs, "environments: sl,cliffwalk,deterministic");
   sep->add_option("--agents", o->agents,
@@ -144,10 +155,13 @@ void add_separation_commands(CLI::App& app) {
   sep->add_option("--master-seed", o->master_seed, "master seed every child seed derives from");
   sep->add_option("--out", o->out, "output directory (default results/separation)");
   sep->add_option("--jobs", o->jobs, "cells run in parallel (results do not depend on it)");
-  sep->add_option("--shard", o->shard, "run shard i/N of the grid (0 <= i < N: cells with index = i mod N)");
-  sep->add_option("--max-new-cells", o->max_new_cells, "stop after running this many new cells (0: all)");
+  sep->add_option("--shard", o->shard,
+                  "run shard i/N of the grid (0 <= i < N: cells with index = i mod N)");
+  sep->add_option("--max-new-cells", o->max_new_cells,
+                  "stop after running this many new cells (0: all)");
   sep->add_flag("--print-config", o->print_config, "print the effective config as JSON and exit");
-  sep->add_flag("--json", o->json, "print one JSON object (files and summary) instead of the table");
+  sep->add_flag("--json", o->json,
+                "print one JSON object (files and summary) instead of the table");
   sep->add_flag("--quiet", o->quiet, "no progress line on stderr");
 
   auto* merge = sep->add_subcommand("merge", "Combine shard directories into one set of tables");
@@ -156,11 +170,14 @@ void add_separation_commands(CLI::App& app) {
   merge->add_flag("--json", o->json, "print one JSON object instead of the table");
   merge->callback([o] {
     std::vector<std::filesystem::path> dirs(o->merge_dirs.begin(), o->merge_dirs.end());
-    const std::filesystem::path out = o->merge_out.empty() ? dirs.front() : std::filesystem::path(o->merge_out);
+    const std::filesystem::path out =
+        o->merge_out.empty() ? dirs.front() : std::filesystem::path(o->merge_out);
     const auto document = experiment::merge_results(dirs, out);
-    const std::size_t expected = experiment::grid(experiment::config_from_json(document.at("config"))).size();
+    const std::size_t expected =
+        experiment::grid(experiment::config_from_json(document.at("config"))).size();
     const std::size_t found = document.at("cells").size();
-    if (found < expected) std::cerr << fmt::format("separation merge: {} of {} cells present\n", found, expected);
+    if (found < expected)
+      std::cerr << fmt::format("separation merge: {} of {} cells present\n", found, expected);
     print_outcome(document, out, o->json, {{"cells", found}, {"grid_cells", expected}});
   });
 
@@ -175,22 +192,27 @@ void add_separation_commands(CLI::App& app) {
     experiment::RunOptions run;
     run.out = o->out;
     run.jobs = o->jobs;
-    if (!o->shard.empty()) std::tie(run.shard_index, run.shard_count) = experiment::parse_shard(o->shard);
+    if (!o->shard.empty())
+      std::tie(run.shard_index, run.shard_count) = experiment::parse_shard(o->shard);
     run.max_new_cells = o->max_new_cells;
     run.version = PQRL_VERSION;
     auto progress = std::make_shared<Progress>(o->quiet);
-    run.progress = [progress](std::size_t done, std::size_t total, const experiment::CellKey& key, double s, bool r) {
-      progress->update(done, total, key, s, r);
-    };
-    const auto summary = experiment::run_experiment(config, experiment::default_instance_factory(), run);
-    const auto document = nlohmann::json::parse(learners::io::read_file(run.out / "results.json"));
+    run.progress = [progress](std::size_t done, std::size_t total, const experiment::CellKey& key,
+                              double s, bool r) { progress->update(done, total, key, s, r); };
+    const auto summary =
+        experiment::run_experiment(config, experiment::default_instance_factory(), run);
+    const auto document = nlohmann::json::parse(pqrl::read_file(run.out / "results.json"));
     if (!summary.complete && !o->quiet) {
-      std::cerr << fmt::format("separation: stopped with {} of {} cells of this shard done; run again to resume\n",
-                               summary.reused + summary.ran, summary.cells_in_shard);
+      std::cerr << fmt::format(
+          "separation: stopped with {} of {} cells of this shard done; run again to resume\n",
+          summary.reused + summary.ran, summary.cells_in_shard);
     }
     print_outcome(document, run.out, o->json,
-                  {{"cells_in_shard", summary.cells_in_shard}, {"ran", summary.ran}, {"reused", summary.reused},
-                   {"complete", summary.complete}, {"shard", fmt::format("{}/{}", run.shard_index, run.shard_count)}});
+                  {{"cells_in_shard", summary.cells_in_shard},
+                   {"ran", summary.ran},
+                   {"reused", summary.reused},
+                   {"complete", summary.complete},
+                   {"shard", fmt::format("{}/{}", run.shard_index, run.shard_count)}});
   });
 }
 

@@ -17,14 +17,14 @@
 #include <string>
 #include <vector>
 
-#include "envs/registry.hpp"
 #include "examples/pqrl/cli.hpp"
-#include "learners/io/atomic_file.hpp"
-#include "learners/policies/dnn_policy.hpp"
-#include "learners/policies/pqc_model.hpp"
-#include "learners/policies/pqc_policy.hpp"
-#include "learners/policies/presets.hpp"
-#include "learners/rl/reinforce.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/envs/registry.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
+#include "pqrl/learners/policies/pqc_model.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/presets.hpp"
+#include "pqrl/learners/rl/reinforce.hpp"
 
 namespace pqrl::cli {
 
@@ -51,9 +51,39 @@ struct EnvDefaults {
 const std::vector<EnvDefaults>& env_defaults() {
   constexpr double pi = std::numbers::pi;
   static const std::vector<EnvDefaults> table = {
-      {"CartPole-v1", "cartpole-softmax", "cartpole-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, false, {2.4, 2.5, 0.21, 2.5}},
-      {"MountainCar-v0", "mountaincar-softmax", "mountaincar-raw", 0.01, 0.1, 0.01, 1.0, 1.5, 10, true, {1.2, 0.07}},
-      {"Acrobot-v1", "acrobot-softmax", "acrobot-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, true, {1, 1, 1, 1, 4 * pi, 9 * pi}},
+      {"CartPole-v1",
+       "cartpole-softmax",
+       "cartpole-raw",
+       0.01,
+       0.1,
+       0.1,
+       1.0,
+       1.0,
+       10,
+       false,
+       {2.4, 2.5, 0.21, 2.5}},
+      {"MountainCar-v0",
+       "mountaincar-softmax",
+       "mountaincar-raw",
+       0.01,
+       0.1,
+       0.01,
+       1.0,
+       1.5,
+       10,
+       true,
+       {1.2, 0.07}},
+      {"Acrobot-v1",
+       "acrobot-softmax",
+       "acrobot-raw",
+       0.01,
+       0.1,
+       0.1,
+       1.0,
+       1.0,
+       10,
+       true,
+       {1, 1, 1, 1, 4 * pi, 9 * pi}},
       {"SL-PQC", "sl-pqc-softmax", "", 0.01, 0.1, 0.01, 0.9, 1.0, 10, false, {}},
       {"Cliffwalk-PQC", "cliffwalk-pqc-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 10, false, {}},
       {"CognitiveRadio", "cognitive-radio-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 1, false, {}},
@@ -112,8 +142,10 @@ std::map<std::string, double> parse_rates(const std::string& text) {
     if (eq == std::string::npos || eq == 0) {
       throw UsageError(fmt::format("train: --lr item '{}' is not group=rate", item));
     }
-    const std::vector<double> rate = parse_double_list(item.substr(eq + 1), "--lr " + item.substr(0, eq));
-    if (rate.size() != 1) throw UsageError(fmt::format("train: --lr item '{}' is not group=rate", item));
+    const std::vector<double> rate =
+        parse_double_list(item.substr(eq + 1), "--lr " + item.substr(0, eq));
+    if (rate.size() != 1)
+      throw UsageError(fmt::format("train: --lr item '{}' is not group=rate", item));
     out[item.substr(0, eq)] = rate[0];
     start = end + 1;
   }
@@ -152,7 +184,8 @@ nlohmann::json resolve_run(const TrainArgs& a) {
     if (a.model == "softmax") {
       preset = d.softmax_preset;
     } else if (a.model == "raw") {
-      if (d.raw_preset.empty()) throw UsageError(fmt::format("train: the paper has no RAW-PQC preset for {}", a.env));
+      if (d.raw_preset.empty())
+        throw UsageError(fmt::format("train: the paper has no RAW-PQC preset for {}", a.env));
       preset = d.raw_preset;
     } else {
       for (const auto& name : policies::preset_names()) {
@@ -163,17 +196,20 @@ nlohmann::json resolve_run(const TrainArgs& a) {
     if (a.env == "CognitiveRadio" && qubits == 0) qubits = 2;
     policies::PqcModel pqc;
     if (!preset.empty()) {
-      pqc = policies::preset_model(preset, a.depth, preset == "cognitive-radio-softmax" ? qubits : 0);
+      pqc =
+          policies::preset_model(preset, a.depth, preset == "cognitive-radio-softmax" ? qubits : 0);
     } else if (fs::exists(a.model)) {
       if (a.depth != 0) throw UsageError("train: --depth applies to presets, not to a model file");
-      pqc = policies::model_from_json(nlohmann::json::parse(learners::io::read_file(a.model)));
+      pqc = policies::model_from_json(nlohmann::json::parse(pqrl::read_file(a.model)));
     } else {
       std::string names = "dnn, softmax, raw";
       for (const auto& name : policies::preset_names()) names += ", " + name;
-      throw UsageError(fmt::format("train: --model '{}' is neither a preset ({}) nor a model file", a.model, names));
+      throw UsageError(fmt::format("train: --model '{}' is neither a preset ({}) nor a model file",
+                                   a.model, names));
     }
     has_beta = pqc.kind == policies::PolicyKind::softmax;
-    model = {{"type", "pqc"}, {"preset", preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(preset)},
+    model = {{"type", "pqc"},
+             {"preset", preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(preset)},
              {"model", policies::to_json(pqc)}};
     // Table 2 gives [α_φ, α_w, α_λ]; trainable entangling angles θ share α_φ (our reading).
     const auto groups = policies::parameter_groups(policies::layout_of(pqc));
@@ -213,11 +249,14 @@ nlohmann::json resolve_run(const TrainArgs& a) {
   } else if (!a.obs_scale.empty()) {
     scale = parse_double_list(a.obs_scale, "--obs-scale");
   }
-  config.observation_scale = Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size()));
+  config.observation_scale =
+      Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size()));
   // Child seeds of the run's seed: 0 initialises the policy, 1 drives the trainer.
   config.seed = derive_seed(a.seed, 1);
   rl::validate(config);
-  if (a.checkpoint_every < 1) throw UsageError(fmt::format("train: --checkpoint-every {} must be at least 1", a.checkpoint_every));
+  if (a.checkpoint_every < 1)
+    throw UsageError(
+        fmt::format("train: --checkpoint-every {} must be at least 1", a.checkpoint_every));
 
   return {{"format", "pqrl-train-run-1"},
           {"env", env_options},
@@ -230,7 +269,9 @@ nlohmann::json resolve_run(const TrainArgs& a) {
 std::unique_ptr<envs::Env> make_env(const nlohmann::json& e) {
   envs::EnvOptions options;
   const std::string id = e.at("id").get<std::string>();
-  if (e.contains("reward")) options.mountain_car_reward = envs::parse_mountain_car_reward(e.at("reward").get<std::string>());
+  if (e.contains("reward"))
+    options.mountain_car_reward =
+        envs::parse_mountain_car_reward(e.at("reward").get<std::string>());
   if (e.contains("max_steps")) options.max_steps = e.at("max_steps").get<int>();
   if (e.contains("pqc_seed")) options.pqc_seed = e.at("pqc_seed").get<std::uint64_t>();
   if (e.contains("margin")) options.margin = e.at("margin").get<double>();
@@ -238,7 +279,8 @@ std::unique_ptr<envs::Env> make_env(const nlohmann::json& e) {
   return envs::make(id, options);
 }
 
-std::unique_ptr<learners::Policy> make_policy(const nlohmann::json& m, const envs::Env& env, std::uint64_t init_seed) {
+std::unique_ptr<learners::Policy> make_policy(const nlohmann::json& m, const envs::Env& env,
+                                              std::uint64_t init_seed) {
   Rng rng(init_seed);
   if (m.at("type") == "dnn") {
     policies::DnnConfig config;
@@ -252,14 +294,16 @@ std::unique_ptr<learners::Policy> make_policy(const nlohmann::json& m, const env
 }
 
 nlohmann::json params_json(const nlohmann::json& m, const learners::Policy& policy) {
-  if (m.at("type") == "dnn") return {{"weights", rl::to_json_array(policy.parameters())}};
-  return policies::parameters_to_json(policies::model_from_json(m.at("model")), policy.parameters());
+  if (m.at("type") == "dnn") return {{"weights", pqrl::to_json_array(policy.parameters())}};
+  return policies::parameters_to_json(policies::model_from_json(m.at("model")),
+                                      policy.parameters());
 }
 
 std::string curve_csv(const std::vector<rl::EpisodeRecord>& curve) {
   std::string out = "episode,return,length,mean_last_10,beta,wall_seconds\n";
   for (const auto& r : curve) {
-    out += fmt::format("{},{},{},{},{},{}\n", r.episode, r.episode_return, r.length, r.mean_last_10, r.beta, r.wall_seconds);
+    out += fmt::format("{},{},{},{},{},{}\n", r.episode, r.episode_return, r.length, r.mean_last_10,
+                       r.beta, r.wall_seconds);
   }
   return out;
 }
@@ -269,34 +313,45 @@ void run_train(TrainArgs a, const CLI::App& cmd) {
   nlohmann::json checkpoint;
   fs::path out;
   if (!a.resume.empty()) {
-    for (const char* flag : {"--env", "--model", "--depth", "--qubits", "--episodes", "--seed", "--out", "--batch-size",
-                             "--gamma", "--final-beta", "--baseline", "--standardize-returns", "--lr",
-                             "--checkpoint-every", "--reward", "--max-steps", "--pqc-seed", "--margin", "--hidden",
-                             "--activation", "--obs-scale", "--amsgrad"}) {
+    for (const char* flag : {"--env",       "--model",
+                             "--depth",     "--qubits",
+                             "--episodes",  "--seed",
+                             "--out",       "--batch-size",
+                             "--gamma",     "--final-beta",
+                             "--baseline",  "--standardize-returns",
+                             "--lr",        "--checkpoint-every",
+                             "--reward",    "--max-steps",
+                             "--pqc-seed",  "--margin",
+                             "--hidden",    "--activation",
+                             "--obs-scale", "--amsgrad"}) {
       if (cmd.count(flag) > 0) {
-        throw UsageError(fmt::format("train: --resume takes every setting from the checkpoint; drop {}", flag));
+        throw UsageError(
+            fmt::format("train: --resume takes every setting from the checkpoint; drop {}", flag));
       }
     }
     out = a.resume;
     checkpoint = rl::read_checkpoint(out / "checkpoint.json");
     run = checkpoint.at("run");
   } else {
-    if (a.env.empty() || a.model.empty()) throw UsageError("train: --env and --model are required (or --resume DIR)");
+    if (a.env.empty() || a.model.empty())
+      throw UsageError("train: --env and --model are required (or --resume DIR)");
     run = resolve_run(a);
-    out = a.out.empty() ? fs::path(fmt::format("train-{}-{}-{}", a.env, fs::path(a.model).stem().string(), a.seed))
+    out = a.out.empty() ? fs::path(fmt::format("train-{}-{}-{}", a.env,
+                                               fs::path(a.model).stem().string(), a.seed))
                         : fs::path(a.out);
   }
 
   auto env = make_env(run.at("env"));
   auto policy = make_policy(run.at("model"), *env, run.at("seeds").at("init").get<std::uint64_t>());
   rl::TrainerConfig config = rl::trainer_config_from_json(run.at("trainer"));
-  if (a.threads < 1) throw UsageError(fmt::format("train: --threads {} must be at least 1", a.threads));
+  if (a.threads < 1)
+    throw UsageError(fmt::format("train: --threads {} must be at least 1", a.threads));
   config.threads = a.threads;
   rl::ReinforceTrainer trainer(*env, *policy, config);
   if (!checkpoint.is_null()) {
     trainer.restore(checkpoint);
   } else {
-    learners::io::write_file_atomically(out / "run.json", run.dump(2) + "\n");
+    pqrl::write_file_atomically(out / "run.json", run.dump(2) + "\n");
   }
 
   const fs::path checkpoint_file = out / "checkpoint.json";
@@ -309,22 +364,27 @@ void run_train(TrainArgs a, const CLI::App& cmd) {
     const rl::BatchReport report = trainer.train_batch();
     ++batches_here;
     if (trainer.batches_done() % every == 0 || trainer.finished()) {
-      learners::io::write_file_atomically(checkpoint_file, trainer.checkpoint_json(run).dump());
-      learners::io::write_file_atomically(out / "curve.csv", curve_csv(trainer.curve()));
+      pqrl::write_file_atomically(checkpoint_file, trainer.checkpoint_json(run).dump());
+      pqrl::write_file_atomically(out / "curve.csv", curve_csv(trainer.curve()));
     }
     const auto now = std::chrono::steady_clock::now();
     if (!a.quiet && (now - last_print >= std::chrono::seconds(1) || trainer.finished())) {
       last_print = now;
       const double seconds = std::chrono::duration<double>(now - t0).count();
-      const double rate = static_cast<double>(report.episodes_done - start_episodes) / std::max(seconds, 1e-9);
-      const double eta = static_cast<double>(report.episodes_total - report.episodes_done) / std::max(rate, 1e-9);
-      std::cerr << fmt::format("episode {}/{}  mean(last 10) {:.2f}  {:.1f} episodes/s  ETA {:.0f} s\n",
-                               report.episodes_done, report.episodes_total, report.mean_last_10, rate, eta);
+      const double rate =
+          static_cast<double>(report.episodes_done - start_episodes) / std::max(seconds, 1e-9);
+      const double eta =
+          static_cast<double>(report.episodes_total - report.episodes_done) / std::max(rate, 1e-9);
+      std::cerr << fmt::format(
+          "episode {}/{}  mean(last 10) {:.2f}  {:.1f} episodes/s  ETA {:.0f} s\n",
+          report.episodes_done, report.episodes_total, report.mean_last_10, rate, eta);
     }
     // Testing aid: die by SIGKILL after this many batches, as an external kill would.
-    if (a.kill_after_batches > 0 && batches_here >= a.kill_after_batches && !trainer.finished()) std::raise(SIGKILL);
+    if (a.kill_after_batches > 0 && batches_here >= a.kill_after_batches && !trainer.finished())
+      std::raise(SIGKILL);
   }
-  learners::io::write_file_atomically(out / "params.json", params_json(run.at("model"), trainer.policy()).dump(2) + "\n");
+  pqrl::write_file_atomically(out / "params.json",
+                              params_json(run.at("model"), trainer.policy()).dump(2) + "\n");
 
   const auto& curve = trainer.curve();
   double best = curve.front().mean_last_10;
@@ -344,35 +404,54 @@ void run_train(TrainArgs a, const CLI::App& cmd) {
 
 void add_train_commands(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
-  auto* cmd = app.add_subcommand(
-      "train", "REINFORCE on an environment with a PQC preset/model file or a DNN; prints the final mean return of the last 10 episodes");
-  cmd->add_option("--env", args->env, "environment id (CartPole-v1, MountainCar-v0, Acrobot-v1, SL-PQC, Cliffwalk-PQC, CognitiveRadio)");
-  cmd->add_option("--model", args->model, "softmax, raw, dnn, a preset name (pqrl pqc presets) or a model JSON file");
-  cmd->add_option("--depth", args->depth, "PQC depth (number of encoding layers; default: the preset's)");
-  cmd->add_option("--qubits", args->qubits, "CognitiveRadio: number of channels and qubits n (2..5, default 2)");
+  auto* cmd = app.add_subcommand("train",
+                                 "REINFORCE on an environment with a PQC preset/model file or a "
+                                 "DNN; prints the final mean return of the last 10 episodes");
+  cmd->add_option("--env", args->env,
+                  "environment id (CartPole-v1, MountainCar-v0, Acrobot-v1, SL-PQC, Cliffwalk-PQC, "
+                  "CognitiveRadio)");
+  cmd->add_option("--model", args->model,
+                  "softmax, raw, dnn, a preset name (pqrl pqc presets) or a model JSON file");
+  cmd->add_option("--depth", args->depth,
+                  "PQC depth (number of encoding layers; default: the preset's)");
+  cmd->add_option("--qubits", args->qubits,
+                  "CognitiveRadio: number of channels and qubits n (2..5, default 2)");
   cmd->add_option("--episodes", args->episodes, "number of training episodes (default 1000)");
-  cmd->add_option("--seed", args->seed, "seed of the run (policy initialisation and trainer derive from it)");
+  cmd->add_option("--seed", args->seed,
+                  "seed of the run (policy initialisation and trainer derive from it)");
   cmd->add_option("--out", args->out, "output directory (default train-ENV-MODEL-SEED)");
-  cmd->add_option("--resume", args->resume, "continue the run whose checkpoint is in this directory");
-  cmd->add_option("--batch-size", args->batch_size, "episodes per gradient step (default: Table 2)");
+  cmd->add_option("--resume", args->resume,
+                  "continue the run whose checkpoint is in this directory");
+  cmd->add_option("--batch-size", args->batch_size,
+                  "episodes per gradient step (default: Table 2)");
   cmd->add_option("--gamma", args->gamma, "discount (default: Table 2)");
-  cmd->add_option("--final-beta", args->final_beta, "final inverse temperature of the linear annealing from 1 (default: Table 2)");
-  cmd->add_option("--baseline", args->baseline, "on or off: value-function baseline (default: Table 3)");
-  cmd->add_flag("--standardize-returns", args->standardize_returns, "standardise each episode's returns (TFQ tutorial)");
-  cmd->add_option("--lr", args->learning_rates, "learning rates per group, e.g. phi=0.01,w=0.1,lambda=0.1 (default: Table 2)");
-  cmd->add_option("--threads", args->threads, "worker threads for the episodes of a batch (results do not depend on it)");
-  cmd->add_option("--checkpoint-every", args->checkpoint_every, "write a checkpoint every K batches (default 10)");
-  cmd->add_option("--reward", args->reward, "MountainCar-v0 reward: height (paper, default) or standard");
+  cmd->add_option("--final-beta", args->final_beta,
+                  "final inverse temperature of the linear annealing from 1 (default: Table 2)");
+  cmd->add_option("--baseline", args->baseline,
+                  "on or off: value-function baseline (default: Table 3)");
+  cmd->add_flag("--standardize-returns", args->standardize_returns,
+                "standardise each episode's returns (TFQ tutorial)");
+  cmd->add_option("--lr", args->learning_rates,
+                  "learning rates per group, e.g. phi=0.01,w=0.1,lambda=0.1 (default: Table 2)");
+  cmd->add_option("--threads", args->threads,
+                  "worker threads for the episodes of a batch (results do not depend on it)");
+  cmd->add_option("--checkpoint-every", args->checkpoint_every,
+                  "write a checkpoint every K batches (default 10)");
+  cmd->add_option("--reward", args->reward,
+                  "MountainCar-v0 reward: height (paper, default) or standard");
   cmd->add_option("--max-steps", args->max_steps, "override the environment's time limit");
-  cmd->add_option("--pqc-seed", args->pqc_seed, "SL-PQC/Cliffwalk-PQC: seed of the environment-generating PQC");
+  cmd->add_option("--pqc-seed", args->pqc_seed,
+                  "SL-PQC/Cliffwalk-PQC: seed of the environment-generating PQC");
   cmd->add_option("--margin", args->margin, "SL-PQC/Cliffwalk-PQC: label margin (default 0.1)");
   cmd->add_option("--hidden", args->hidden, "dnn: hidden layer widths (default 16,16,16,16)");
   cmd->add_option("--activation", args->activation, "dnn: relu or tanh (default relu)");
-  cmd->add_option("--obs-scale", args->obs_scale, "divide observations componentwise by these (or none)");
+  cmd->add_option("--obs-scale", args->obs_scale,
+                  "divide observations componentwise by these (or none)");
   cmd->add_flag("--amsgrad", args->amsgrad, "use AMSGrad");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
-  cmd->add_option("--kill-after-batches", args->kill_after_batches, "testing aid: SIGKILL the process after N batches")
+  cmd->add_option("--kill-after-batches", args->kill_after_batches,
+                  "testing aid: SIGKILL the process after N batches")
       ->group("");
   cmd->callback([args, cmd] { run_train(*args, *cmd); });
 }

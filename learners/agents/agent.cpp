@@ -1,4 +1,4 @@
-#include "learners/agents/agent.hpp"
+#include "pqrl/learners/agents/agent.hpp"
 
 #include <fmt/format.h>
 
@@ -11,14 +11,17 @@ EnvKind env_kind(const envs::DlpEnv& env) {
   if (id == "SL-DLP") return EnvKind::sl;
   if (id == "Cliffwalk-DLP") return EnvKind::cliffwalk;
   if (id == "Deterministic-DLP") return EnvKind::deterministic;
-  throw std::invalid_argument(fmt::format("learners::agents::env_kind: unknown DLP environment id '{}'", id));
+  throw std::invalid_argument(fmt::format("env_kind: unknown DLP environment id '{}'", id));
 }
 
 std::string_view env_kind_name(EnvKind kind) {
   switch (kind) {
-    case EnvKind::sl: return "sl";
-    case EnvKind::cliffwalk: return "cliffwalk";
-    case EnvKind::deterministic: return "deterministic";
+    case EnvKind::sl:
+      return "sl";
+    case EnvKind::cliffwalk:
+      return "cliffwalk";
+    case EnvKind::deterministic:
+      return "deterministic";
   }
   return "unknown";
 }
@@ -27,14 +30,16 @@ EnvKind parse_env_kind(std::string_view name) {
   if (name == "sl") return EnvKind::sl;
   if (name == "cliffwalk") return EnvKind::cliffwalk;
   if (name == "deterministic") return EnvKind::deterministic;
-  throw std::invalid_argument(fmt::format(
-      "learners::agents::parse_env_kind: unknown environment '{}' (expected sl, cliffwalk or deterministic)", name));
+  throw std::invalid_argument(
+      fmt::format("parse_env_kind: unknown environment '{}' (expected sl, "
+                  "cliffwalk or deterministic)",
+                  name));
 }
 
 std::optional<int> label_from_reward(EnvKind kind, int action, double reward, bool labelled_state) {
   const int chosen = envs::label_of_action(action);
   auto bad = [&] {
-    return std::invalid_argument(fmt::format("learners::agents::label_from_reward: reward {} impossible in {} DLP",
+    return std::invalid_argument(fmt::format("label_from_reward: reward {} impossible in {} DLP",
                                              reward, env_kind_name(kind)));
   };
   switch (kind) {
@@ -59,12 +64,14 @@ std::optional<int> label_from_reward(EnvKind kind, int action, double reward, bo
 envs::DlpStepResult BudgetedEnv::step(int action) {
   if (steps_ >= budget_) {
     throw std::logic_error(
-        fmt::format("learners::agents::BudgetedEnv::step: interaction budget of {} steps exhausted", budget_));
+        fmt::format("step budget: interaction budget of {} steps exhausted", budget_));
   }
   ++steps_;
   return env_.step(action);
 }
 
-std::optional<dlp::BigInt> BudgetedEnv::recorded_log(const dlp::BigInt&) const { return std::nullopt; }
+std::optional<dlp::BigInt> BudgetedEnv::recorded_log(const dlp::BigInt&) const {
+  return std::nullopt;
+}
 
 }  // namespace pqrl::learners::agents

@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dlp/random.hpp"
-#include "envs/dlp_env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
 
 namespace pqrl::learners::agents {
 

@@ -1,4 +1,4 @@
-#include "learners/agents/classical_baselines.hpp"
+#include "pqrl/learners/agents/classical_baselines.hpp"
 
 #include <NTL/ZZ.h>
 #include <fmt/format.h>
@@ -12,7 +12,7 @@ namespace pqrl::learners::agents {
 
 Eigen::VectorXd signed_bits(const dlp::BigInt& x, long num_bits) {
   if (num_bits < 1) {
-    throw std::invalid_argument(fmt::format("learners::agents::signed_bits: num_bits {} < 1", num_bits));
+    throw std::invalid_argument(fmt::format("signed_bits: num_bits {} < 1", num_bits));
   }
   Eigen::VectorXd bits(num_bits);
   for (long i = 0; i < num_bits; ++i) bits[i] = NTL::bit(x, i) ? 1.0 : -1.0;
@@ -53,7 +53,8 @@ int SupervisedBaseline::act(const envs::DlpObservation& observation, Rng& rng) {
   return bernoulli(rng, plus) ? envs::action_plus_one : envs::action_minus_one;
 }
 
-std::optional<double> SupervisedBaseline::probability_plus_one(const envs::DlpObservation& observation) {
+std::optional<double> SupervisedBaseline::probability_plus_one(
+    const envs::DlpObservation& observation) {
   if (observation.label != 0) return observation.label > 0 ? 1.0 : 0.0;
   refit_if_needed();
   if (examples_.empty()) return 0.5;
@@ -102,7 +103,8 @@ double NearestNeighbourAgent::predict_plus_one(const dlp::BigInt& x) const {
   int best_label = 0;
   for (std::size_t j = 0; j < words_.size(); ++j) {
     int distance = 0;
-    for (std::size_t w = 0; w < query.size(); ++w) distance += std::popcount(query[w] ^ words_[j][w]);
+    for (std::size_t w = 0; w < query.size(); ++w)
+      distance += std::popcount(query[w] ^ words_[j][w]);
     if (distance < best_distance) {  // strict: ties go to the earliest example
       best_distance = distance;
       best_label = labels_[j];
@@ -120,7 +122,8 @@ void LinearAgent::fit(const std::vector<LabelledState>& examples, long num_bits)
   Eigen::MatrixXd features(m, d);
   Eigen::VectorXd targets(m);
   for (Eigen::Index j = 0; j < m; ++j) {
-    features.row(j).head(num_bits) = signed_bits(examples[static_cast<std::size_t>(j)].x, num_bits).transpose();
+    features.row(j).head(num_bits) =
+        signed_bits(examples[static_cast<std::size_t>(j)].x, num_bits).transpose();
     features(j, num_bits) = 1.0;
     targets[j] = examples[static_cast<std::size_t>(j)].label > 0 ? 1.0 : 0.0;
   }
@@ -128,7 +131,8 @@ void LinearAgent::fit(const std::vector<LabelledState>& examples, long num_bits)
   for (int it = 0; it < config_.iterations; ++it) {
     const Eigen::VectorXd margins = features * weights_;
     Eigen::VectorXd residual(m);
-    for (Eigen::Index j = 0; j < m; ++j) residual[j] = 1.0 / (1.0 + std::exp(-margins[j])) - targets[j];
+    for (Eigen::Index j = 0; j < m; ++j)
+      residual[j] = 1.0 / (1.0 + std::exp(-margins[j])) - targets[j];
     Eigen::VectorXd gradient = features.transpose() * residual / static_cast<double>(m);
     gradient.head(num_bits) += config_.l2 * weights_.head(num_bits);
     weights_ -= config_.learning_rate * gradient;

@@ -21,8 +21,8 @@
 
 #include <Eigen/Core>
 
-#include "learners/agents/agent.hpp"
-#include "learners/agents/collect.hpp"
+#include "pqrl/learners/agents/agent.hpp"
+#include "pqrl/learners/agents/collect.hpp"
 
 namespace pqrl::learners::agents {
 
@@ -34,7 +34,9 @@ class RandomAgent final : public Agent {
  public:
   std::string name() const override { return "random"; }
   void learn(envs::DlpEnv&, std::uint64_t, Rng&) override {}
-  int act(const envs::DlpObservation&, Rng& rng) override { return static_cast<int>(uniform_below(rng, 2)); }
+  int act(const envs::DlpObservation&, Rng& rng) override {
+    return static_cast<int>(uniform_below(rng, 2));
+  }
   std::optional<double> probability_plus_one(const envs::DlpObservation&) override { return 0.5; }
 };
 

@@ -1,11 +1,11 @@
-#include "learners/agents/collect.hpp"
+#include "pqrl/learners/agents/collect.hpp"
 
 #include <set>
 
 namespace pqrl::learners::agents {
 
-std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng,
-                                                   const CollectOptions& options) {
+std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint64_t step_budget,
+                                                   Rng& rng, const CollectOptions& options) {
   const EnvKind kind = env_kind(env);
   std::vector<LabelledState> examples;
   std::set<dlp::BigInt> seen;
@@ -29,7 +29,8 @@ std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint6
       if (labelled) {
         add(observation.x, observation.label);
       } else if (observation.x != 0) {  // x = 0 is Deterministic-DLP's limbo: nothing to learn
-        if (auto label = label_from_reward(kind, action, result.reward, false)) add(observation.x, *label);
+        if (auto label = label_from_reward(kind, action, result.reward, false))
+          add(observation.x, *label);
       }
       done = result.done() || options.first_step_only;
       observation = result.observation;

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "envs/dlp_env.hpp"
-#include "learners/agents/agent.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
+#include "pqrl/learners/agents/agent.hpp"
 
 namespace pqrl::learners::agents {
 
@@ -29,7 +29,7 @@ struct CollectOptions {
 /// Labelled states gathered in at most `step_budget` steps of uniformly random
 /// actions. The first reset uses a seed drawn from `rng`, later ones continue the
 /// environment's stream. Examples come in the order they were met.
-std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng,
-                                                   const CollectOptions& options = {});
+std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint64_t step_budget,
+                                                   Rng& rng, const CollectOptions& options = {});
 
 }  // namespace pqrl::learners::agents

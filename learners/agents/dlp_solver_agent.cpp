@@ -1,19 +1,19 @@
-#include "learners/agents/dlp_solver_agent.hpp"
+#include "pqrl/learners/agents/dlp_solver_agent.hpp"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 
-#include "dlp/dlog.hpp"
-#include "learners/agents/collect.hpp"
+#include "pqrl/dlp/dlog.hpp"
+#include "pqrl/learners/agents/collect.hpp"
 
 namespace pqrl::learners::agents {
 
 std::size_t fit_half_interval(const std::vector<dlp::BigInt>& logs, const std::vector<int>& labels,
                               const dlp::BigInt& order) {
   if (logs.empty() || logs.size() != labels.size()) {
-    throw std::invalid_argument(fmt::format("learners::agents::fit_half_interval: {} logs, {} labels", logs.size(),
-                                            labels.size()));
+    throw std::invalid_argument(
+        fmt::format("fit_half_interval: {} logs, {} labels", logs.size(), labels.size()));
   }
   const dlp::BigInt half = order / 2;
   std::size_t best = 0;
@@ -37,12 +37,13 @@ std::size_t fit_half_interval(const std::vector<dlp::BigInt>& logs, const std::v
 DlpSolverAgent::DlpSolverAgent(dlp::Group group, dlp::BigInt g, DlpSolverConfig config)
     : group_(std::move(group)), g_(std::move(g)), config_(config) {
   if (config_.max_group_operations == 0 || config_.train_size == 0) {
-    throw std::invalid_argument(fmt::format("learners::agents::DlpSolverAgent: budget {} and train_size {} must be >= 1",
-                                            config_.max_group_operations, config_.train_size));
+    throw std::invalid_argument(
+        fmt::format("DLP-solving agent: budget {} and train_size {} must be >= 1",
+                    config_.max_group_operations, config_.train_size));
   }
   if (!group_.is_generator(g_)) {
-    throw std::domain_error(fmt::format("learners::agents::DlpSolverAgent: g = {} does not generate Z_p^*",
-                                        dlp::to_string(g_)));
+    throw std::domain_error(
+        fmt::format("DLP-solving agent: g = {} does not generate Z_p^*", dlp::to_string(g_)));
   }
 }
 
@@ -92,7 +93,8 @@ void DlpSolverAgent::begin_episode() {
   gave_up_ = false;
 }
 
-std::optional<double> DlpSolverAgent::probability_plus_one(const envs::DlpObservation& observation) {
+std::optional<double> DlpSolverAgent::probability_plus_one(
+    const envs::DlpObservation& observation) {
   if (observation.label != 0) return observation.label > 0 ? 1.0 : 0.0;
   if (observation.x == 0) return 0.5;
   if (deterministic_ && !s_prime_ && !gave_up_ && !chain_.empty()) fit(chain_);
@@ -116,8 +118,11 @@ int DlpSolverAgent::act(const envs::DlpObservation& observation, Rng& rng) {
 }
 
 nlohmann::json DlpSolverAgent::describe() const {
-  return {{"max_group_operations", config_.max_group_operations}, {"train_size", config_.train_size},
-          {"logs_attempted", attempted_}, {"logs_solved", solved_}, {"gave_up", gave_up_},
+  return {{"max_group_operations", config_.max_group_operations},
+          {"train_size", config_.train_size},
+          {"logs_attempted", attempted_},
+          {"logs_solved", solved_},
+          {"gave_up", gave_up_},
           {"s_prime", s_prime_ ? dlp::to_string(*s_prime_) : std::string()}};
 }
 

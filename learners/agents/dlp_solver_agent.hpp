@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "dlp/group.hpp"
-#include "learners/agents/agent.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/learners/agents/agent.hpp"
 
 namespace pqrl::learners::agents {
 
@@ -38,7 +38,8 @@ struct DlpSolverConfig {
 /// s' minimising the training mistakes of h_{s'}(y) = +1 iff (y − s') mod N < N/2
 /// over the candidates s' ∈ {y_j} (ties: the smallest j), for logs y_j ∈ [0, N)
 /// with labels ±1; returns the index j. Throws std::invalid_argument when empty.
-std::size_t fit_half_interval(const std::vector<dlp::BigInt>& logs, const std::vector<int>& labels, const dlp::BigInt& order);
+std::size_t fit_half_interval(const std::vector<dlp::BigInt>& logs, const std::vector<int>& labels,
+                              const dlp::BigInt& order);
 
 /// The classical agent that solves discrete logs within a budget.
 class DlpSolverAgent final : public Agent {

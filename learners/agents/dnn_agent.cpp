@@ -1,9 +1,9 @@
-#include "learners/agents/dnn_agent.hpp"
+#include "pqrl/learners/agents/dnn_agent.hpp"
 
 #include <NTL/ZZ.h>
 
-#include "learners/agents/classical_baselines.hpp"
-#include "learners/rl/reinforce.hpp"
+#include "pqrl/learners/agents/classical_baselines.hpp"
+#include "pqrl/learners/rl/reinforce.hpp"
 
 namespace pqrl::learners::agents {
 
@@ -48,7 +48,8 @@ envs::StepResult DlpBitsEnv::step(int action) {
 }
 
 envs::BoxSpace DlpBitsEnv::observation_space() const {
-  return {Eigen::VectorXd::Constant(num_bits_ + 1, -1.0), Eigen::VectorXd::Constant(num_bits_ + 1, 1.0)};
+  return {Eigen::VectorXd::Constant(num_bits_ + 1, -1.0),
+          Eigen::VectorXd::Constant(num_bits_ + 1, 1.0)};
 }
 
 std::unique_ptr<envs::Env> DlpBitsEnv::clone() const {
@@ -102,8 +103,11 @@ int DnnAgent::act(const envs::DlpObservation& observation, Rng& rng) {
 }
 
 nlohmann::json DnnAgent::describe() const {
-  return {{"hidden", config_.hidden}, {"learning_rate", config_.learning_rate}, {"batch_size", config_.batch_size},
-          {"episodes", episodes_}, {"mean_last_10", last_mean_return_}};
+  return {{"hidden", config_.hidden},
+          {"learning_rate", config_.learning_rate},
+          {"batch_size", config_.batch_size},
+          {"episodes", episodes_},
+          {"mean_last_10", last_mean_return_}};
 }
 
 }  // namespace pqrl::learners::agents

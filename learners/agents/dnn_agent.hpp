@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "envs/env.hpp"
-#include "learners/agents/agent.hpp"
-#include "learners/policies/dnn_policy.hpp"
+#include "pqrl/envs/env.hpp"
+#include "pqrl/learners/agents/agent.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
 
 namespace pqrl::learners::agents {
 

@@ -1,4 +1,4 @@
-#include "learners/agents/evaluation.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 namespace pqrl::learners::agents {
 
 MeanCi mean_ci95(const std::vector<double>& samples) {
-  if (samples.empty()) throw std::invalid_argument("learners::agents::mean_ci95: no samples");
+  if (samples.empty()) throw std::invalid_argument("mean_ci95: no samples");
   const double n = static_cast<double>(samples.size());
   double sum = 0.0;
   for (double x : samples) sum += x;
@@ -22,7 +22,7 @@ MeanCi mean_ci95(const std::vector<double>& samples) {
 MeanCi wilson_ci95(std::uint64_t successes, std::uint64_t trials) {
   if (trials == 0 || successes > trials) {
     throw std::invalid_argument(
-        fmt::format("learners::agents::wilson_ci95: {} successes in {} trials", successes, trials));
+        fmt::format("wilson_ci95: {} successes in {} trials", successes, trials));
   }
   const double z = 1.96;
   const double n = static_cast<double>(trials);
@@ -36,8 +36,9 @@ MeanCi wilson_ci95(std::uint64_t successes, std::uint64_t trials) {
   return {phat, (high - low) / 2.0, low, high, trials};
 }
 
-Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config, Rng& rng) {
-  if (config.episodes == 0) throw std::invalid_argument("learners::agents::evaluate_agent: episodes = 0");
+Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config,
+                          Rng& rng) {
+  if (config.episodes == 0) throw std::invalid_argument("evaluate_agent: episodes = 0");
   const EnvKind kind = env_kind(env);
   const double gamma = env.gamma();
   Evaluation evaluation;
@@ -53,7 +54,8 @@ Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfi
     for (std::uint64_t t = 0; t < config.max_steps; ++t) {
       // Which states' labels measure the accuracy: SL every state (i.i.d. uniform),
       // Cliffwalk only the uniform initial state, Deterministic the test state.
-      const bool judge = observation.x != 0 && observation.label == 0 && (kind != EnvKind::cliffwalk || t == 0);
+      const bool judge =
+          observation.x != 0 && observation.label == 0 && (kind != EnvKind::cliffwalk || t == 0);
       std::optional<double> plus;
       if (judge && policy_stated) {
         plus = agent.probability_plus_one(observation);
@@ -83,14 +85,14 @@ Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfi
 std::vector<double> correct_probabilities(Agent& agent, std::uint64_t p,
                                           const std::function<int(std::uint64_t)>& label) {
   if (p < 3 || p >= (std::uint64_t{1} << 31)) {
-    throw std::invalid_argument(fmt::format("learners::agents::correct_probabilities: p = {} outside [3, 2^31)", p));
+    throw std::invalid_argument(fmt::format("correct_probabilities: p = {} outside [3, 2^31)", p));
   }
   std::vector<double> correct(p - 1);
   for (std::uint64_t x = 1; x < p; ++x) {
     const auto plus = agent.probability_plus_one({dlp::from_u64(x), 0});
     if (!plus) {
-      throw std::invalid_argument(fmt::format(
-          "learners::agents::correct_probabilities: agent '{}' does not state its policy", agent.name()));
+      throw std::invalid_argument(
+          fmt::format("correct_probabilities: agent '{}' does not state its policy", agent.name()));
     }
     correct[x - 1] = label(x) > 0 ? *plus : 1.0 - *plus;
   }

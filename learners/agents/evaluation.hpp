@@ -13,9 +13,9 @@
 #include <optional>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "envs/dlp_env.hpp"
-#include "learners/agents/agent.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
+#include "pqrl/learners/agents/agent.hpp"
 
 namespace pqrl::learners::agents {
 
@@ -65,11 +65,13 @@ struct Evaluation {
 /// Runs `config.episodes` episodes: begin_episode(), reset (the first with a seed
 /// drawn from `rng`, then continuing the environment's stream), act until the episode
 /// ends or max_steps. Throws std::invalid_argument when episodes == 0.
-Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config, Rng& rng);
+Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config,
+                          Rng& rng);
 
 /// π(f*(x)|x) for every state x = 1 … p−1 of Z_p^* (p < 2^31): `label(x)` is the
 /// ground truth (the experimenter's, from the concept), `agent` must state
 /// probability_plus_one (else std::invalid_argument naming the agent).
-std::vector<double> correct_probabilities(Agent& agent, std::uint64_t p, const std::function<int(std::uint64_t)>& label);
+std::vector<double> correct_probabilities(Agent& agent, std::uint64_t p,
+                                          const std::function<int(std::uint64_t)>& label);
 
 }  // namespace pqrl::learners::agents

@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "learners/agents/agent.hpp"
-#include "learners/agents/evaluation.hpp"
+#include "pqrl/learners/agents/agent.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 
 namespace pqrl::learners::agents {
 

@@ -1,16 +1,16 @@
-#include "learners/agents/quantum_agents.hpp"
+#include "pqrl/learners/agents/quantum_agents.hpp"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 
-#include "learners/agents/collect.hpp"
-#include "learners/svm/geometry.hpp"
+#include "pqrl/learners/agents/collect.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
 
 namespace pqrl::learners::agents {
 
 double majority_probability(const std::vector<double>& plus) {
-  if (plus.empty()) throw std::invalid_argument("learners::agents::majority_probability: no votes");
+  if (plus.empty()) throw std::invalid_argument("majority_probability: no votes");
   // dist[c] = Pr[c votes are +1 so far].
   std::vector<double> dist(plus.size() + 1, 0.0);
   dist[0] = 1.0;
@@ -29,10 +29,11 @@ double majority_probability(const std::vector<double>& plus) {
 
 QuantumAgent::QuantumAgent(std::unique_ptr<svm::SimulationOracle> oracle, QuantumAgentConfig config)
     : oracle_(std::move(oracle)), config_(config) {
-  if (!oracle_) throw std::invalid_argument("learners::agents::QuantumAgent: no simulation oracle");
-  if (config_.train_size == 0) throw std::invalid_argument("learners::agents::QuantumAgent: train_size 0");
+  if (!oracle_) throw std::invalid_argument("quantum agent: no simulation oracle");
+  if (config_.train_size == 0) throw std::invalid_argument("quantum agent: train_size 0");
   if (config_.votes < 1 || config_.votes % 2 == 0) {
-    throw std::invalid_argument(fmt::format("learners::agents::QuantumAgent: votes {} must be odd and >= 1", config_.votes));
+    throw std::invalid_argument(
+        fmt::format("quantum agent: votes {} must be odd and >= 1", config_.votes));
   }
 }
 
@@ -42,12 +43,14 @@ void QuantumAgent::train(const std::vector<LabelledState>& examples, Rng& rng) {
   segment_sizes_.clear();
   if (examples.empty()) return;
   // Disjoint consecutive segments, one classifier each (as many as the data allow).
-  const std::size_t votes = std::min<std::size_t>(static_cast<std::size_t>(config_.votes), examples.size());
+  const std::size_t votes =
+      std::min<std::size_t>(static_cast<std::size_t>(config_.votes), examples.size());
   const std::size_t used_votes = votes % 2 == 0 ? votes - 1 : votes;
   const std::size_t size = examples.size() / used_votes;
   for (std::size_t v = 0; v < used_votes; ++v) {
     std::vector<svm::TrainingPoint> points;
-    for (std::size_t j = v * size; j < (v + 1) * size; ++j) points.push_back({examples[j].x, examples[j].label});
+    for (std::size_t j = v * size; j < (v + 1) * size; ++j)
+      points.push_back({examples[j].x, examples[j].label});
     svm::ArgminConfig argmin;
     argmin.k = config_.k;
     argmin.noise = config_.noise;
@@ -109,7 +112,8 @@ std::optional<double> QuantumAgent::probability_plus_one(const envs::DlpObservat
   std::vector<double> plus;
   for (const auto& classifier : classifiers_) {
     const auto& decision = classifier.decision();
-    const auto p = decision.probability_positive(decision.geometry().intersection(log_x, classifier.s_prime()));
+    const auto p = decision.probability_positive(
+        decision.geometry().intersection(log_x, classifier.s_prime()));
     if (!p) return std::nullopt;
     plus.push_back(*p);
   }
@@ -119,9 +123,14 @@ std::optional<double> QuantumAgent::probability_plus_one(const envs::DlpObservat
 nlohmann::json QuantumAgent::describe() const {
   nlohmann::json s_primes = nlohmann::json::array();
   for (const auto& c : classifiers_) s_primes.push_back(dlp::to_string(c.s_prime()));
-  return {{"train_size", config_.train_size}, {"votes", config_.votes}, {"k", config_.k},
-          {"noise", svm::to_string(config_.noise.kind)}, {"shots", config_.noise.shots},
-          {"classifiers", classifiers_.size()}, {"segment_sizes", segment_sizes_}, {"training_losses", losses_},
+  return {{"train_size", config_.train_size},
+          {"votes", config_.votes},
+          {"k", config_.k},
+          {"noise", svm::to_string(config_.noise.kind)},
+          {"shots", config_.noise.shots},
+          {"classifiers", classifiers_.size()},
+          {"segment_sizes", segment_sizes_},
+          {"training_losses", losses_},
           {"s_prime", s_primes}};
 }
 

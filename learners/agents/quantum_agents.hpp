@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "learners/agents/agent.hpp"
-#include "learners/svm/argmin_training.hpp"
-#include "learners/svm/noise.hpp"
-#include "learners/svm/simulation_oracle.hpp"
+#include "pqrl/learners/agents/agent.hpp"
+#include "pqrl/learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/noise.hpp"
+#include "pqrl/learners/svm/simulation_oracle.hpp"
 
 namespace pqrl::learners::agents {
 

@@ -1,4 +1,4 @@
-#include "learners/experiment/config.hpp"
+#include "pqrl/learners/experiment/config.hpp"
 
 #include <fmt/format.h>
 
@@ -9,16 +9,14 @@
 namespace pqrl::learners::experiment {
 
 const std::vector<std::string>& known_agents() {
-  static const std::vector<std::string> names = {"quantum", "dlp-solver", "random", "tabular",
-                                                 "nearest-neighbour", "linear", "dnn"};
+  static const std::vector<std::string> names = {
+      "quantum", "dlp-solver", "random", "tabular", "nearest-neighbour", "linear", "dnn"};
   return names;
 }
 
 namespace {
 
-[[noreturn]] void bad(const std::string& what) {
-  throw std::invalid_argument("learners::experiment::config: " + what);
-}
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("config: " + what); }
 
 // Reads the fields of one JSON object, refusing any field it was not asked for.
 class Fields {
@@ -65,13 +63,17 @@ void validate(const ExperimentConfig& c) {
   if (c.agents.empty()) bad("agents is empty");
   for (const auto& a : c.agents) {
     if (std::find(known_agents().begin(), known_agents().end(), a) == known_agents().end()) {
-      bad(fmt::format("unknown agent '{}' (known: quantum, dlp-solver, random, tabular, nearest-neighbour, linear, dnn)", a));
+      bad(
+          fmt::format("unknown agent '{}' (known: quantum, dlp-solver, random, tabular, "
+                      "nearest-neighbour, linear, dnn)",
+                      a));
     }
   }
   if (c.seeds < 1) bad(fmt::format("seeds {} < 1", c.seeds));
   for (const auto& [env, family] : c.primes) {
     agents::parse_env_kind(env);
-    if (family != "safe" && family != "smooth") bad(fmt::format("primes.{} = '{}' is neither safe nor smooth", env, family));
+    if (family != "safe" && family != "smooth")
+      bad(fmt::format("primes.{} = '{}' is neither safe nor smooth", env, family));
   }
   auto unit = [](double x, const char* name) {
     if (!(x >= 0.0 && x <= 1.0)) bad(fmt::format("{} {} outside [0, 1]", name, x));
@@ -79,18 +81,23 @@ void validate(const ExperimentConfig& c) {
   unit(c.sl.gamma, "sl.gamma");
   unit(c.cliffwalk.gamma, "cliffwalk.gamma");
   unit(c.cliffwalk.delta, "cliffwalk.delta");
-  if (c.cliffwalk.gamma >= 1.0) bad(fmt::format("cliffwalk.gamma {} must be < 1", c.cliffwalk.gamma));
+  if (c.cliffwalk.gamma >= 1.0)
+    bad(fmt::format("cliffwalk.gamma {} must be < 1", c.cliffwalk.gamma));
   if (c.sl.horizon < 1) bad(fmt::format("sl.horizon {} < 1", c.sl.horizon));
   if (c.sl.eval_episodes < 1 || c.cliffwalk.eval_episodes < 1) bad("eval_episodes must be >= 1");
   if (c.cliffwalk.horizon < 1) bad("cliffwalk.horizon must be >= 1");
   if (c.deterministic.instances < 1) bad("deterministic.instances must be >= 1");
   if (c.quantum.parameters != "proposed" && c.quantum.parameters != "manual") {
-    bad(fmt::format("quantum.parameters '{}' is neither proposed nor manual", c.quantum.parameters));
+    bad(fmt::format("quantum.parameters '{}' is neither proposed nor manual",
+                    c.quantum.parameters));
   }
-  if (!(c.quantum.epsilon > 0.0 && c.quantum.epsilon < 0.5)) bad(fmt::format("quantum.epsilon {} outside (0, 1/2)", c.quantum.epsilon));
-  if (!(c.quantum.delta > 0.0 && c.quantum.delta < 1.0)) bad(fmt::format("quantum.delta {} outside (0, 1)", c.quantum.delta));
+  if (!(c.quantum.epsilon > 0.0 && c.quantum.epsilon < 0.5))
+    bad(fmt::format("quantum.epsilon {} outside (0, 1/2)", c.quantum.epsilon));
+  if (!(c.quantum.delta > 0.0 && c.quantum.delta < 1.0))
+    bad(fmt::format("quantum.delta {} outside (0, 1)", c.quantum.delta));
   if (c.quantum.train_size < 1) bad("quantum.train_size must be >= 1");
-  if (c.quantum.votes < 1 || c.quantum.votes % 2 == 0) bad(fmt::format("quantum.votes {} must be odd and >= 1", c.quantum.votes));
+  if (c.quantum.votes < 1 || c.quantum.votes % 2 == 0)
+    bad(fmt::format("quantum.votes {} must be odd and >= 1", c.quantum.votes));
   if (c.quantum.noise != "none" && c.quantum.noise != "shots" && c.quantum.noise != "bounded") {
     bad(fmt::format("quantum.noise '{}' is not none, shots or bounded", c.quantum.noise));
   }
@@ -99,7 +106,8 @@ void validate(const ExperimentConfig& c) {
   for (int h : c.dnn.hidden) {
     if (h < 1) bad(fmt::format("dnn.hidden width {} < 1", h));
   }
-  if (!(c.dnn.learning_rate > 0.0)) bad(fmt::format("dnn.learning_rate {} must be > 0", c.dnn.learning_rate));
+  if (!(c.dnn.learning_rate > 0.0))
+    bad(fmt::format("dnn.learning_rate {} must be > 0", c.dnn.learning_rate));
   if (c.dnn.batch_size < 1) bad(fmt::format("dnn.batch_size {} < 1", c.dnn.batch_size));
 }
 
@@ -113,19 +121,37 @@ nlohmann::json to_json(const ExperimentConfig& c) {
       {"agents", c.agents},
       {"seeds", c.seeds},
       {"primes", c.primes},
-      {"sl", {{"gamma", c.sl.gamma}, {"horizon", c.sl.horizon}, {"train_steps", c.sl.train_steps},
-              {"eval_episodes", c.sl.eval_episodes}}},
-      {"cliffwalk", {{"gamma", c.cliffwalk.gamma}, {"delta", c.cliffwalk.delta}, {"horizon", c.cliffwalk.horizon},
-                     {"train_steps", c.cliffwalk.train_steps}, {"eval_episodes", c.cliffwalk.eval_episodes},
-                     {"exact_max_p", c.cliffwalk.exact_max_p}}},
-      {"deterministic", {{"chain", c.deterministic.chain}, {"instances", c.deterministic.instances}}},
-      {"quantum", {{"parameters", c.quantum.parameters}, {"epsilon", c.quantum.epsilon}, {"delta", c.quantum.delta},
-                   {"train_size", c.quantum.train_size}, {"t", c.quantum.t}, {"noise", c.quantum.noise},
-                   {"shots", c.quantum.shots}, {"votes", c.quantum.votes},
-                   {"max_train_size", c.quantum.max_train_size}}},
-      {"dlp_solver", {{"max_group_operations", c.dlp_solver.max_group_operations},
-                      {"train_size", c.dlp_solver.train_size}}},
-      {"dnn", {{"hidden", c.dnn.hidden}, {"learning_rate", c.dnn.learning_rate}, {"batch_size", c.dnn.batch_size}}},
+      {"sl",
+       {{"gamma", c.sl.gamma},
+        {"horizon", c.sl.horizon},
+        {"train_steps", c.sl.train_steps},
+        {"eval_episodes", c.sl.eval_episodes}}},
+      {"cliffwalk",
+       {{"gamma", c.cliffwalk.gamma},
+        {"delta", c.cliffwalk.delta},
+        {"horizon", c.cliffwalk.horizon},
+        {"train_steps", c.cliffwalk.train_steps},
+        {"eval_episodes", c.cliffwalk.eval_episodes},
+        {"exact_max_p", c.cliffwalk.exact_max_p}}},
+      {"deterministic",
+       {{"chain", c.deterministic.chain}, {"instances", c.deterministic.instances}}},
+      {"quantum",
+       {{"parameters", c.quantum.parameters},
+        {"epsilon", c.quantum.epsilon},
+        {"delta", c.quantum.delta},
+        {"train_size", c.quantum.train_size},
+        {"t", c.quantum.t},
+        {"noise", c.quantum.noise},
+        {"shots", c.quantum.shots},
+        {"votes", c.quantum.votes},
+        {"max_train_size", c.quantum.max_train_size}}},
+      {"dlp_solver",
+       {{"max_group_operations", c.dlp_solver.max_group_operations},
+        {"train_size", c.dlp_solver.train_size}}},
+      {"dnn",
+       {{"hidden", c.dnn.hidden},
+        {"learning_rate", c.dnn.learning_rate},
+        {"batch_size", c.dnn.batch_size}}},
   };
 }
 

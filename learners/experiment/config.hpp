@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "learners/agents/agent.hpp"
+#include "pqrl/learners/agents/agent.hpp"
 
 namespace pqrl::learners::experiment {
 
@@ -93,13 +93,14 @@ struct ExperimentConfig {
   std::vector<long> bits = {8, 16, 32, 64, 128};
   std::vector<agents::EnvKind> envs = {agents::EnvKind::sl, agents::EnvKind::cliffwalk,
                                        agents::EnvKind::deterministic};
-  std::vector<std::string> agents = {"quantum", "dlp-solver", "random", "tabular", "nearest-neighbour",
-                                     "linear", "dnn"};
+  std::vector<std::string> agents = {"quantum",           "dlp-solver", "random", "tabular",
+                                     "nearest-neighbour", "linear",     "dnn"};
   /// Independent seeds (instances) per (bits, env, agent).
   int seeds = 2;
   /// Prime family per environment: "safe" (p = 2q+1, DLP hard) or "smooth" (p − 1
   /// smooth, DLP easy; Cliffwalk needs it beyond small p, its moves need log(i+1)).
-  std::map<std::string, std::string> primes = {{"sl", "safe"}, {"cliffwalk", "smooth"}, {"deterministic", "safe"}};
+  std::map<std::string, std::string> primes = {
+      {"sl", "safe"}, {"cliffwalk", "smooth"}, {"deterministic", "safe"}};
   SlSettings sl;
   CliffwalkSettings cliffwalk;
   DeterministicSettings deterministic;

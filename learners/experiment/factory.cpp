@@ -1,4 +1,4 @@
-#include "learners/experiment/factory.hpp"
+#include "pqrl/learners/experiment/factory.hpp"
 
 #include <fmt/format.h>
 
@@ -6,26 +6,28 @@
 #include <limits>
 #include <stdexcept>
 
-#include "dlp/concept.hpp"
-#include "dlp/group.hpp"
-#include "dlp/primes.hpp"
-#include "envs/dlp/cliffwalk_dlp.hpp"
-#include "envs/dlp/cliffwalk_value.hpp"
-#include "envs/dlp/deterministic_dlp.hpp"
-#include "envs/dlp/sl_dlp.hpp"
-#include "learners/agents/classical_baselines.hpp"
-#include "learners/agents/dlp_solver_agent.hpp"
-#include "learners/agents/dnn_agent.hpp"
-#include "learners/agents/quantum_agents.hpp"
-#include "learners/svm/geometry.hpp"
-#include "learners/svm/theorem2.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
+#include "pqrl/envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/envs/dlp/deterministic_dlp.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
+#include "pqrl/learners/agents/classical_baselines.hpp"
+#include "pqrl/learners/agents/dlp_solver_agent.hpp"
+#include "pqrl/learners/agents/dnn_agent.hpp"
+#include "pqrl/learners/agents/quantum_agents.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
 
 namespace pqrl::learners::experiment {
 
 using dlp::BigInt;
 using nlohmann::json;
 
-std::uint64_t smoothness_bound(long bits) { return std::uint64_t{1} << std::min<long>(16, bits - 3); }
+std::uint64_t smoothness_bound(long bits) {
+  return std::uint64_t{1} << std::min<long>(16, bits - 3);
+}
 
 QuantumParameters quantum_parameters(const QuantumSettings& settings, const BigInt& order) {
   const long n = svm::bits_of_order(order);
@@ -39,12 +41,14 @@ QuantumParameters quantum_parameters(const QuantumSettings& settings, const BigI
     const auto proposal = svm::proposed({n, settings.epsilon, settings.delta});
     q.source = "proposed";
     const double size = std::ceil(proposal.train_size);
-    q.train_size = static_cast<std::uint64_t>(std::min(size, static_cast<double>(settings.max_train_size)));
+    q.train_size =
+        static_cast<std::uint64_t>(std::min(size, static_cast<double>(settings.max_train_size)));
     if (size > static_cast<double>(settings.max_train_size)) q.source += " (train size capped)";
     q.k = proposal.valid_k ? proposal.k : 1;
     if (!proposal.valid_k) q.source += " (no valid k: k = 1)";
     const double shots = std::ceil(proposal.shots);
-    q.shots = shots >= 9.0e18 ? std::uint64_t{9000000000000000000ULL} : static_cast<std::uint64_t>(shots);
+    q.shots =
+        shots >= 9.0e18 ? std::uint64_t{9000000000000000000ULL} : static_cast<std::uint64_t>(shots);
   }
   // Keep 2^k ≤ (p−1)/2 (the feature interval fits in a half).
   while (q.k > 1 && NTL::power2_ZZ(q.k + 1) > order) --q.k;
@@ -60,32 +64,42 @@ class DefaultInstance final : public Instance {
     Rng rng(seed);
     const std::string env_name(agents::env_kind_name(key.env));
     family_ = config.primes.at(env_name);
-    dlp::PrimeWithFactorization prime = family_ == "safe"
-                                            ? dlp::random_safe_prime(key.bits, rng)
-                                            : dlp::random_smooth_prime(key.bits, smoothness_bound(key.bits), rng);
+    dlp::PrimeWithFactorization prime =
+        family_ == "safe" ? dlp::random_safe_prime(key.bits, rng)
+                          : dlp::random_smooth_prime(key.bits, smoothness_bound(key.bits), rng);
     group_.emplace(prime.p, prime.p_minus_1);
     g_ = group_->random_generator(rng);
     s_ = dlp::random_below(rng, group_->order());
     quantum_ = quantum_parameters(config.quantum, group_->order());
-    chain_ = config.deterministic.chain != 0 ? config.deterministic.chain
-                                             : quantum_.train_size * static_cast<std::uint64_t>(config.quantum.votes);
+    chain_ = config.deterministic.chain != 0
+                 ? config.deterministic.chain
+                 : quantum_.train_size * static_cast<std::uint64_t>(config.quantum.votes);
     // Expected group operations of the DLP solver for one log: Pohlig–Hellman pays
     // about √q per prime q | p − 1 (rho/BSGS) plus exponentiations.
     double work = 0.0;
-    for (const auto& pp : group_->factorization()) work += std::sqrt(NTL::conv<double>(pp.prime)) * pp.exponent;
-    work += 2.0 * static_cast<double>(key.bits) * static_cast<double>(group_->factorization().size());
+    for (const auto& pp : group_->factorization())
+      work += std::sqrt(NTL::conv<double>(pp.prime)) * pp.exponent;
+    work +=
+        2.0 * static_cast<double>(key.bits) * static_cast<double>(group_->factorization().size());
     const double budget = static_cast<double>(config.dlp_solver.max_group_operations);
     easy_ = work * 8.0 <= budget;
     hard_ = work >= 8.0 * budget;
   }
 
   json describe() const override {
-    json j = {{"bits", key_.bits}, {"prime", family_}, {"p", dlp::to_string(group_->p())},
-              {"p_minus_1", dlp::to_string(group_->factorization())}, {"g", dlp::to_string(g_)},
-              {"s", dlp::to_string(s_)}, {"dlp_easy", easy_}, {"dlp_hard", hard_}};
+    json j = {{"bits", key_.bits},
+              {"prime", family_},
+              {"p", dlp::to_string(group_->p())},
+              {"p_minus_1", dlp::to_string(group_->factorization())},
+              {"g", dlp::to_string(g_)},
+              {"s", dlp::to_string(s_)},
+              {"dlp_easy", easy_},
+              {"dlp_hard", hard_}};
     if (key_.env == agents::EnvKind::deterministic) j["chain"] = chain_;
     if (key_.agent == "quantum") {
-      j["quantum_parameters"] = {{"train_size", quantum_.train_size}, {"k", quantum_.k}, {"shots", quantum_.shots},
+      j["quantum_parameters"] = {{"train_size", quantum_.train_size},
+                                 {"k", quantum_.k},
+                                 {"shots", quantum_.shots},
                                  {"source", quantum_.source},
                                  {"Delta", svm::QsvmGeometry(group_->order(), quantum_.k).delta()}};
     }
@@ -116,16 +130,17 @@ class DefaultInstance final : public Instance {
       case agents::EnvKind::deterministic: {
         envs::DeterministicDlpConfig c;
         if (chain_ > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
-          throw std::invalid_argument(fmt::format("learners::experiment: chain {} too long", chain_));
+          throw std::invalid_argument(fmt::format("experiment: chain {} too long", chain_));
         }
         c.k = static_cast<int>(chain_);
         return std::make_unique<envs::DeterministicDlp>(*group_, g_, s_, c);
       }
     }
-    throw std::logic_error("learners::experiment::DefaultInstance::make_env: unknown environment");
+    throw std::logic_error("experiment: unknown environment");
   }
 
-  std::unique_ptr<agents::Agent> make_agent(const std::string& name, envs::DlpEnv& env, std::uint64_t seed) override {
+  std::unique_ptr<agents::Agent> make_agent(const std::string& name, envs::DlpEnv& env,
+                                            std::uint64_t seed) override {
     if (name == "quantum") {
       auto oracle = std::make_unique<svm::SimulationOracle>(*group_, g_);
       oracle->attach_environment(env);
@@ -146,21 +161,24 @@ class DefaultInstance final : public Instance {
     }
     if (name == "dlp-solver") {
       return std::make_unique<agents::DlpSolverAgent>(
-          *group_, g_, agents::DlpSolverConfig{config_.dlp_solver.max_group_operations, config_.dlp_solver.train_size, seed});
+          *group_, g_,
+          agents::DlpSolverConfig{config_.dlp_solver.max_group_operations,
+                                  config_.dlp_solver.train_size, seed});
     }
     if (name == "random") return std::make_unique<agents::RandomAgent>();
     if (name == "tabular") return std::make_unique<agents::TabularAgent>();
     if (name == "nearest-neighbour") return std::make_unique<agents::NearestNeighbourAgent>();
     if (name == "linear") return std::make_unique<agents::LinearAgent>();
     if (name == "dnn") {
-      return std::make_unique<agents::DnnAgent>(
-          agents::DnnAgentConfig{config_.dnn.hidden, config_.dnn.learning_rate, config_.dnn.batch_size, seed});
+      return std::make_unique<agents::DnnAgent>(agents::DnnAgentConfig{
+          config_.dnn.hidden, config_.dnn.learning_rate, config_.dnn.batch_size, seed});
     }
-    throw std::invalid_argument(fmt::format("learners::experiment: unknown agent '{}'", name));
+    throw std::invalid_argument(fmt::format("experiment: unknown agent '{}'", name));
   }
 
   std::optional<std::function<int(std::uint64_t)>> small_labels() override {
-    if (NTL::conv<double>(group_->p()) >= static_cast<double>(config_.cliffwalk.exact_max_p)) return std::nullopt;
+    if (NTL::conv<double>(group_->p()) >= static_cast<double>(config_.cliffwalk.exact_max_p))
+      return std::nullopt;
     if (labels_.empty()) labels_ = envs::all_labels(dlp::Concept(*group_, g_, s_));
     return [this](std::uint64_t x) { return labels_[x - 1]; };
   }
@@ -180,7 +198,8 @@ class DefaultInstance final : public Instance {
 }  // namespace
 
 InstanceFactory default_instance_factory() {
-  return [](const ExperimentConfig& config, const CellKey& key, std::uint64_t seed) -> std::unique_ptr<Instance> {
+  return [](const ExperimentConfig& config, const CellKey& key,
+            std::uint64_t seed) -> std::unique_ptr<Instance> {
     return std::make_unique<DefaultInstance>(config, key, seed);
   };
 }

@@ -6,7 +6,7 @@
 /// learners/agents/ configured from the ExperimentConfig. The quantum agent is the
 /// only one given a learners::svm::SimulationOracle, attached to its environment.
 
-#include "learners/experiment/runner.hpp"
+#include "pqrl/learners/experiment/runner.hpp"
 
 namespace pqrl::learners::experiment {
 

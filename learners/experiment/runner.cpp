@@ -1,4 +1,4 @@
-#include "learners/experiment/runner.hpp"
+#include "pqrl/learners/experiment/runner.hpp"
 
 #include <fmt/format.h>
 
@@ -7,13 +7,13 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 
-#include "dlp/random.hpp"
-#include "envs/dlp/cliffwalk_value.hpp"
-#include "learners/agents/evaluation.hpp"
-#include "learners/experiment/tables.hpp"
-#include "learners/io/atomic_file.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/parallel.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
+#include "pqrl/learners/experiment/tables.hpp"
 
 namespace pqrl::learners::experiment {
 
@@ -38,8 +38,10 @@ std::vector<CellKey> grid(const ExperimentConfig& config) {
 
 CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key) {
   CellSeeds seeds;
-  const std::uint64_t by_bits = derive_seed(config.master_seed, static_cast<std::uint64_t>(key.bits));
-  const std::uint64_t by_env = derive_seed(by_bits, fnv1a(std::string(agents::env_kind_name(key.env))));
+  const std::uint64_t by_bits =
+      derive_seed(config.master_seed, static_cast<std::uint64_t>(key.bits));
+  const std::uint64_t by_env =
+      derive_seed(by_bits, fnv1a(std::string(agents::env_kind_name(key.env))));
   seeds.instance = derive_seed(by_env, static_cast<std::uint64_t>(key.seed_index));
   seeds.agent = derive_seed(seeds.instance, fnv1a(key.agent));
   seeds.learn = derive_seed(seeds.agent, 1);
@@ -56,7 +58,11 @@ agents::AgentClass agent_class(const std::string& name) {
 namespace {
 
 json ci_json(const agents::MeanCi& ci) {
-  return {{"mean", ci.mean}, {"half_width", ci.half_width}, {"low", ci.low}, {"high", ci.high}, {"samples", ci.samples}};
+  return {{"mean", ci.mean},
+          {"half_width", ci.half_width},
+          {"low", ci.low},
+          {"high", ci.high},
+          {"samples", ci.samples}};
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -104,7 +110,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     Rng eval_rng(seeds.eval);
     agents::EvaluationConfig evaluation_config;
     evaluation_config.episodes = sl ? config.sl.eval_episodes : config.cliffwalk.eval_episodes;
-    evaluation_config.max_steps = sl ? static_cast<std::uint64_t>(config.sl.horizon) : config.cliffwalk.horizon;
+    evaluation_config.max_steps =
+        sl ? static_cast<std::uint64_t>(config.sl.horizon) : config.cliffwalk.horizon;
     const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng);
     check.value = evaluation.value;
     check.accuracy = evaluation.accuracy;
@@ -121,7 +128,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
         auto labels = instance->small_labels();
         const auto probe = agent->probability_plus_one({dlp::BigInt(1), 0});
         if (labels && probe) {
-          const auto correct = agents::correct_probabilities(*agent, dlp::to_u64(instance->order()) + 1, *labels);
+          const auto correct =
+              agents::correct_probabilities(*agent, dlp::to_u64(instance->order()) + 1, *labels);
           const auto exact = envs::cliffwalk_exact_values(correct, check.gamma, check.delta);
           check.exact_value = exact.initial_value;
           check.exact_accuracy = exact.accuracy;
@@ -184,34 +192,48 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
   json checks = json::array();
   bool violated = false;
   for (const auto& c : agents::lemma_checks(check)) {
-    checks.push_back({{"name", c.name}, {"statement", c.statement}, {"bound", c.bound},
-                      {"kind", c.lower ? "lower" : "upper"}, {"measured", c.measured}, {"violated", c.violated}});
+    checks.push_back({{"name", c.name},
+                      {"statement", c.statement},
+                      {"bound", c.bound},
+                      {"kind", c.lower ? "lower" : "upper"},
+                      {"measured", c.measured},
+                      {"violated", c.violated}});
     violated = violated || c.violated;
   }
   result["checks"] = checks;
   result["violated"] = violated;
 
   return {
-      {"key", {{"bits", key.bits}, {"env", std::string(agents::env_kind_name(key.env))}, {"agent", key.agent},
-               {"seed_index", key.seed_index}}},
+      {"key",
+       {{"bits", key.bits},
+        {"env", std::string(agents::env_kind_name(key.env))},
+        {"agent", key.agent},
+        {"seed_index", key.seed_index}}},
       {"id", key.id()},
-      {"seeds", {{"master", config.master_seed}, {"instance", seeds.instance}, {"agent", seeds.agent},
-                 {"learn", seeds.learn}, {"eval", seeds.eval}}},
+      {"seeds",
+       {{"master", config.master_seed},
+        {"instance", seeds.instance},
+        {"agent", seeds.agent},
+        {"learn", seeds.learn},
+        {"eval", seeds.eval}}},
       {"instance", instance->describe()},
       {"agent", agent_info},
       {"agent_class", key.agent == "quantum" ? "quantum" : "classical"},
       {"result", result},
       {"settings_hash", settings_hash(config)},
       {"version", version},
-      {"timing", {{"setup_seconds", setup_seconds}, {"learn_seconds", learn_seconds}, {"eval_seconds", eval_seconds},
-                  {"total_seconds", seconds_since(start)}}},
+      {"timing",
+       {{"setup_seconds", setup_seconds},
+        {"learn_seconds", learn_seconds},
+        {"eval_seconds", eval_seconds},
+        {"total_seconds", seconds_since(start)}}},
   };
 }
 
 std::pair<int, int> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   auto fail = [&] {
-    return std::invalid_argument(fmt::format("learners::experiment::parse_shard: '{}' is not i/N with 0 <= i < N", text));
+    return std::invalid_argument(fmt::format("shard: '{}' is not i/N with 0 <= i < N", text));
   };
   if (slash == std::string::npos) throw fail();
   try {
@@ -237,7 +259,7 @@ std::optional<json> load_cell(const std::filesystem::path& path, const std::stri
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::nullopt;
   try {
-    json cell = json::parse(io::read_file(path));
+    json cell = json::parse(pqrl::read_file(path));
     if (cell.value("settings_hash", "") != hash) return std::nullopt;
     return cell;
   } catch (const std::exception&) {
@@ -247,30 +269,38 @@ std::optional<json> load_cell(const std::filesystem::path& path, const std::stri
 
 }  // namespace
 
-RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory, const RunOptions& options) {
+RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory,
+                          const RunOptions& options) {
   validate(config);
-  if (options.jobs < 1) throw std::invalid_argument(fmt::format("learners::experiment::run_experiment: jobs {} < 1", options.jobs));
-  if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count) {
-    throw std::invalid_argument(fmt::format("learners::experiment::run_experiment: shard {}/{} invalid",
-                                            options.shard_index, options.shard_count));
+  if (options.jobs < 1)
+    throw std::invalid_argument(fmt::format("separation: jobs {} < 1", options.jobs));
+  if (options.shard_count < 1 || options.shard_index < 0 ||
+      options.shard_index >= options.shard_count) {
+    throw std::invalid_argument(
+        fmt::format("separation: shard {}/{} invalid", options.shard_index, options.shard_count));
   }
   const std::string hash = settings_hash(config);
   const auto config_file = options.out / "config.json";
   if (std::filesystem::exists(config_file)) {
-    const json previous = json::parse(io::read_file(config_file));
+    const json previous = json::parse(pqrl::read_file(config_file));
     if (previous.value("settings_hash", "") != hash) {
-      throw std::invalid_argument(fmt::format(
-          "learners::experiment::run_experiment: '{}' holds results of other settings (hash {} vs {}); use another --out",
-          options.out.string(), previous.value("settings_hash", ""), hash));
+      throw std::invalid_argument(
+          fmt::format("separation: '{}' holds results of other settings "
+                      "(hash {} vs {}); use another --out",
+                      options.out.string(), previous.value("settings_hash", ""), hash));
     }
   }
-  io::write_file_atomically(config_file, json{{"config", to_json(config)}, {"settings_hash", hash},
-                                              {"version", options.version}}.dump(2) + "\n");
+  pqrl::write_file_atomically(
+      config_file,
+      json{{"config", to_json(config)}, {"settings_hash", hash}, {"version", options.version}}.dump(
+          2) +
+          "\n");
 
   const auto all = grid(config);
   std::vector<CellKey> mine;
   for (std::size_t i = 0; i < all.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index) mine.push_back(all[i]);
+    if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
+      mine.push_back(all[i]);
   }
   RunSummary summary;
   summary.cells_in_shard = mine.size();
@@ -286,41 +316,21 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
       todo.push_back(key);
     }
   }
-  if (options.max_new_cells > 0 && todo.size() > options.max_new_cells) todo.resize(options.max_new_cells);
+  if (options.max_new_cells > 0 && todo.size() > options.max_new_cells)
+    todo.resize(options.max_new_cells);
 
-  std::atomic<std::size_t> next{0};
   std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      {
-        std::lock_guard lock(mutex);
-        if (failure) return;
-      }
-      try {
-        const json cell = run_cell(config, todo[i], factory, options.version);
-        io::write_file_atomically(cell_path(options.out, todo[i]), cell.dump(2) + "\n");
-        std::lock_guard lock(mutex);
-        ++done;
-        ++summary.ran;
-        if (options.progress) {
-          options.progress(done, mine.size(), todo[i], cell["timing"]["total_seconds"].get<double>(), false);
-        }
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        return;
-      }
+  parallel_for(todo.size(), options.jobs, [&](std::size_t i, int) {
+    const json cell = run_cell(config, todo[i], factory, options.version);
+    pqrl::write_file_atomically(cell_path(options.out, todo[i]), cell.dump(2) + "\n");
+    std::lock_guard lock(mutex);
+    ++done;
+    ++summary.ran;
+    if (options.progress) {
+      options.progress(done, mine.size(), todo[i], cell["timing"]["total_seconds"].get<double>(),
+                       false);
     }
-  };
-  std::vector<std::thread> threads;
-  const int jobs = std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1)));
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
 
   std::vector<json> cells;
   for (const auto& key : mine) {
@@ -331,41 +341,49 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
   return summary;
 }
 
-json merge_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out) {
-  if (dirs.empty()) throw std::invalid_argument("learners::experiment::merge_results: no directories");
+json merge_results(const std::vector<std::filesystem::path>& dirs,
+                   const std::filesystem::path& out) {
+  if (dirs.empty()) throw std::invalid_argument("separation merge: no directories");
   std::optional<ExperimentConfig> config;
   std::string hash;
   std::map<std::string, json> cells;
   for (const auto& dir : dirs) {
     const auto file = dir / "config.json";
     if (!std::filesystem::exists(file)) {
-      throw std::invalid_argument(fmt::format("learners::experiment::merge_results: '{}' has no config.json", dir.string()));
+      throw std::invalid_argument(
+          fmt::format("separation merge: '{}' has no config.json", dir.string()));
     }
-    const json saved = json::parse(io::read_file(file));
+    const json saved = json::parse(pqrl::read_file(file));
     const std::string this_hash = saved.value("settings_hash", "");
     if (!config) {
       config = config_from_json(saved.at("config"));
       hash = this_hash;
     } else if (this_hash != hash) {
-      throw std::invalid_argument(fmt::format(
-          "learners::experiment::merge_results: '{}' was run with other settings (hash {} vs {} of '{}')", dir.string(),
-          this_hash, hash, dirs.front().string()));
+      throw std::invalid_argument(
+          fmt::format("separation merge: '{}' was run with other settings (hash "
+                      "{} vs {} of '{}')",
+                      dir.string(), this_hash, hash, dirs.front().string()));
     }
     for (const auto& key : grid(*config)) {
-      if (auto cell = load_cell(cell_path(dir, key), hash)) cells.emplace(key.id(), std::move(*cell));
+      if (auto cell = load_cell(cell_path(dir, key), hash))
+        cells.emplace(key.id(), std::move(*cell));
     }
   }
   std::vector<json> list;
   for (auto& [id, cell] : cells) list.push_back(std::move(cell));
   json document = results_document(*config, std::move(list));
   if (out != dirs.front() || !std::filesystem::exists(out / "config.json")) {
-    io::write_file_atomically(out / "config.json", json{{"config", to_json(*config)}, {"settings_hash", hash},
-                                                        {"version", document.value("version", "")}}.dump(2) + "\n");
+    pqrl::write_file_atomically(out / "config.json",
+                                json{{"config", to_json(*config)},
+                                     {"settings_hash", hash},
+                                     {"version", document.value("version", "")}}
+                                        .dump(2) +
+                                    "\n");
   }
   // The merged directory is itself a complete run directory (it can be merged or resumed again).
   for (const auto& cell : document.at("cells")) {
     const auto path = out / "cells" / (cell.at("id").get<std::string>() + ".json");
-    if (!load_cell(path, hash)) io::write_file_atomically(path, cell.dump(2) + "\n");
+    if (!load_cell(path, hash)) pqrl::write_file_atomically(path, cell.dump(2) + "\n");
   }
   write_tables(document, out);
   return document;

@@ -24,10 +24,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "envs/dlp_env.hpp"
-#include "learners/agents/agent.hpp"
-#include "learners/agents/lemma_checks.hpp"
-#include "learners/experiment/config.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
+#include "pqrl/learners/agents/agent.hpp"
+#include "pqrl/learners/agents/lemma_checks.hpp"
+#include "pqrl/learners/experiment/config.hpp"
 
 namespace pqrl::learners::experiment {
 
@@ -75,22 +75,24 @@ class Instance {
   /// A new environment of this family, seeded with `seed`.
   virtual std::unique_ptr<envs::DlpEnv> make_env(std::uint64_t seed) = 0;
   /// The agent `name` for `env` (quantum agents get their simulation oracle on env).
-  virtual std::unique_ptr<agents::Agent> make_agent(const std::string& name, envs::DlpEnv& env, std::uint64_t seed) = 0;
+  virtual std::unique_ptr<agents::Agent> make_agent(const std::string& name, envs::DlpEnv& env,
+                                                    std::uint64_t seed) = 0;
   /// f*(x) for x ∈ [1, p−1] (the experimenter's ground truth, for the exact value),
   /// or nullopt where p is too large for it.
   virtual std::optional<std::function<int(std::uint64_t)>> small_labels() = 0;
 };
 
 /// Builds instances: the experiment's connection to envs/ and the agents.
-using InstanceFactory =
-    std::function<std::unique_ptr<Instance>(const ExperimentConfig&, const CellKey&, std::uint64_t instance_seed)>;
+using InstanceFactory = std::function<std::unique_ptr<Instance>(
+    const ExperimentConfig&, const CellKey&, std::uint64_t instance_seed)>;
 
-/// Whether an agent name denotes a simulated quantum agent, the DLP solver, or another classical agent.
+/// Whether an agent name denotes a simulated quantum agent, the DLP solver, or another classical
+/// agent.
 agents::AgentClass agent_class(const std::string& name);
 
 /// Runs one cell and returns its result (see the file comment for what it holds).
-nlohmann::json run_cell(const ExperimentConfig& config, const CellKey& key, const InstanceFactory& factory,
-                        const std::string& version);
+nlohmann::json run_cell(const ExperimentConfig& config, const CellKey& key,
+                        const InstanceFactory& factory, const std::string& version);
 
 /// Options of run_experiment.
 struct RunOptions {
@@ -121,7 +123,8 @@ struct RunSummary {
 /// Runs (or resumes) the shard of the grid, then writes the tables of all cells of
 /// the shard found in `options.out`. Throws std::invalid_argument for a bad shard or
 /// jobs, and when out/config.json holds a different config (different settings hash).
-RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory, const RunOptions& options);
+RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory,
+                          const RunOptions& options);
 
 /// Parses "i/N" (0 ≤ i < N); throws std::invalid_argument naming the text.
 std::pair<int, int> parse_shard(const std::string& text);
@@ -130,6 +133,7 @@ std::pair<int, int> parse_shard(const std::string& text);
 /// are ignored, they are cells an interrupted run left unfinished), checks that the
 /// dirs share one settings hash (else std::invalid_argument naming the dirs), and
 /// writes the tables into `out`. Returns the merged results document.
-nlohmann::json merge_results(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out);
+nlohmann::json merge_results(const std::vector<std::filesystem::path>& dirs,
+                             const std::filesystem::path& out);
 
 }  // namespace pqrl::learners::experiment

@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "learners/experiment/config.hpp"
+#include "pqrl/learners/experiment/config.hpp"
 
 namespace pqrl::learners::experiment {
 

@@ -1,4 +1,4 @@
-#include "learners/policies/dnn_policy.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@ Activation parse_activation(std::string_view name) {
   if (name == "relu") return Activation::relu;
   if (name == "tanh") return Activation::tanh;
   throw std::invalid_argument(
-      fmt::format("learners::policies::parse_activation: unknown activation '{}' (relu or tanh)", name));
+      fmt::format("parse_activation: unknown activation '{}' (relu or tanh)", name));
 }
 
 std::string to_string(Activation activation) {
@@ -22,18 +22,23 @@ namespace {
 
 void check_beta(double beta, const char* where) {
   if (!(beta > 0.0) || !std::isfinite(beta)) {
-    throw std::invalid_argument(fmt::format("{}: beta {} must be positive and finite", where, beta));
+    throw std::invalid_argument(
+        fmt::format("{}: beta {} must be positive and finite", where, beta));
   }
 }
 
 void check_config(const DnnConfig& c) {
-  constexpr const char* where = "learners::policies::DnnPolicy";
-  if (c.input_dim < 1) throw std::invalid_argument(fmt::format("{}: input_dim {} must be at least 1", where, c.input_dim));
+  constexpr const char* where = "DNN policy";
+  if (c.input_dim < 1)
+    throw std::invalid_argument(
+        fmt::format("{}: input_dim {} must be at least 1", where, c.input_dim));
   for (int h : c.hidden) {
-    if (h < 1) throw std::invalid_argument(fmt::format("{}: hidden width {} must be at least 1", where, h));
+    if (h < 1)
+      throw std::invalid_argument(fmt::format("{}: hidden width {} must be at least 1", where, h));
   }
   if (c.num_actions < 2) {
-    throw std::invalid_argument(fmt::format("{}: num_actions {} must be at least 2", where, c.num_actions));
+    throw std::invalid_argument(
+        fmt::format("{}: num_actions {} must be at least 2", where, c.num_actions));
   }
   check_beta(c.beta, where);
 }
@@ -62,7 +67,8 @@ DnnPolicy::DnnPolicy(DnnConfig config, Rng& rng) : config_(std::move(config)), b
     const Eigen::Index out = widths_[l];
     offsets_.push_back(offset);
     const double limit = std::sqrt(6.0 / static_cast<double>(in + out));
-    for (Eigen::Index k = 0; k < in * out; ++k) parameters_[offset + k] = uniform(rng, -limit, limit);
+    for (Eigen::Index k = 0; k < in * out; ++k)
+      parameters_[offset + k] = uniform(rng, -limit, limit);
     parameters_.segment(offset + in * out, out).setZero();
     offset += (in + 1) * out;
     pre_.emplace_back(out);
@@ -81,21 +87,27 @@ std::vector<ParameterGroup> DnnPolicy::parameter_groups() const {
 
 void DnnPolicy::set_parameters(const Eigen::VectorXd& parameters) {
   if (parameters.size() != parameters_.size()) {
-    throw std::invalid_argument(fmt::format("learners::policies::DnnPolicy::set_parameters: {} parameters, expected {}",
+    throw std::invalid_argument(fmt::format("DNN policy: {} parameters, expected {}",
                                             parameters.size(), parameters_.size()));
   }
   parameters_ = parameters;
 }
 
 void DnnPolicy::set_beta(double beta) {
-  check_beta(beta, "learners::policies::DnnPolicy::set_beta");
+  check_beta(beta, "DNN policy");
   beta_ = beta;
 }
 
 void DnnPolicy::check_input(const Eigen::VectorXd& s, const char* where) const {
   if (s.size() != config_.input_dim) {
     throw std::invalid_argument(
-        fmt::format("learners::policies::DnnPolicy::{}: input of length {}, expected {}", where, s.size(), config_.input_dim));
+        fmt::format("DNN policy: input of length {}, expected {}", s.size(), config_.input_dim));
+  }
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(s[i])) {
+      throw std::invalid_argument(
+          fmt::format("DNN policy: input[{}] = {} is not a finite number", i, s[i]));
+    }
   }
 }
 
@@ -142,8 +154,8 @@ Eigen::VectorXd DnnPolicy::logits(const Eigen::VectorXd& s) {
 double DnnPolicy::grad_log_prob(const Eigen::VectorXd& s, int action, Eigen::VectorXd& gradient) {
   check_input(s, "grad_log_prob");
   if (action < 0 || action >= config_.num_actions) {
-    throw std::out_of_range(fmt::format("learners::policies::DnnPolicy::grad_log_prob: action {} outside [0, {})",
-                                        action, config_.num_actions));
+    throw std::out_of_range(
+        fmt::format("DNN policy: action {} outside [0, {})", action, config_.num_actions));
   }
   forward(s);
   const Eigen::VectorXd& z = pre_.back();

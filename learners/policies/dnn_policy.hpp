@@ -19,8 +19,8 @@
 #include <string_view>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "learners/policy.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/learners/policy.hpp"
 
 namespace pqrl::learners::policies {
 

@@ -1,4 +1,4 @@
-#include "learners/policies/pqc_model.hpp"
+#include "pqrl/learners/policies/pqc_model.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "learners/quantum/observable.hpp"
+#include "pqrl/quantum/observable.hpp"
 
 namespace pqrl::learners::policies {
 
@@ -15,7 +15,7 @@ namespace {
 constexpr int max_model_qubits = 24;
 
 [[noreturn]] void fail(const std::string& where, const std::string& why) {
-  throw std::invalid_argument(fmt::format("learners::policies::{}: {}", where, why));
+  throw std::invalid_argument(fmt::format("{}: {}", where, why));
 }
 }  // namespace
 
@@ -29,19 +29,25 @@ int PqcModel::num_weights() const noexcept {
 
 std::string_view topology_name(Topology topology) noexcept {
   switch (topology) {
-    case Topology::all_to_all: return "all-to-all";
-    case Topology::circular: return "circular";
-    case Topology::one_to_one: return "one-to-one";
-    case Topology::none: return "none";
+    case Topology::all_to_all:
+      return "all-to-all";
+    case Topology::circular:
+      return "circular";
+    case Topology::one_to_one:
+      return "one-to-one";
+    case Topology::none:
+      return "none";
   }
   return "?";
 }
 
 Topology parse_topology(std::string_view name) {
-  for (const Topology t : {Topology::all_to_all, Topology::circular, Topology::one_to_one, Topology::none}) {
+  for (const Topology t :
+       {Topology::all_to_all, Topology::circular, Topology::one_to_one, Topology::none}) {
     if (topology_name(t) == name) return t;
   }
-  fail("parse_topology", fmt::format("unknown topology '{}' (all-to-all, circular, one-to-one, none)", name));
+  fail("parse_topology",
+       fmt::format("unknown topology '{}' (all-to-all, circular, one-to-one, none)", name));
 }
 
 std::string_view policy_kind_name(PolicyKind kind) noexcept {
@@ -74,7 +80,8 @@ std::vector<std::pair<int, int>> entangling_pairs(Topology topology, int qubits)
       }
       pairs.emplace_back(0, 1);
       break;
-    case Topology::none: break;
+    case Topology::none:
+      break;
   }
   return pairs;
 }
@@ -88,7 +95,8 @@ void validate(const PqcModel& m) {
   if (m.topology == Topology::one_to_one && m.qubits != 2) {
     fail(where, fmt::format("one-to-one topology needs 2 qubits, not {}", m.qubits));
   }
-  if (!std::isfinite(m.beta) || !(m.beta > 0.0)) fail(where, fmt::format("beta {} (need finite and > 0)", m.beta));
+  if (!std::isfinite(m.beta) || !(m.beta > 0.0))
+    fail(where, fmt::format("beta {} (need finite and > 0)", m.beta));
   if (m.num_actions() < 1) fail(where, "no actions (empty observables or projectors)");
   if (m.kind == PolicyKind::softmax) {
     if (!m.projectors.empty()) fail(where, "a softmax model has projectors");
@@ -99,17 +107,20 @@ void validate(const PqcModel& m) {
         try {
           (void)quantum::z_mask(m.qubits, t.qubits);
         } catch (const std::invalid_argument&) {
-          fail(where, fmt::format("observable {} has a term on qubits [{}] invalid for {} qubits", a,
-                                  fmt::join(t.qubits, ", "), m.qubits));
+          fail(where, fmt::format("observable {} has a term on qubits [{}] invalid for {} qubits",
+                                  a, fmt::join(t.qubits, ", "), m.qubits));
         }
-        if (t.weight < -1) fail(where, fmt::format("observable {} has weight index {}", a, t.weight));
-        if (!std::isfinite(t.coefficient)) fail(where, fmt::format("observable {} has coefficient {}", a, t.coefficient));
+        if (t.weight < -1)
+          fail(where, fmt::format("observable {} has weight index {}", a, t.weight));
+        if (!std::isfinite(t.coefficient))
+          fail(where, fmt::format("observable {} has coefficient {}", a, t.coefficient));
         if (t.weight >= 0) used[static_cast<std::size_t>(t.weight)] = true;
       }
     }
     for (int j = 0; j < w; ++j) {
       if (!used[static_cast<std::size_t>(j)]) {
-        fail(where, fmt::format("weight index {} unused (weights must be numbered 0 … {})", j, w - 1));
+        fail(where,
+             fmt::format("weight index {} unused (weights must be numbered 0 … {})", j, w - 1));
       }
     }
   } else {
@@ -118,13 +129,17 @@ void validate(const PqcModel& m) {
     std::vector<int> owner(dim, -1);
     for (std::size_t a = 0; a < m.projectors.size(); ++a) {
       for (const std::uint64_t i : m.projectors[a]) {
-        if (i >= dim) fail(where, fmt::format("projector {} has basis state {} outside [0, {})", a, i, dim));
-        if (owner[i] >= 0) fail(where, fmt::format("basis state {} in projectors {} and {}", i, owner[i], a));
+        if (i >= dim)
+          fail(where, fmt::format("projector {} has basis state {} outside [0, {})", a, i, dim));
+        if (owner[i] >= 0)
+          fail(where, fmt::format("basis state {} in projectors {} and {}", i, owner[i], a));
         owner[i] = static_cast<int>(a);
       }
     }
     for (std::uint64_t i = 0; i < dim; ++i) {
-      if (owner[i] < 0) fail(where, fmt::format("basis state {} in no projector (they must sum to the identity)", i));
+      if (owner[i] < 0)
+        fail(where,
+             fmt::format("basis state {} in no projector (they must sum to the identity)", i));
     }
   }
 }
@@ -178,7 +193,8 @@ quantum::Circuit build_circuit(const PqcModel& model) {
     variational(layer);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       if (model.trainable_entanglement) {
-        c.rzz(pairs[k].first, pairs[k].second, Angle::trainable(static_cast<int>(l.theta(layer, static_cast<int>(k)))));
+        c.rzz(pairs[k].first, pairs[k].second,
+              Angle::trainable(static_cast<int>(l.theta(layer, static_cast<int>(k)))));
       } else {
         c.cz(pairs[k].first, pairs[k].second);
       }
@@ -203,7 +219,8 @@ nlohmann::json to_json(const PqcModel& m) {
     nlohmann::json obs = nlohmann::json::array();
     for (const auto& terms : m.observables) {
       nlohmann::json a = nlohmann::json::array();
-      for (const auto& t : terms) a.push_back({{"z", t.qubits}, {"coefficient", t.coefficient}, {"weight", t.weight}});
+      for (const auto& t : terms)
+        a.push_back({{"z", t.qubits}, {"coefficient", t.coefficient}, {"weight", t.weight}});
       obs.push_back(a);
     }
     j["observables"] = obs;
@@ -243,17 +260,20 @@ PqcModel model_from_json(const nlohmann::json& j) {
       if (!terms.is_array()) fail("model_from_json", "each observable is an array of terms");
       auto& out = m.observables.emplace_back();
       for (const auto& t : terms) {
-        if (!t.is_object()) fail("model_from_json", "each term is an object {\"z\", \"coefficient\", \"weight\"}");
+        if (!t.is_object())
+          fail("model_from_json", "each term is an object {\"z\", \"coefficient\", \"weight\"}");
         WeightedZTerm term;
         term.qubits = field<std::vector<int>>(t, "z", "an array of qubit indices");
-        term.coefficient = t.contains("coefficient") ? field<double>(t, "coefficient", "a number") : 1.0;
+        term.coefficient =
+            t.contains("coefficient") ? field<double>(t, "coefficient", "a number") : 1.0;
         term.weight = t.contains("weight") ? field<int>(t, "weight", "an integer") : 0;
         out.push_back(std::move(term));
       }
     }
     if (j.contains("projectors")) fail("model_from_json", "a softmax model has 'projectors'");
   } else {
-    m.projectors = field<std::vector<std::vector<std::uint64_t>>>(j, "projectors", "an array of arrays of basis states");
+    m.projectors = field<std::vector<std::vector<std::uint64_t>>>(
+        j, "projectors", "an array of arrays of basis states");
     if (j.contains("observables")) fail("model_from_json", "a raw model has 'observables'");
   }
   validate(m);
@@ -276,7 +296,8 @@ Eigen::VectorXd parameters_from_json(const PqcModel& model, const nlohmann::json
       fail("parameters_from_json", fmt::format("group '{}' is not an array of numbers", name));
     }
     if (static_cast<Eigen::Index>(values.size()) != size) {
-      fail("parameters_from_json", fmt::format("group '{}' has {} values, the model needs {}", name, values.size(), size));
+      fail("parameters_from_json",
+           fmt::format("group '{}' has {} values, the model needs {}", name, values.size(), size));
     }
     for (Eigen::Index i = 0; i < size; ++i) p[offset + i] = values[static_cast<std::size_t>(i)];
   };

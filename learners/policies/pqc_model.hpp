@@ -34,8 +34,8 @@
 #include <utility>
 #include <vector>
 
-#include "learners/policy.hpp"
-#include "learners/quantum/circuit.hpp"
+#include "pqrl/learners/policy.hpp"
+#include "pqrl/quantum/circuit.hpp"
 
 namespace pqrl::learners::policies {
 
@@ -110,9 +110,13 @@ struct PqcLayout {
   Eigen::Index total = 0;
 
   /// Flat index of phi[(l*n + q)*2 + r]; unchecked.
-  Eigen::Index phi(int layer, int qubit, int r) const noexcept { return phi_offset + (layer * qubits + qubit) * 2 + r; }
+  Eigen::Index phi(int layer, int qubit, int r) const noexcept {
+    return phi_offset + (layer * qubits + qubit) * 2 + r;
+  }
   /// Flat index of theta[l*P + k]; unchecked.
-  Eigen::Index theta(int layer, int pair) const noexcept { return theta_offset + layer * pairs_per_layer + pair; }
+  Eigen::Index theta(int layer, int pair) const noexcept {
+    return theta_offset + layer * pairs_per_layer + pair;
+  }
   /// Flat index of lambda[(l*n + q)*2 + r]; unchecked.
   Eigen::Index lambda(int layer, int qubit, int r) const noexcept {
     return lambda_offset + (layer * qubits + qubit) * 2 + r;

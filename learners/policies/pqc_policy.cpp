@@ -1,4 +1,4 @@
-#include "learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "learners/quantum/parameter_shift.hpp"
+#include "pqrl/quantum/parameter_shift.hpp"
 
 namespace pqrl::learners::policies {
 
@@ -14,8 +14,8 @@ namespace {
 
 const PqcModel& checked_kind(const PqcModel& model, PolicyKind kind, const char* class_name) {
   if (model.kind != kind) {
-    throw std::invalid_argument(fmt::format("learners::policies::{}: model of kind '{}'", class_name,
-                                            policy_kind_name(model.kind)));
+    throw std::invalid_argument(
+        fmt::format("{}: model of kind '{}'", class_name, policy_kind_name(model.kind)));
   }
   return model;
 }
@@ -25,8 +25,10 @@ const PqcModel& checked_kind(const PqcModel& model, PolicyKind kind, const char*
 Eigen::VectorXd initial_parameters(const PqcModel& model, Rng& rng, const PqcInit& init) {
   const PqcLayout l = layout_of(model);
   Eigen::VectorXd p(l.total);
-  for (Eigen::Index i = 0; i < l.phi_size; ++i) p[l.phi_offset + i] = uniform(rng, init.phi_low, init.phi_high);
-  for (Eigen::Index i = 0; i < l.theta_size; ++i) p[l.theta_offset + i] = uniform(rng, init.theta_low, init.theta_high);
+  for (Eigen::Index i = 0; i < l.phi_size; ++i)
+    p[l.phi_offset + i] = uniform(rng, init.phi_low, init.phi_high);
+  for (Eigen::Index i = 0; i < l.theta_size; ++i)
+    p[l.theta_offset + i] = uniform(rng, init.theta_low, init.theta_high);
   p.segment(l.lambda_offset, l.lambda_size).setConstant(init.lambda);
   p.segment(l.w_offset, l.w_size).setConstant(init.w);
   return p;
@@ -34,7 +36,8 @@ Eigen::VectorXd initial_parameters(const PqcModel& model, Rng& rng, const PqcIni
 
 // ---- PqcPolicy -------------------------------------------------------------------
 
-PqcPolicy::PqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters, const char* class_name)
+PqcPolicy::PqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters,
+                     const char* class_name)
     : model_(model),
       layout_(layout_of(model)),
       class_name_(class_name),
@@ -46,21 +49,25 @@ PqcPolicy::PqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters, c
 
 void PqcPolicy::set_parameters(const Eigen::VectorXd& parameters) {
   if (parameters.size() != layout_.total) {
-    throw std::invalid_argument(fmt::format("learners::policies::{}::set_parameters: {} parameters, the model has {}",
-                                            class_name_, parameters.size(), layout_.total));
+    throw std::invalid_argument(fmt::format("{}: {} parameters, the model has {}", class_name_,
+                                            parameters.size(), layout_.total));
   }
   parameters_ = parameters;
-  simulator_.bind_parameters(std::span<const double>(parameters_.data(), static_cast<std::size_t>(layout_.circuit_size)));
+  simulator_.bind_parameters(
+      std::span<const double>(parameters_.data(), static_cast<std::size_t>(layout_.circuit_size)));
   cached_ = false;
 }
 
 void PqcPolicy::forward(const Eigen::VectorXd& s, const char* where) {
   if (s.size() != model_.qubits) {
-    throw std::invalid_argument(fmt::format("learners::policies::{}::{}: input of length {}, expected {}", class_name_,
-                                            where, s.size(), model_.qubits));
+    throw std::invalid_argument(
+        fmt::format("{}: input of length {}, expected {}", class_name_, s.size(), model_.qubits));
   }
-  if (!s.allFinite()) {
-    throw std::invalid_argument(fmt::format("learners::policies::{}::{}: input has a non-finite entry", class_name_, where));
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(s[i])) {
+      throw std::invalid_argument(
+          fmt::format("{}: input[{}] = {} is not a finite number", class_name_, i, s[i]));
+    }
   }
   const auto bound = simulator_.input();
   if (cached_ && std::equal(bound.begin(), bound.end(), s.data())) return;
@@ -71,8 +78,8 @@ void PqcPolicy::forward(const Eigen::VectorXd& s, const char* where) {
 
 void PqcPolicy::check_action(int action, const char* where) const {
   if (action < 0 || action >= num_actions()) {
-    throw std::out_of_range(fmt::format("learners::policies::{}::{}: action {} outside [0, {})", class_name_, where,
-                                        action, num_actions()));
+    throw std::out_of_range(
+        fmt::format("{}: action {} outside [0, {})", class_name_, action, num_actions()));
   }
 }
 
@@ -84,7 +91,8 @@ const quantum::StateVector& PqcPolicy::state(const Eigen::VectorXd& s) {
 // ---- SOFTMAX-PQC -----------------------------------------------------------------
 
 SoftmaxPqcPolicy::SoftmaxPqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters)
-    : PqcPolicy(checked_kind(model, PolicyKind::softmax, "SoftmaxPqcPolicy"), parameters, "SoftmaxPqcPolicy") {
+    : PqcPolicy(checked_kind(model, PolicyKind::softmax, "SOFTMAX-PQC policy"), parameters,
+                "SOFTMAX-PQC policy") {
   std::vector<std::uint64_t> masks;
   for (std::size_t a = 0; a < model_.observables.size(); ++a) {
     for (const auto& t : model_.observables[a]) {
@@ -96,7 +104,8 @@ SoftmaxPqcPolicy::SoftmaxPqcPolicy(const PqcModel& model, const Eigen::VectorXd&
         z_strings_.push_back(quantum::DiagonalObservable::z_sum(model_.qubits, std::span(&z, 1)));
         it = masks.end() - 1;
       }
-      terms_.push_back({static_cast<int>(a), static_cast<int>(it - masks.begin()), t.weight, t.coefficient});
+      terms_.push_back(
+          {static_cast<int>(a), static_cast<int>(it - masks.begin()), t.weight, t.coefficient});
     }
   }
   z_values_.resize(static_cast<Eigen::Index>(z_strings_.size()));
@@ -107,7 +116,8 @@ SoftmaxPqcPolicy::SoftmaxPqcPolicy(const PqcModel& model, const Eigen::VectorXd&
 
 void SoftmaxPqcPolicy::compute_expectations() {
   for (std::size_t k = 0; k < z_strings_.size(); ++k) {
-    z_values_[static_cast<Eigen::Index>(k)] = quantum::expectation_diagonal(simulator_.state(), z_strings_[k].span());
+    z_values_[static_cast<Eigen::Index>(k)] =
+        quantum::expectation_diagonal(simulator_.state(), z_strings_[k].span());
   }
   o_values_.setZero();
   for (const Term& t : terms_) {
@@ -140,7 +150,8 @@ void SoftmaxPqcPolicy::probabilities(const Eigen::VectorXd& s, Eigen::VectorXd& 
   softmax_from_o(probabilities);
 }
 
-double SoftmaxPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action, Eigen::VectorXd& gradient) {
+double SoftmaxPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action,
+                                       Eigen::VectorXd& gradient) {
   check_action(action, "grad_log_prob");
   forward(s, "grad_log_prob");
   compute_expectations();
@@ -148,13 +159,15 @@ double SoftmaxPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action, Eig
   const double beta = model_.beta;
   // log π(a) = β<O_a> - log Σ exp(β<O_a'>)
   const double top = (beta * o_values_).maxCoeff();
-  const double log_prob = beta * o_values_[action] - top - std::log((beta * o_values_.array() - top).exp().sum());
+  const double log_prob =
+      beta * o_values_[action] - top - std::log((beta * o_values_.array() - top).exp().sum());
   gradient.resize(layout_.total);
   gradient.segment(layout_.w_offset, layout_.w_size).setZero();
   // M = β(O_a - Σ_a' π(a') O_a') = Σ_k alpha_k Z_k; ∂/∂w from the same coefficients.
   alpha_.setZero();
   for (const Term& t : terms_) {
-    const double coef = beta * ((t.action == action ? 1.0 : 0.0) - probabilities_[t.action]) * t.coefficient;
+    const double coef =
+        beta * ((t.action == action ? 1.0 : 0.0) - probabilities_[t.action]) * t.coefficient;
     const double w = t.weight >= 0 ? parameters_[layout_.w(t.weight)] : 1.0;
     alpha_[t.mask] += coef * w;
     if (t.weight >= 0) gradient[layout_.w(t.weight)] += coef * z_values_[t.mask];
@@ -172,7 +185,8 @@ double SoftmaxPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action, Eig
 
 void SoftmaxPqcPolicy::set_beta(double beta) {
   if (!std::isfinite(beta) || !(beta > 0.0)) {
-    throw std::invalid_argument(fmt::format("learners::policies::SoftmaxPqcPolicy::set_beta: beta {} (need finite and > 0)", beta));
+    throw std::invalid_argument(
+        fmt::format("SOFTMAX-PQC policy: beta {} (need finite and > 0)", beta));
   }
   model_.beta = beta;
 }
@@ -181,7 +195,8 @@ std::unique_ptr<Policy> SoftmaxPqcPolicy::clone() const {
   return std::make_unique<SoftmaxPqcPolicy>(model_, parameters_);
 }
 
-ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int action, int shots, Rng& rng) {
+ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
+                                                   Rng& rng) {
   check_action(action, "estimate_with_shots");
   forward(s, "estimate_with_shots");
   quantum::ShotSampler sampler(model_.qubits);
@@ -202,7 +217,8 @@ ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int
   e.grad_log_prob = Eigen::VectorXd::Zero(layout_.total);
   Eigen::VectorXd alpha = Eigen::VectorXd::Zero(z.size());
   for (const Term& t : terms_) {
-    const double coef = beta * ((t.action == action ? 1.0 : 0.0) - e.probabilities[t.action]) * t.coefficient;
+    const double coef =
+        beta * ((t.action == action ? 1.0 : 0.0) - e.probabilities[t.action]) * t.coefficient;
     const double w = t.weight >= 0 ? parameters_[layout_.w(t.weight)] : 1.0;
     alpha[t.mask] += coef * w;
     if (t.weight >= 0) e.grad_log_prob[layout_.w(t.weight)] += coef * z[t.mask];
@@ -214,32 +230,38 @@ ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int
 // ---- RAW-PQC ---------------------------------------------------------------------
 
 RawPqcPolicy::RawPqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters)
-    : PqcPolicy(checked_kind(model, PolicyKind::raw, "RawPqcPolicy"), parameters, "RawPqcPolicy"),
+    : PqcPolicy(checked_kind(model, PolicyKind::raw, "RAW-PQC policy"), parameters,
+                "RAW-PQC policy"),
       label_(std::size_t{1} << model.qubits, -1) {
   for (std::size_t a = 0; a < model_.projectors.size(); ++a) {
     for (const std::uint64_t i : model_.projectors[a]) label_[i] = static_cast<int>(a);
-    projectors_.push_back(quantum::DiagonalObservable::projector(model_.qubits, model_.projectors[a]));
+    projectors_.push_back(
+        quantum::DiagonalObservable::projector(model_.qubits, model_.projectors[a]));
   }
   values_.resize(num_actions());
 }
 
-void RawPqcPolicy::expectations(const Eigen::VectorXd& s, Eigen::VectorXd& out) { probabilities(s, out); }
+void RawPqcPolicy::expectations(const Eigen::VectorXd& s, Eigen::VectorXd& out) {
+  probabilities(s, out);
+}
 
 void RawPqcPolicy::probabilities(const Eigen::VectorXd& s, Eigen::VectorXd& probabilities) {
   forward(s, "probabilities");
   probabilities.resize(num_actions());
   probabilities.setZero();
   const double* a = simulator_.state().real_data();
-  for (std::size_t i = 0; i < label_.size(); ++i) probabilities[label_[i]] += a[2 * i] * a[2 * i] + a[2 * i + 1] * a[2 * i + 1];
+  for (std::size_t i = 0; i < label_.size(); ++i)
+    probabilities[label_[i]] += a[2 * i] * a[2 * i] + a[2 * i + 1] * a[2 * i + 1];
 }
 
-double RawPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action, Eigen::VectorXd& gradient) {
+double RawPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action,
+                                   Eigen::VectorXd& gradient) {
   check_action(action, "grad_log_prob");
   probabilities(s, values_);
   const double p = values_[action];
   if (!(p > 0.0)) {
-    throw std::domain_error(fmt::format(
-        "learners::policies::RawPqcPolicy::grad_log_prob: pi({}|s) = <P_{}> = {}, log pi undefined", action, action, p));
+    throw std::domain_error(
+        fmt::format("RAW-PQC policy: pi({}|s) = <P_{}> = {}, log pi undefined", action, action, p));
   }
   const double inv = 1.0 / p;
   for (std::size_t i = 0; i < label_.size(); ++i) diagonal_[i] = label_[i] == action ? inv : 0.0;
@@ -248,9 +270,12 @@ double RawPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action, Eigen::
   return std::log(p);
 }
 
-std::unique_ptr<Policy> RawPqcPolicy::clone() const { return std::make_unique<RawPqcPolicy>(model_, parameters_); }
+std::unique_ptr<Policy> RawPqcPolicy::clone() const {
+  return std::make_unique<RawPqcPolicy>(model_, parameters_);
+}
 
-ShotEstimate RawPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int action, int shots, Rng& rng) {
+ShotEstimate RawPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
+                                               Rng& rng) {
   check_action(action, "estimate_with_shots");
   forward(s, "estimate_with_shots");
   quantum::ShotSampler sampler(model_.qubits);
@@ -262,9 +287,10 @@ ShotEstimate RawPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int act
   e.probabilities = values;
   const double p = values[action];
   if (!(p > 0.0)) {
-    throw std::domain_error(fmt::format(
-        "learners::policies::RawPqcPolicy::estimate_with_shots: estimated pi({}|s) = 0 from {} shots, log pi undefined",
-        action, shots));
+    throw std::domain_error(
+        fmt::format("RAW-PQC policy: estimated pi({}|s) = 0 "
+                    "from {} shots, log pi undefined",
+                    action, shots));
   }
   e.log_prob = std::log(p);
   e.grad_log_prob = Eigen::VectorXd::Zero(layout_.total);
@@ -274,12 +300,15 @@ ShotEstimate RawPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int act
 
 // ---- factories -------------------------------------------------------------------
 
-std::unique_ptr<PqcPolicy> make_pqc_policy(const PqcModel& model, const Eigen::VectorXd& parameters) {
-  if (model.kind == PolicyKind::softmax) return std::make_unique<SoftmaxPqcPolicy>(model, parameters);
+std::unique_ptr<PqcPolicy> make_pqc_policy(const PqcModel& model,
+                                           const Eigen::VectorXd& parameters) {
+  if (model.kind == PolicyKind::softmax)
+    return std::make_unique<SoftmaxPqcPolicy>(model, parameters);
   return std::make_unique<RawPqcPolicy>(model, parameters);
 }
 
-std::unique_ptr<learners::Policy> make_pqc_policy(const PqcModel& model, Rng& init_rng, const PqcInit& init) {
+std::unique_ptr<learners::Policy> make_pqc_policy(const PqcModel& model, Rng& init_rng,
+                                                  const PqcInit& init) {
   return make_pqc_policy(model, initial_parameters(model, init_rng, init));
 }
 

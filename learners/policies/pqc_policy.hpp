@@ -22,14 +22,14 @@
 #include <numbers>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "learners/policies/pqc_model.hpp"
-#include "learners/policies/presets.hpp"
-#include "learners/policy.hpp"
-#include "learners/quantum/adjoint.hpp"
-#include "learners/quantum/observable.hpp"
-#include "learners/quantum/shots.hpp"
-#include "learners/quantum/simulator.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/learners/policies/pqc_model.hpp"
+#include "pqrl/learners/policies/presets.hpp"
+#include "pqrl/learners/policy.hpp"
+#include "pqrl/quantum/adjoint.hpp"
+#include "pqrl/quantum/observable.hpp"
+#include "pqrl/quantum/shots.hpp"
+#include "pqrl/quantum/simulator.hpp"
 
 namespace pqrl::learners::policies {
 
@@ -67,7 +67,9 @@ class PqcPolicy : public learners::Policy {
   int num_actions() const override { return model_.num_actions(); }
   Eigen::Index input_dim() const override { return model_.qubits; }
   Eigen::Index num_parameters() const override { return layout_.total; }
-  std::vector<ParameterGroup> parameter_groups() const override { return policies::parameter_groups(layout_); }
+  std::vector<ParameterGroup> parameter_groups() const override {
+    return policies::parameter_groups(layout_);
+  }
   const Eigen::VectorXd& parameters() const override { return parameters_; }
   void set_parameters(const Eigen::VectorXd& parameters) override;
 
@@ -78,7 +80,8 @@ class PqcPolicy : public learners::Policy {
   /// Estimates from `shots` measurements per circuit, seeded by `rng`. Throws as
   /// grad_log_prob(), std::invalid_argument for shots < 1, and std::domain_error
   /// when the estimated π(a|s) is 0 (RAW).
-  virtual ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots, Rng& rng) = 0;
+  virtual ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
+                                           Rng& rng) = 0;
 
   /// The state U(p, s)|0…0> (runs the circuit unless cached).
   const quantum::StateVector& state(const Eigen::VectorXd& s);
@@ -117,7 +120,8 @@ class SoftmaxPqcPolicy final : public PqcPolicy {
   void set_beta(double beta) override;
   std::unique_ptr<Policy> clone() const override;
   void expectations(const Eigen::VectorXd& s, Eigen::VectorXd& out) override;
-  ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots, Rng& rng) override;
+  ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
+                                   Rng& rng) override;
 
  private:
   struct Term {
@@ -143,7 +147,8 @@ class RawPqcPolicy final : public PqcPolicy {
   double grad_log_prob(const Eigen::VectorXd& s, int action, Eigen::VectorXd& gradient) override;
   std::unique_ptr<Policy> clone() const override;
   void expectations(const Eigen::VectorXd& s, Eigen::VectorXd& out) override;
-  ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots, Rng& rng) override;
+  ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
+                                   Rng& rng) override;
 
  private:
   std::vector<int> label_;  // action of each basis state
@@ -153,9 +158,11 @@ class RawPqcPolicy final : public PqcPolicy {
 
 /// A SOFTMAX-PQC or RAW-PQC policy of `model` (validated) with parameters drawn from
 /// `init_rng` as `init` describes. Throws std::invalid_argument for an invalid model.
-std::unique_ptr<learners::Policy> make_pqc_policy(const PqcModel& model, Rng& init_rng, const PqcInit& init = {});
+std::unique_ptr<learners::Policy> make_pqc_policy(const PqcModel& model, Rng& init_rng,
+                                                  const PqcInit& init = {});
 
 /// As make_pqc_policy(), with given flat parameters, returning the concrete type.
-std::unique_ptr<PqcPolicy> make_pqc_policy(const PqcModel& model, const Eigen::VectorXd& parameters);
+std::unique_ptr<PqcPolicy> make_pqc_policy(const PqcModel& model,
+                                           const Eigen::VectorXd& parameters);
 
 }  // namespace pqrl::learners::policies

@@ -1,4 +1,4 @@
-#include "learners/policies/presets.hpp"
+#include "pqrl/learners/policies/presets.hpp"
 
 #include <fmt/format.h>
 
@@ -39,7 +39,7 @@ const PresetSpec& find_spec(std::string_view name, const char* where) {
   }
   std::string names;
   for (const auto& s : specs()) names += (names.empty() ? "" : ", ") + std::string(s.name);
-  throw std::invalid_argument(fmt::format("learners::policies::{}: unknown preset '{}' ({})", where, name, names));
+  throw std::invalid_argument(fmt::format("{}: unknown preset '{}' ({})", where, name, names));
 }
 
 std::vector<std::uint64_t> range(std::uint64_t first, std::uint64_t last) {
@@ -64,11 +64,13 @@ PresetInfo preset_info(std::string_view name) {
 PqcModel preset_model(std::string_view name, int depth, int qubits) {
   const auto& spec = find_spec(name, "preset_model");
   if (depth < 0) {
-    throw std::invalid_argument(fmt::format("learners::policies::preset_model: depth {} (need >= 1, or 0 for the default)", depth));
+    throw std::invalid_argument(
+        fmt::format("preset: depth {} (need >= 1, or 0 for the default)", depth));
   }
-  if (qubits != 0 && std::find(spec.qubits.begin(), spec.qubits.end(), qubits) == spec.qubits.end()) {
-    throw std::invalid_argument(fmt::format("learners::policies::preset_model: preset '{}' does not take {} qubits",
-                                            name, qubits));
+  if (qubits != 0 &&
+      std::find(spec.qubits.begin(), spec.qubits.end(), qubits) == spec.qubits.end()) {
+    throw std::invalid_argument(
+        fmt::format("preset: preset '{}' does not take {} qubits", name, qubits));
   }
   PqcModel m;
   m.qubits = qubits != 0 ? qubits : spec.qubits.front();
@@ -82,7 +84,8 @@ PqcModel preset_model(std::string_view name, int depth, int qubits) {
     if (raw) {
       // (1 ± <Z0Z1Z2Z3>)/2: even-parity basis states for action 0, odd for action 1.
       m.projectors.resize(2);
-      for (std::uint64_t i = 0; i < 16; ++i) m.projectors[static_cast<std::size_t>(std::popcount(i) & 1)].push_back(i);
+      for (std::uint64_t i = 0; i < 16; ++i)
+        m.projectors[static_cast<std::size_t>(std::popcount(i) & 1)].push_back(i);
     } else {
       m.observables = {{{{0, 1, 2, 3}, 1.0, 0}}, {{{0, 1, 2, 3}, -1.0, 0}}};
     }
@@ -109,7 +112,8 @@ PqcModel preset_model(std::string_view name, int depth, int qubits) {
   } else {  // cognitive-radio-softmax
     m.topology = Topology::circular;
     m.observables.resize(static_cast<std::size_t>(m.qubits));
-    for (int i = 0; i < m.qubits; ++i) m.observables[static_cast<std::size_t>(i)].push_back({{i}, 1.0, i});
+    for (int i = 0; i < m.qubits; ++i)
+      m.observables[static_cast<std::size_t>(i)].push_back({{i}, 1.0, i});
   }
   validate(m);
   return m;

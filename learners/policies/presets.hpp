@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "learners/policies/pqc_model.hpp"
+#include "pqrl/learners/policies/pqc_model.hpp"
 
 namespace pqrl::learners::policies {
 
@@ -33,7 +33,7 @@ std::vector<std::string> preset_names();
 /// What Tables 2–3 list for a preset.
 struct PresetInfo {
   std::string name;
-  std::string environment;       ///< "CartPole-v1", …
+  std::string environment;        ///< "CartPole-v1", …
   std::vector<int> paper_depths;  ///< depths of Table 2
   int default_depth = 0;
   std::vector<int> paper_qubits;  ///< widths of Table 2

@@ -1,4 +1,4 @@
-#include "learners/rl/adam.hpp"
+#include "pqrl/learners/rl/adam.hpp"
 
 #include <fmt/format.h>
 
@@ -7,12 +7,14 @@
 
 namespace pqrl::learners::rl {
 
-Eigen::VectorXd learning_rates_for(const std::vector<ParameterGroup>& groups, Eigen::Index num_parameters,
-                                   const std::map<std::string, double>& rates, double default_rate) {
+Eigen::VectorXd learning_rates_for(const std::vector<ParameterGroup>& groups,
+                                   Eigen::Index num_parameters,
+                                   const std::map<std::string, double>& rates,
+                                   double default_rate) {
   auto check = [](double rate, const std::string& name) {
     if (!(rate >= 0.0) || !std::isfinite(rate)) {
-      throw std::invalid_argument(
-          fmt::format("learners::rl::learning_rates_for: learning rate {} of group '{}' must be finite and ≥ 0", rate, name));
+      throw std::invalid_argument(fmt::format(
+          "learning_rates_for: learning rate {} of group '{}' must be finite and ≥ 0", rate, name));
     }
   };
   check(default_rate, "(default)");
@@ -24,7 +26,7 @@ Eigen::VectorXd learning_rates_for(const std::vector<ParameterGroup>& groups, Ei
       std::string names;
       for (const auto& g : groups) names += (names.empty() ? "" : ", ") + g.name;
       throw std::invalid_argument(fmt::format(
-          "learners::rl::learning_rates_for: the policy has no parameter group '{}' (groups: {})", name, names));
+          "learning_rates_for: the policy has no parameter group '{}' (groups: {})", name, names));
     }
   }
   Eigen::VectorXd out = Eigen::VectorXd::Constant(num_parameters, default_rate);
@@ -37,12 +39,13 @@ Eigen::VectorXd learning_rates_for(const std::vector<ParameterGroup>& groups, Ei
 
 Adam::Adam(Eigen::VectorXd learning_rates, AdamConfig config)
     : rates_(std::move(learning_rates)), config_(config) {
-  if (!(config.beta1 >= 0.0 && config.beta1 < 1.0) || !(config.beta2 >= 0.0 && config.beta2 < 1.0)) {
+  if (!(config.beta1 >= 0.0 && config.beta1 < 1.0) ||
+      !(config.beta2 >= 0.0 && config.beta2 < 1.0)) {
     throw std::invalid_argument(
-        fmt::format("learners::rl::Adam: beta1 {} and beta2 {} must lie in [0, 1)", config.beta1, config.beta2));
+        fmt::format("Adam: beta1 {} and beta2 {} must lie in [0, 1)", config.beta1, config.beta2));
   }
   if (!(config.epsilon > 0.0)) {
-    throw std::invalid_argument(fmt::format("learners::rl::Adam: epsilon {} must be positive", config.epsilon));
+    throw std::invalid_argument(fmt::format("Adam: epsilon {} must be positive", config.epsilon));
   }
   m_ = Eigen::VectorXd::Zero(rates_.size());
   v_ = Eigen::VectorXd::Zero(rates_.size());
@@ -51,8 +54,9 @@ Adam::Adam(Eigen::VectorXd learning_rates, AdamConfig config)
 
 void Adam::descend(Eigen::VectorXd& parameters, const Eigen::VectorXd& gradient) {
   if (parameters.size() != rates_.size() || gradient.size() != rates_.size()) {
-    throw std::invalid_argument(fmt::format("learners::rl::Adam::descend: {} parameters and {} gradient entries, expected {}",
-                                            parameters.size(), gradient.size(), rates_.size()));
+    throw std::invalid_argument(
+        fmt::format("Adam: {} parameters and {} gradient entries, expected {}", parameters.size(),
+                    gradient.size(), rates_.size()));
   }
   ++t_;
   const double c1 = 1.0 - std::pow(config_.beta1, static_cast<double>(t_));
@@ -75,28 +79,11 @@ void Adam::ascend(Eigen::VectorXd& parameters, const Eigen::VectorXd& gradient) 
   descend(parameters, negated);
 }
 
-nlohmann::json to_json_array(const Eigen::VectorXd& v) {
-  nlohmann::json out = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
-  return out;
-}
-
-Eigen::VectorXd from_json_array(const nlohmann::json& j, const char* what, Eigen::Index expected_size) {
-  if (!j.is_array()) throw std::invalid_argument(fmt::format("learners::rl: '{}' is not a JSON array", what));
-  if (expected_size >= 0 && static_cast<Eigen::Index>(j.size()) != expected_size) {
-    throw std::invalid_argument(
-        fmt::format("learners::rl: '{}' has {} entries, expected {}", what, j.size(), expected_size));
-  }
-  Eigen::VectorXd out(static_cast<Eigen::Index>(j.size()));
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) throw std::invalid_argument(fmt::format("learners::rl: '{}'[{}] is not a number", what, i));
-    out[static_cast<Eigen::Index>(i)] = j[i].get<double>();
-  }
-  return out;
-}
-
 nlohmann::json Adam::state_json() const {
-  return {{"t", t_}, {"m", to_json_array(m_)}, {"v", to_json_array(v_)}, {"v_max", to_json_array(v_max_)}};
+  return {{"t", t_},
+          {"m", to_json_array(m_)},
+          {"v", to_json_array(v_)},
+          {"v_max", to_json_array(v_max_)}};
 }
 
 void Adam::restore_state(const nlohmann::json& state) {

@@ -13,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "learners/policy.hpp"
+#include "pqrl/core/json.hpp"
+#include "pqrl/learners/policy.hpp"
 
 namespace pqrl::learners::rl {
 
@@ -30,7 +31,8 @@ struct AdamConfig {
 /// rates.at(g.name), groups absent from `rates` get `default_rate`. Throws
 /// std::invalid_argument when `rates` names a group the policy does not have or a
 /// rate is negative or not finite.
-Eigen::VectorXd learning_rates_for(const std::vector<ParameterGroup>& groups, Eigen::Index num_parameters,
+Eigen::VectorXd learning_rates_for(const std::vector<ParameterGroup>& groups,
+                                   Eigen::Index num_parameters,
                                    const std::map<std::string, double>& rates, double default_rate);
 
 /// Adam ascent/descent on a flat parameter vector.
@@ -65,11 +67,5 @@ class Adam {
   Eigen::VectorXd v_max_;
   long t_ = 0;
 };
-
-/// JSON array of the vector's entries.
-nlohmann::json to_json_array(const Eigen::VectorXd& v);
-/// Vector from a JSON array of numbers; throws std::invalid_argument naming `what`
-/// when it is not one (or has the wrong length, when expected_size ≥ 0).
-Eigen::VectorXd from_json_array(const nlohmann::json& j, const char* what, Eigen::Index expected_size = -1);
 
 }  // namespace pqrl::learners::rl

@@ -1,4 +1,4 @@
-#include "learners/rl/baseline.hpp"
+#include "pqrl/learners/rl/baseline.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,8 @@ namespace pqrl::learners::rl {
 
 LinearBaseline::LinearBaseline(Eigen::Index input_dim) : input_dim_(input_dim) {
   if (input_dim < 1) {
-    throw std::invalid_argument(fmt::format("learners::rl::LinearBaseline: input_dim {} must be at least 1", input_dim));
+    throw std::invalid_argument(
+        fmt::format("baseline: input_dim {} must be at least 1", input_dim));
   }
   coefficients_ = Eigen::VectorXd::Zero(2 * input_dim + 4);
 }
@@ -18,7 +19,7 @@ LinearBaseline::LinearBaseline(Eigen::Index input_dim) : input_dim_(input_dim) {
 void LinearBaseline::features(const Eigen::VectorXd& s, int t, Eigen::VectorXd& out) const {
   if (s.size() != input_dim_) {
     throw std::invalid_argument(
-        fmt::format("learners::rl::LinearBaseline::features: input of length {}, expected {}", s.size(), input_dim_));
+        fmt::format("baseline: input of length {}, expected {}", s.size(), input_dim_));
   }
   out.resize(num_features());
   out.head(input_dim_) = s;
@@ -38,8 +39,9 @@ double LinearBaseline::predict(const Eigen::VectorXd& s, int t) const {
 
 void LinearBaseline::fit(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
   if (x.cols() != num_features() || x.rows() != y.size()) {
-    throw std::invalid_argument(fmt::format("learners::rl::LinearBaseline::fit: {}x{} features and {} targets, expected {} columns",
-                                            x.rows(), x.cols(), y.size(), num_features()));
+    throw std::invalid_argument(
+        fmt::format("baseline: {}x{} features and {} targets, expected {} columns", x.rows(),
+                    x.cols(), y.size(), num_features()));
   }
   if (x.rows() == 0) return;
   const Eigen::MatrixXd gram = x.transpose() * x;
@@ -58,8 +60,8 @@ void LinearBaseline::fit(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
 
 void LinearBaseline::set_coefficients(const Eigen::VectorXd& coefficients) {
   if (coefficients.size() != num_features()) {
-    throw std::invalid_argument(fmt::format("learners::rl::LinearBaseline::set_coefficients: {} coefficients, expected {}",
-                                            coefficients.size(), num_features()));
+    throw std::invalid_argument(
+        fmt::format("baseline: {} coefficients, expected {}", coefficients.size(), num_features()));
   }
   coefficients_ = coefficients;
 }

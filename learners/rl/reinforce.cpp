@@ -1,4 +1,4 @@
-#include "learners/rl/reinforce.hpp"
+#include "pqrl/learners/rl/reinforce.hpp"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <exception>
 #include <stdexcept>
-#include <thread>
 
-#include "learners/io/atomic_file.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/parallel.hpp"
 
 namespace pqrl::learners::rl {
 
@@ -19,7 +19,7 @@ double now_seconds() {
 }
 
 [[noreturn]] void bad_config(const std::string& what) {
-  throw std::invalid_argument("learners::rl::TrainerConfig: " + what);
+  throw std::invalid_argument("trainer config: " + what);
 }
 
 // Stream ids of the children of the master seed.
@@ -30,15 +30,18 @@ constexpr std::uint64_t master_stream = 1;
 void validate(const TrainerConfig& c) {
   if (c.episodes < 1) bad_config(fmt::format("episodes {} must be at least 1", c.episodes));
   if (c.batch_size < 1) bad_config(fmt::format("batch_size {} must be at least 1", c.batch_size));
-  if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) bad_config(fmt::format("gamma {} outside [0, 1]", c.gamma));
+  if (!(c.gamma >= 0.0 && c.gamma <= 1.0))
+    bad_config(fmt::format("gamma {} outside [0, 1]", c.gamma));
   if (!(c.final_beta > 0.0) || !std::isfinite(c.final_beta)) {
     bad_config(fmt::format("final_beta {} must be positive and finite", c.final_beta));
   }
   if (c.threads < 1) bad_config(fmt::format("threads {} must be at least 1", c.threads));
-  if (c.max_episode_steps < 1) bad_config(fmt::format("max_episode_steps {} must be at least 1", c.max_episode_steps));
+  if (c.max_episode_steps < 1)
+    bad_config(fmt::format("max_episode_steps {} must be at least 1", c.max_episode_steps));
   for (Eigen::Index i = 0; i < c.observation_scale.size(); ++i) {
     if (!(c.observation_scale[i] != 0.0) || !std::isfinite(c.observation_scale[i])) {
-      bad_config(fmt::format("observation_scale[{}] = {} must be finite and non-zero", i, c.observation_scale[i]));
+      bad_config(fmt::format("observation_scale[{}] = {} must be finite and non-zero", i,
+                             c.observation_scale[i]));
     }
   }
 }
@@ -55,7 +58,10 @@ nlohmann::json to_json(const TrainerConfig& c) {
           {"default_learning_rate", c.default_learning_rate},
           {"learning_rates", rates},
           {"adam",
-           {{"beta1", c.adam.beta1}, {"beta2", c.adam.beta2}, {"epsilon", c.adam.epsilon}, {"amsgrad", c.adam.amsgrad}}},
+           {{"beta1", c.adam.beta1},
+            {"beta2", c.adam.beta2},
+            {"epsilon", c.adam.epsilon},
+            {"amsgrad", c.adam.amsgrad}}},
           {"observation_scale", to_json_array(c.observation_scale)},
           {"seed", c.seed},
           {"max_episode_steps", c.max_episode_steps}};
@@ -85,7 +91,7 @@ TrainerConfig trainer_config_from_json(const nlohmann::json& j) {
     validate(c);
     return c;
   } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(fmt::format("learners::rl::trainer_config_from_json: {}", e.what()));
+    throw std::invalid_argument(fmt::format("trainer config: {}", e.what()));
   }
 }
 
@@ -100,12 +106,12 @@ std::vector<double> discounted_returns(const std::vector<double>& rewards, doubl
 }
 
 nlohmann::json read_checkpoint(const std::filesystem::path& file) {
-  const std::string text = io::read_file(file);
+  const std::string text = pqrl::read_file(file);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw std::invalid_argument(
-        fmt::format("learners::rl::read_checkpoint: '{}' is not valid JSON: {}", file.string(), e.what()));
+        fmt::format("checkpoint: '{}' is not valid JSON: {}", file.string(), e.what()));
   }
 }
 
@@ -115,7 +121,6 @@ struct ReinforceTrainer::Worker {
   envs::Env* env = nullptr;
   Eigen::VectorXd probabilities;
   std::vector<Eigen::VectorXd> step_gradients;  // ∇ log π(a_t|s_t), reused across episodes
-  std::exception_ptr error;
 };
 
 /// One episode of the current batch: its seeds in, its trajectory and gradient out.
@@ -137,20 +142,21 @@ ReinforceTrainer::ReinforceTrainer(const envs::Env& env, const Policy& policy, T
   validate(config_);
   const Eigen::Index obs_dim = env.observation_space().dim();
   if (obs_dim != policy.input_dim()) {
-    throw std::invalid_argument(fmt::format(
-        "learners::rl::ReinforceTrainer: {} observes {} components but the policy takes {}", env.id(), obs_dim,
-        policy.input_dim()));
+    throw std::invalid_argument(
+        fmt::format("REINFORCE: {} observes {} components but the policy takes {}", env.id(),
+                    obs_dim, policy.input_dim()));
   }
   if (env.num_actions() != policy.num_actions()) {
-    throw std::invalid_argument(fmt::format("learners::rl::ReinforceTrainer: {} has {} actions but the policy has {}",
+    throw std::invalid_argument(fmt::format("REINFORCE: {} has {} actions but the policy has {}",
                                             env.id(), env.num_actions(), policy.num_actions()));
   }
   if (config_.observation_scale.size() != 0 && config_.observation_scale.size() != obs_dim) {
-    throw std::invalid_argument(fmt::format("learners::rl::ReinforceTrainer: observation_scale has {} entries, expected {}",
-                                            config_.observation_scale.size(), obs_dim));
+    throw std::invalid_argument(
+        fmt::format("REINFORCE: observation_scale has {} entries, expected {}",
+                    config_.observation_scale.size(), obs_dim));
   }
-  adam_ = Adam(learning_rates_for(policy.parameter_groups(), policy.num_parameters(), config_.learning_rates,
-                                  config_.default_learning_rate),
+  adam_ = Adam(learning_rates_for(policy.parameter_groups(), policy.num_parameters(),
+                                  config_.learning_rates, config_.default_learning_rate),
                config_.adam);
   for (int w = 0; w < config_.threads; ++w) {
     policies_.push_back(policy.clone());
@@ -188,7 +194,8 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   // the forward pass of s_t (PQC policies cache it), and kept until the returns are known.
   std::size_t t = 0;
   for (; t < static_cast<std::size_t>(config_.max_episode_steps); ++t) {
-    Eigen::VectorXd s = scaled ? Eigen::VectorXd(obs.cwiseQuotient(config_.observation_scale)) : obs;
+    Eigen::VectorXd s =
+        scaled ? Eigen::VectorXd(obs.cwiseQuotient(config_.observation_scale)) : obs;
     const int action = sample_action(policy, s, rng, worker.probabilities);
     if (worker.step_gradients.size() <= t) worker.step_gradients.emplace_back();
     policy.grad_log_prob(s, action, worker.step_gradients[t]);
@@ -216,16 +223,18 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   // Summed in step order, elementwise: the result does not depend on which worker ran it.
   slot.gradient = Eigen::VectorXd::Zero(policy.num_parameters());
   for (std::size_t k = 0; k < t; ++k) {
-    const double b = config_.baseline ? baseline_.predict(slot.states[k], static_cast<int>(k)) : 0.0;
+    const double b =
+        config_.baseline ? baseline_.predict(slot.states[k], static_cast<int>(k)) : 0.0;
     slot.gradient += (g[k] - b) * worker.step_gradients[k];
   }
   slot.targets = std::move(g);
 }
 
 BatchReport ReinforceTrainer::train_batch() {
-  if (finished()) throw std::logic_error("learners::rl::ReinforceTrainer::train_batch: training has finished");
+  if (finished()) throw std::logic_error("REINFORCE: training has finished");
   const long batch = batches_done_;
-  const int count = static_cast<int>(std::min<long>(config_.batch_size, config_.episodes - episodes_done_));
+  const int count =
+      static_cast<int>(std::min<long>(config_.batch_size, config_.episodes - episodes_done_));
   Policy& master_policy = *policies_.front();
   const bool with_beta = master_policy.has_beta();
   const double beta = with_beta ? beta_for_batch(batch) : 1.0;
@@ -241,26 +250,9 @@ BatchReport ReinforceTrainer::train_batch() {
     slot.action_seed = master_();
   }
 
-  const int threads = std::min<int>(config_.threads, count);
-  auto work = [&](int w) {
-    Worker& worker = *workers_[static_cast<std::size_t>(w)];
-    try {
-      for (int i = w; i < count; i += threads) run_episode(worker, slots[static_cast<std::size_t>(i)]);
-    } catch (...) {
-      worker.error = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (auto& worker : workers_) {
-    if (worker->error) {
-      std::exception_ptr e = worker->error;
-      worker->error = nullptr;
-      std::rethrow_exception(e);
-    }
-  }
+  parallel_for(slots.size(), config_.threads, [&](std::size_t i, int w) {
+    run_episode(*workers_[static_cast<std::size_t>(w)], slots[i]);
+  });
 
   // Gradient of the batch mean, summed in episode order.
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(master_policy.num_parameters());
@@ -303,17 +295,20 @@ BatchReport ReinforceTrainer::train_batch() {
     ++episodes_done_;
   }
   ++batches_done_;
-  return BatchReport{episodes_done_, config_.episodes, curve_.back().mean_last_10, wall, std::move(gradient)};
+  return BatchReport{episodes_done_, config_.episodes, curve_.back().mean_last_10, wall,
+                     std::move(gradient)};
 }
 
 void ReinforceTrainer::run(const RunOptions& options) {
-  const bool checkpointing = options.checkpoint_every_batches > 0 && !options.checkpoint_file.empty();
+  const bool checkpointing =
+      options.checkpoint_every_batches > 0 && !options.checkpoint_file.empty();
   long done_here = 0;
   while (!finished() && (options.max_batches <= 0 || done_here < options.max_batches)) {
     const BatchReport report = train_batch();
     ++done_here;
     if (checkpointing && (batches_done_ % options.checkpoint_every_batches == 0 || finished())) {
-      io::write_file_atomically(options.checkpoint_file, checkpoint_json(options.run_description).dump());
+      pqrl::write_file_atomically(options.checkpoint_file,
+                                  checkpoint_json(options.run_description).dump());
     }
     if (options.on_batch) options.on_batch(report);
   }
@@ -322,47 +317,52 @@ void ReinforceTrainer::run(const RunOptions& options) {
 nlohmann::json ReinforceTrainer::checkpoint_json(const nlohmann::json& run_description) const {
   nlohmann::json curve = nlohmann::json::array();
   for (const auto& r : curve_) {
-    curve.push_back({r.episode, r.episode_return, r.length, r.mean_last_10, r.beta, r.wall_seconds});
+    curve.push_back(
+        {r.episode, r.episode_return, r.length, r.mean_last_10, r.beta, r.wall_seconds});
   }
   const auto& st = master_.state();
   const Policy& p = policy();
-  return {{"format", "pqrl-reinforce-checkpoint-1"},
-          {"config", to_json(config_)},
-          {"run", run_description},
-          {"episodes_done", episodes_done_},
-          {"batches_done", batches_done_},
-          {"parameters", to_json_array(p.parameters())},
-          {"beta", p.beta()},
-          {"optimizer", adam_.state_json()},
-          {"rng_state", {st[0], st[1], st[2], st[3]}},
-          {"baseline", to_json_array(baseline_.coefficients())},
-          {"wall_seconds", wall_offset_ + (now_seconds() - clock_start_)},
-          {"curve_columns", {"episode", "return", "length", "mean_last_10", "beta", "wall_seconds"}},
-          {"curve", curve}};
+  return {
+      {"format", "pqrl-reinforce-checkpoint-1"},
+      {"config", to_json(config_)},
+      {"run", run_description},
+      {"episodes_done", episodes_done_},
+      {"batches_done", batches_done_},
+      {"parameters", to_json_array(p.parameters())},
+      {"beta", p.beta()},
+      {"optimizer", adam_.state_json()},
+      {"rng_state", {st[0], st[1], st[2], st[3]}},
+      {"baseline", to_json_array(baseline_.coefficients())},
+      {"wall_seconds", wall_offset_ + (now_seconds() - clock_start_)},
+      {"curve_columns", {"episode", "return", "length", "mean_last_10", "beta", "wall_seconds"}},
+      {"curve", curve}};
 }
 
 void ReinforceTrainer::restore(const nlohmann::json& ck) {
-  constexpr const char* where = "learners::rl::ReinforceTrainer::restore";
+  constexpr const char* where = "REINFORCE";
   try {
     if (ck.at("format") != "pqrl-reinforce-checkpoint-1") {
-      throw std::invalid_argument(fmt::format("{}: unknown checkpoint format {}", where, ck.at("format").dump()));
+      throw std::invalid_argument(
+          fmt::format("{}: unknown checkpoint format {}", where, ck.at("format").dump()));
     }
     const nlohmann::json mine = to_json(config_);
     const nlohmann::json& theirs = ck.at("config");
     for (auto it = mine.begin(); it != mine.end(); ++it) {
       if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value()) {
-        throw std::invalid_argument(fmt::format("{}: checkpoint was written with {} = {}, this run has {}", where,
-                                                it.key(), theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "nothing",
-                                                it.value().dump()));
+        throw std::invalid_argument(fmt::format(
+            "{}: checkpoint was written with {} = {}, this run has {}", where, it.key(),
+            theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "nothing", it.value().dump()));
       }
     }
     Policy& master_policy = *policies_.front();
-    const Eigen::VectorXd params = from_json_array(ck.at("parameters"), "parameters", master_policy.num_parameters());
+    const Eigen::VectorXd params =
+        from_json_array(ck.at("parameters"), "parameters", master_policy.num_parameters());
     const auto st = ck.at("rng_state").get<std::array<std::uint64_t, 4>>();
     Adam adam = adam_;
     adam.restore_state(ck.at("optimizer"));
     LinearBaseline baseline = baseline_;
-    baseline.set_coefficients(from_json_array(ck.at("baseline"), "baseline", baseline_.num_features()));
+    baseline.set_coefficients(
+        from_json_array(ck.at("baseline"), "baseline", baseline_.num_features()));
     std::vector<EpisodeRecord> curve;
     for (const auto& row : ck.at("curve")) {
       EpisodeRecord r;
@@ -377,7 +377,8 @@ void ReinforceTrainer::restore(const nlohmann::json& ck) {
     const long episodes_done = ck.at("episodes_done").get<long>();
     if (episodes_done != static_cast<long>(curve.size())) {
       throw std::invalid_argument(
-          fmt::format("{}: checkpoint says {} episodes done but its curve has {}", where, episodes_done, curve.size()));
+          fmt::format("{}: checkpoint says {} episodes done but its curve has {}", where,
+                      episodes_done, curve.size()));
     }
     // Everything parsed: commit.
     master_policy.set_parameters(params);

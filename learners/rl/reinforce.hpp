@@ -27,11 +27,11 @@
 #include <string>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "envs/env.hpp"
-#include "learners/policy.hpp"
-#include "learners/rl/adam.hpp"
-#include "learners/rl/baseline.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/env.hpp"
+#include "pqrl/learners/policy.hpp"
+#include "pqrl/learners/rl/adam.hpp"
+#include "pqrl/learners/rl/baseline.hpp"
 
 namespace pqrl::learners::rl {
 

@@ -1,4 +1,4 @@
-#include "learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/argmin_training.hpp"
 
 #include <fmt/format.h>
 
@@ -8,24 +8,26 @@
 #include <numeric>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 #include <type_traits>
 #include <unordered_map>
 
-#include "learners/svm/geometry.hpp"
-#include "learners/svm/state_vector_engine.hpp"
+#include "pqrl/core/parallel.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/state_vector_engine.hpp"
 
 namespace pqrl::learners::svm {
 
 using dlp::BigInt;
 
-std::string to_string(OverlapEngine engine) { return engine == OverlapEngine::analytic ? "analytic" : "statevector"; }
+std::string to_string(OverlapEngine engine) {
+  return engine == OverlapEngine::analytic ? "analytic" : "statevector";
+}
 
 OverlapEngine parse_overlap_engine(const std::string& text) {
   if (text == "analytic") return OverlapEngine::analytic;
   if (text == "statevector") return OverlapEngine::statevector;
   throw std::invalid_argument(
-      fmt::format("learners::svm::parse_overlap_engine: engine '{}' is not analytic or statevector", text));
+      fmt::format("parse_overlap_engine: engine '{}' is not analytic or statevector", text));
 }
 
 namespace {
@@ -49,7 +51,8 @@ class ProbabilityCache {
     if (has_negative_ && intersection <= negative_up_to_) return zero_;
     if (intersection >= positive_from_) return one_;
     auto it = cache_.find(intersection);
-    if (it == cache_.end()) it = cache_.emplace(intersection, decision_.probability_positive(big_of(intersection))).first;
+    if (it == cache_.end())
+      it = cache_.emplace(intersection, decision_.probability_positive(big_of(intersection))).first;
     return it->second;
   }
 
@@ -66,13 +69,15 @@ class ProbabilityCache {
   std::optional<double> zero_ = 0.0;
   std::optional<double> one_ = 1.0;
   // Machine words hash; big integers (only above 2^62) use an ordered map.
-  std::conditional_t<std::is_same_v<Word, std::uint64_t>, std::unordered_map<Word, std::optional<double>>,
+  std::conditional_t<std::is_same_v<Word, std::uint64_t>,
+                     std::unordered_map<Word, std::optional<double>>,
                      std::map<Word, std::optional<double>>>
       cache_;
 };
 
 template <class Word>
-int decide(const NoisyDecision& decision, const Word& intersection, const std::optional<double>& p, Rng& rng) {
+int decide(const NoisyDecision& decision, const Word& intersection, const std::optional<double>& p,
+           Rng& rng) {
   if (p) return NoisyDecision::draw(*p, rng);
   return decision.decide(big_of(intersection), std::nullopt, rng);
 }
@@ -81,8 +86,8 @@ int decide(const NoisyDecision& decision, const Word& intersection, const std::o
 template <class Word>
 class AnalyticKernel {
  public:
-  AnalyticKernel(const QsvmGeometry& geometry, const NoisyDecision& decision, std::vector<Word> logs,
-                 const std::vector<int>& labels)
+  AnalyticKernel(const QsvmGeometry& geometry, const NoisyDecision& decision,
+                 std::vector<Word> logs, const std::vector<int>& labels)
       : decision_(decision), labels_(labels), logs_(std::move(logs)) {
     N_ = word_of(geometry.order(), static_cast<Word*>(nullptr));
     half_ = word_of(geometry.half(), static_cast<Word*>(nullptr));
@@ -90,7 +95,8 @@ class AnalyticKernel {
     const std::size_t m = logs_.size();
     perm_.resize(m);
     std::iota(perm_.begin(), perm_.end(), std::size_t{0});
-    std::stable_sort(perm_.begin(), perm_.end(), [&](std::size_t a, std::size_t b) { return logs_[a] < logs_[b]; });
+    std::stable_sort(perm_.begin(), perm_.end(),
+                     [&](std::size_t a, std::size_t b) { return logs_[a] < logs_[b]; });
     sorted_.resize(m);
     rank_.resize(m);
     negatives_.assign(m + 1, 0);
@@ -111,7 +117,8 @@ class AnalyticKernel {
     // Points sorted by d = (a - b) mod N are the sorted logs rotated to start at base.
     const std::size_t c_full = count_up_to(b, base, half_ - len_);  // d ≤ N/2 − 2^k: |I| = 2^k
     const std::size_t c_dec = count_up_to(b, base, half_ - 1);      // then |I| = N/2 − d
-    const std::size_t c_zero = count_up_to(b, base, N_ - len_);     // then |I| = 0, then |I| = d − (N − 2^k)
+    const std::size_t c_zero =
+        count_up_to(b, base, N_ - len_);  // then |I| = 0, then |I| = d − (N − 2^k)
     std::size_t errors = 0;
     if (deterministic_) {
       const bool full_positive = *decision_.probability_full() == 1.0;
@@ -153,7 +160,8 @@ class AnalyticKernel {
 
  private:
   std::size_t lower(const Word& v) const {
-    return static_cast<std::size_t>(std::lower_bound(sorted_.begin(), sorted_.end(), v) - sorted_.begin());
+    return static_cast<std::size_t>(std::lower_bound(sorted_.begin(), sorted_.end(), v) -
+                                    sorted_.begin());
   }
   // Number of points with (a - b) mod N ≤ D, D ∈ [0, N).
   std::size_t count_up_to(const Word& b, std::size_t base, const Word& D) const {
@@ -194,24 +202,17 @@ thread_local std::vector<std::size_t> AnalyticKernel<Word>::boundary_;
 
 // Runs `mistakes(j, rng, cache)` for every candidate over `threads` threads.
 template <class Word, class Fn>
-std::vector<std::size_t> for_all_candidates(std::size_t m, int threads, std::uint64_t seed, const NoisyDecision& decision,
-                                            Fn&& mistakes) {
+std::vector<std::size_t> for_all_candidates(std::size_t m, int threads, std::uint64_t seed,
+                                            const NoisyDecision& decision, Fn&& mistakes) {
   std::vector<std::size_t> result(m, 0);
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    ProbabilityCache<Word> cache(decision);
-    for (;;) {
-      const std::size_t j = next.fetch_add(1);
-      if (j >= m) return;
-      Rng rng(derive_seed(seed, j));
-      result[j] = mistakes(j, rng, cache);
-    }
-  };
-  const int count = std::max(1, std::min<int>(threads, static_cast<int>(m)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < count; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  std::vector<ProbabilityCache<Word>> caches;
+  const int workers = worker_count(m, threads);
+  caches.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w) caches.emplace_back(decision);
+  parallel_for(m, threads, [&](std::size_t j, int w) {
+    Rng rng(derive_seed(seed, j));
+    result[j] = mistakes(j, rng, caches[static_cast<std::size_t>(w)]);
+  });
   return result;
 }
 
@@ -219,18 +220,18 @@ std::vector<std::size_t> for_all_candidates(std::size_t m, int threads, std::uin
 
 ArgminResult train_argmin(const SimulationOracle& oracle, const std::vector<TrainingPoint>& points,
                           const ArgminConfig& config) {
-  if (points.empty()) throw std::invalid_argument("learners::svm::train_argmin: empty training set");
+  if (points.empty()) throw std::invalid_argument("argmin training: empty training set");
   if (config.threads < 1) {
-    throw std::invalid_argument(fmt::format("learners::svm::train_argmin: threads {} < 1", config.threads));
+    throw std::invalid_argument(fmt::format("argmin training: threads {} < 1", config.threads));
   }
   const dlp::Group& group = oracle.group();
   std::vector<int> labels(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (points[i].label != 1 && points[i].label != -1) {
-      throw std::invalid_argument(
-          fmt::format("learners::svm::train_argmin: label {} of point {} is neither +1 nor -1", points[i].label, i));
+      throw std::invalid_argument(fmt::format(
+          "argmin training: label {} of point {} is neither +1 nor -1", points[i].label, i));
     }
-    group.check_element(points[i].x, "learners::svm::train_argmin", "x");
+    group.check_element(points[i].x, "argmin training", "x");
     labels[i] = points[i].label;
   }
   const QsvmGeometry geometry(group.order(), config.k);
@@ -259,29 +260,36 @@ ArgminResult train_argmin(const SimulationOracle& oracle, const std::vector<Trai
     const AnalyticKernel<std::uint64_t> kernel(geometry, decision, std::move(logs), labels);
     errors = for_all_candidates<std::uint64_t>(
         m, config.threads, config.seed, decision,
-        [&](std::size_t j, Rng& rng, ProbabilityCache<std::uint64_t>& cache) { return kernel.mistakes(j, rng, cache); });
+        [&](std::size_t j, Rng& rng, ProbabilityCache<std::uint64_t>& cache) {
+          return kernel.mistakes(j, rng, cache);
+        });
   } else {
     std::vector<BigInt> logs(m);
     for (std::size_t i = 0; i < m; ++i) logs[i] = oracle.log(points[i].x);
     const AnalyticKernel<BigInt> kernel(geometry, decision, std::move(logs), labels);
-    errors = for_all_candidates<BigInt>(
-        m, config.threads, config.seed, decision,
-        [&](std::size_t j, Rng& rng, ProbabilityCache<BigInt>& cache) { return kernel.mistakes(j, rng, cache); });
+    errors =
+        for_all_candidates<BigInt>(m, config.threads, config.seed, decision,
+                                   [&](std::size_t j, Rng& rng, ProbabilityCache<BigInt>& cache) {
+                                     return kernel.mistakes(j, rng, cache);
+                                   });
   }
 
   ArgminResult result;
-  result.index = static_cast<std::size_t>(std::min_element(errors.begin(), errors.end()) - errors.begin());
+  result.index =
+      static_cast<std::size_t>(std::min_element(errors.begin(), errors.end()) - errors.begin());
   result.g_s_prime = points[result.index].x;
   result.s_prime = oracle.log(result.g_s_prime);
   result.loss = static_cast<double>(errors[result.index]) / static_cast<double>(m);
   if (config.keep_losses) {
     result.losses.resize(m);
-    for (std::size_t j = 0; j < m; ++j) result.losses[j] = static_cast<double>(errors[j]) / static_cast<double>(m);
+    for (std::size_t j = 0; j < m; ++j)
+      result.losses[j] = static_cast<double>(errors[j]) / static_cast<double>(m);
   }
   return result;
 }
 
-QuantumSvmClassifier::QuantumSvmClassifier(const SimulationOracle& oracle, long k, BigInt s_prime, NoiseModel noise)
+QuantumSvmClassifier::QuantumSvmClassifier(const SimulationOracle& oracle, long k, BigInt s_prime,
+                                           NoiseModel noise)
     : oracle_(&oracle),
       s_prime_(std::move(s_prime)),
       decision_(QsvmGeometry(oracle.group().order(), k), noise) {}

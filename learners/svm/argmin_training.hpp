@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "dlp/bigint.hpp"
-#include "learners/svm/noise.hpp"
-#include "learners/svm/simulation_oracle.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/learners/svm/noise.hpp"
+#include "pqrl/learners/svm/simulation_oracle.hpp"
 
 namespace pqrl::learners::svm {
 
@@ -81,7 +81,8 @@ ArgminResult train_argmin(const SimulationOracle& oracle, const std::vector<Trai
 class QuantumSvmClassifier {
  public:
   /// Throws as QsvmGeometry and NoisyDecision do.
-  QuantumSvmClassifier(const SimulationOracle& oracle, long k, dlp::BigInt s_prime, NoiseModel noise);
+  QuantumSvmClassifier(const SimulationOracle& oracle, long k, dlp::BigInt s_prime,
+                       NoiseModel noise);
   /// h̃_{s'}(x) ∈ {+1, −1}; reads log_g x from the oracle.
   int predict(const dlp::BigInt& x, Rng& rng) const;
   /// h_{s'}(x), the noiseless classifier.

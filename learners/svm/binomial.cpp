@@ -1,4 +1,4 @@
-#include "learners/svm/binomial.hpp"
+#include "pqrl/learners/svm/binomial.hpp"
 
 #include <fmt/format.h>
 
@@ -30,10 +30,11 @@ double log1p_remainder(double y) {
 
 // Loader's stirlerr(n) = log(n!) - log(sqrt(2πn) (n/e)^n).
 long double stirlerr(long double n) {
-  constexpr long double s0 = 1.0L / 12.0L, s1 = 1.0L / 360.0L, s2 = 1.0L / 1260.0L, s3 = 1.0L / 1680.0L,
-                        s4 = 1.0L / 1188.0L;
+  constexpr long double s0 = 1.0L / 12.0L, s1 = 1.0L / 360.0L, s2 = 1.0L / 1260.0L,
+                        s3 = 1.0L / 1680.0L, s4 = 1.0L / 1188.0L;
   if (n <= 15.0L) {
-    return std::lgamma(n + 1.0L) - (n + 0.5L) * std::log(n) + n - 0.5L * std::log(2.0L * 3.14159265358979323846264338327950288L);
+    return std::lgamma(n + 1.0L) - (n + 0.5L) * std::log(n) + n -
+           0.5L * std::log(2.0L * 3.14159265358979323846264338327950288L);
   }
   const long double nn = n * n;
   if (n > 500) return (s0 - s1 / nn) / n;
@@ -88,7 +89,7 @@ double sample_beta(Rng& rng, double a, double b) {
 
 std::uint64_t sample_binomial(Rng& rng, std::uint64_t trials, double q) {
   if (!(q >= 0.0 && q <= 1.0)) {
-    throw std::invalid_argument(fmt::format("learners::svm::sample_binomial: probability {} outside [0, 1]", q));
+    throw std::invalid_argument(fmt::format("sample_binomial: probability {} outside [0, 1]", q));
   }
   std::uint64_t count = 0;
   std::uint64_t n = trials;
@@ -118,12 +119,15 @@ long double binomial_log_pmf(std::uint64_t j, std::uint64_t trials, long double 
   const long double x = static_cast<long double>(j);
   if (j == 0) return n * std::log1p(-q);
   if (j == trials) return n * std::log(q);
-  const long double lc = stirlerr(n) - stirlerr(x) - stirlerr(n - x) - bd0(x, n * q) - bd0(n - x, n * (1.0L - q));
-  const long double lf = std::log(2.0L * 3.14159265358979323846264338327950288L) + std::log(x) + std::log1p(-x / n);
+  const long double lc =
+      stirlerr(n) - stirlerr(x) - stirlerr(n - x) - bd0(x, n * q) - bd0(n - x, n * (1.0L - q));
+  const long double lf =
+      std::log(2.0L * 3.14159265358979323846264338327950288L) + std::log(x) + std::log1p(-x / n);
   return lc - 0.5L * lf;
 }
 
-std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::uint64_t m, std::uint64_t max_terms) {
+std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::uint64_t m,
+                                          std::uint64_t max_terms) {
   if (m == 0) return 1.0;
   if (m > trials) return 0.0;
   if (q <= 0.0) return 0.0;
@@ -141,7 +145,8 @@ std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::u
   if (static_cast<long double>(m) >= mean) {
     // Upper tail Σ_{j ≥ m}: terms decrease geometrically from j = m.
     const long double log_first = binomial_log_pmf(m, trials, lq);
-    const long double ratio = static_cast<long double>(trials - m) / static_cast<long double>(m + 1) * odds;
+    const long double ratio =
+        static_cast<long double>(trials - m) / static_cast<long double>(m + 1) * odds;
     if (ratio < 1.0L && log_first - std::log1p(-ratio) < negligible) return 0.0;
     if (too_long) return std::nullopt;
     long double term = 1.0L, sum = 1.0L;
@@ -158,7 +163,8 @@ std::optional<double> binomial_upper_tail(std::uint64_t trials, double q, std::u
   // Lower tail Σ_{j ≤ m-1}, summed down from j = m-1; the answer is 1 minus it.
   const std::uint64_t top = m - 1;
   const long double log_first = binomial_log_pmf(top, trials, lq);
-  const long double ratio = static_cast<long double>(top) / static_cast<long double>(trials - top + 1) / odds;
+  const long double ratio =
+      static_cast<long double>(top) / static_cast<long double>(trials - top + 1) / odds;
   if (ratio < 1.0L && log_first - std::log1p(-ratio) < negligible) return 1.0;
   if (too_long) return std::nullopt;
   long double term = 1.0L, sum = 1.0L;

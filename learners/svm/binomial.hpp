@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
 
 namespace pqrl::learners::svm {
 

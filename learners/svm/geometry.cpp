@@ -1,4 +1,4 @@
-#include "learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
 
 #include <fmt/format.h>
 
@@ -10,19 +10,23 @@ namespace pqrl::learners::svm {
 using dlp::BigInt;
 
 long bits_of_order(const BigInt& order) {
-  if (order < 2) throw std::invalid_argument(fmt::format("learners::svm::bits_of_order: order {} < 2", dlp::to_string(order)));
+  if (order < 2)
+    throw std::invalid_argument(fmt::format("bits_of_order: order {} < 2", dlp::to_string(order)));
   // ceil(log2 N) = NumBits(N - 1).
   return NTL::NumBits(order - 1);
 }
 
 long k_from_t(long n, double t) {
-  if (n < 2) throw std::invalid_argument(fmt::format("learners::svm::k_from_t: n {} < 2", n));
-  if (!std::isfinite(t) || t < 0.0) throw std::invalid_argument(fmt::format("learners::svm::k_from_t: t {} is not a finite value >= 0", t));
-  const double raw = std::floor(static_cast<double>(n) - t * std::log2(static_cast<double>(n)) + 1e-12);
+  if (n < 2) throw std::invalid_argument(fmt::format("k_from_t: n {} < 2", n));
+  if (!std::isfinite(t) || t < 0.0)
+    throw std::invalid_argument(fmt::format("k_from_t: t {} is not a finite value >= 0", t));
+  const double raw =
+      std::floor(static_cast<double>(n) - t * std::log2(static_cast<double>(n)) + 1e-12);
   return raw < 1.0 ? 1 : static_cast<long>(raw);
 }
 
-BigInt cyclic_intersection(const BigInt& a, const BigInt& la, const BigInt& b, const BigInt& lb, const BigInt& N) {
+BigInt cyclic_intersection(const BigInt& a, const BigInt& la, const BigInt& b, const BigInt& lb,
+                           const BigInt& N) {
   // Shift so that B = [0, lb); A = [d, d+la) with d < N lies inside [0, 2N), so it
   // meets B's two copies [0, lb) and [N, N+lb).
   BigInt d = a - b;
@@ -38,8 +42,8 @@ BigInt cyclic_intersection(const BigInt& a, const BigInt& la, const BigInt& b, c
   return total;
 }
 
-std::uint64_t cyclic_intersection(std::uint64_t a, std::uint64_t la, std::uint64_t b, std::uint64_t lb,
-                                  std::uint64_t N) noexcept {
+std::uint64_t cyclic_intersection(std::uint64_t a, std::uint64_t la, std::uint64_t b,
+                                  std::uint64_t lb, std::uint64_t N) noexcept {
   const std::uint64_t d = a >= b ? a - b : a + (N - b);
   const std::uint64_t a_end = d + la;  // < 2N < 2^64
   std::uint64_t total = 0;
@@ -50,19 +54,21 @@ std::uint64_t cyclic_intersection(std::uint64_t a, std::uint64_t la, std::uint64
   return total;
 }
 
-QsvmGeometry::QsvmGeometry(BigInt order, long k) : order_(std::move(order)), n_(0), k_(k), delta_(0.0) {
+QsvmGeometry::QsvmGeometry(BigInt order, long k)
+    : order_(std::move(order)), n_(0), k_(k), delta_(0.0) {
   if (order_ < 4 || NTL::IsOdd(order_)) {
-    throw std::invalid_argument(
-        fmt::format("learners::svm::QsvmGeometry: group order {} is not an even number >= 4", dlp::to_string(order_)));
+    throw std::invalid_argument(fmt::format(
+        "quantum SVM: group order {} is not an even number >= 4", dlp::to_string(order_)));
   }
   n_ = bits_of_order(order_);
-  if (k_ < 1) throw std::invalid_argument(fmt::format("learners::svm::QsvmGeometry: k {} < 1", k_));
+  if (k_ < 1) throw std::invalid_argument(fmt::format("quantum SVM: k {} < 1", k_));
   half_ = order_ / 2;
   feature_length_ = NTL::power2_ZZ(k_);
   if (feature_length_ > half_) {
-    throw std::invalid_argument(fmt::format(
-        "learners::svm::QsvmGeometry: k {} too large: 2^k exceeds (p-1)/2 = {} (need k <= n-2 = {})", k_,
-        dlp::to_string(half_), n_ - 2));
+    throw std::invalid_argument(
+        fmt::format("quantum SVM: k {} too large: 2^k exceeds (p-1)/2 = {} (need k "
+                    "<= n-2 = {})",
+                    k_, dlp::to_string(half_), n_ - 2));
   }
   // m_k = ceil(sqrt(2^{2k-1})).
   const BigInt target = NTL::power2_ZZ(2 * k_ - 1);
@@ -84,7 +90,8 @@ double QsvmGeometry::overlap_of_intersection(const BigInt& intersection) const {
   if (NTL::IsZero(intersection)) return 0.0;
   const long bits = NTL::NumBits(intersection);
   const long shift = bits > 60 ? bits - 60 : 0;
-  const double ratio = std::ldexp(NTL::conv<double>(intersection >> shift), static_cast<int>(shift - k_));
+  const double ratio =
+      std::ldexp(NTL::conv<double>(intersection >> shift), static_cast<int>(shift - k_));
   return delta_ * ratio * ratio;
 }
 
@@ -103,11 +110,14 @@ BigInt QsvmGeometry::positive_start(const BigInt& s_prime) const {
   return start;
 }
 
-BigInt QsvmGeometry::positive_length() const { return half_ + feature_length_ - 2 * min_positive_ + 1; }
+BigInt QsvmGeometry::positive_length() const {
+  return half_ + feature_length_ - 2 * min_positive_ + 1;
+}
 
 double QsvmGeometry::noiseless_accuracy(const BigInt& s_prime, const BigInt& s) const {
   const BigInt len_h = positive_length();
-  const BigInt common = cyclic_intersection(positive_start(s_prime), len_h, s % order_, half_, order_);
+  const BigInt common =
+      cyclic_intersection(positive_start(s_prime), len_h, s % order_, half_, order_);
   // |A Δ B| = |A| + |B| - 2|A ∩ B|.
   const BigInt mismatches = len_h + half_ - 2 * common;
   const long shift = NTL::NumBits(order_) > 60 ? NTL::NumBits(order_) - 60 : 0;

@@ -14,7 +14,7 @@
 
 #include <cstdint>
 
-#include "dlp/bigint.hpp"
+#include "pqrl/dlp/bigint.hpp"
 
 namespace pqrl::learners::svm {
 
@@ -31,8 +31,8 @@ dlp::BigInt cyclic_intersection(const dlp::BigInt& a, const dlp::BigInt& la, con
                                 const dlp::BigInt& lb, const dlp::BigInt& N);
 
 /// The same for N < 2^63 in machine words (the fast path of training).
-std::uint64_t cyclic_intersection(std::uint64_t a, std::uint64_t la, std::uint64_t b, std::uint64_t lb,
-                                  std::uint64_t N) noexcept;
+std::uint64_t cyclic_intersection(std::uint64_t a, std::uint64_t la, std::uint64_t b,
+                                  std::uint64_t lb, std::uint64_t N) noexcept;
 
 /// The SVM's intervals for one group order N = p-1 and one k.
 class QsvmGeometry {

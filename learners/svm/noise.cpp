@@ -1,4 +1,4 @@
-#include "learners/svm/noise.hpp"
+#include "pqrl/learners/svm/noise.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "learners/svm/binomial.hpp"
+#include "pqrl/learners/svm/binomial.hpp"
 
 namespace pqrl::learners::svm {
 
@@ -14,9 +14,12 @@ using dlp::BigInt;
 
 std::string to_string(NoiseKind kind) {
   switch (kind) {
-    case NoiseKind::none: return "none";
-    case NoiseKind::shots: return "shots";
-    case NoiseKind::bounded: return "bounded";
+    case NoiseKind::none:
+      return "none";
+    case NoiseKind::shots:
+      return "shots";
+    case NoiseKind::bounded:
+      return "bounded";
   }
   return "none";
 }
@@ -25,17 +28,20 @@ NoiseKind parse_noise_kind(const std::string& text) {
   if (text == "none") return NoiseKind::none;
   if (text == "shots") return NoiseKind::shots;
   if (text == "bounded") return NoiseKind::bounded;
-  throw std::invalid_argument(fmt::format("learners::svm::parse_noise_kind: noise '{}' is not none, shots or bounded", text));
+  throw std::invalid_argument(
+      fmt::format("parse_noise_kind: noise '{}' is not none, shots or bounded", text));
 }
 
-NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model) : geometry_(geometry), model_(model) {
+NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model)
+    : geometry_(geometry), model_(model) {
   if (model_.kind != NoiseKind::none && model_.shots == 0) {
-    throw std::invalid_argument(
-        fmt::format("learners::svm::NoisyDecision: shots 0 for the {} noise model (need R >= 1)", to_string(model_.kind)));
+    throw std::invalid_argument(fmt::format(
+        "noisy overlap: shots 0 for the {} noise model (need R >= 1)", to_string(model_.kind)));
   }
   if (model_.kind == NoiseKind::shots) {
     // m = ceil(R·2^k/N), exact.
-    const BigInt num = dlp::from_u64(model_.shots) * geometry_.feature_length() + geometry_.order() - 1;
+    const BigInt num =
+        dlp::from_u64(model_.shots) * geometry_.feature_length() + geometry_.order() - 1;
     threshold_ = dlp::to_u64(num / geometry_.order());
   }
   if (model_.kind == NoiseKind::bounded) {
@@ -61,7 +67,10 @@ NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model) : g
     if (is_zero(top)) lo = top;
     while (hi - lo > 1) {
       const BigInt mid = (lo + hi) / 2;
-      if (mid <= top && is_zero(mid)) lo = mid; else hi = mid;
+      if (mid <= top && is_zero(mid))
+        lo = mid;
+      else
+        hi = mid;
     }
     negative_up_to_ = lo;
   }
@@ -71,7 +80,10 @@ NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model) : g
     BigInt lo(-1), hi = top;  // !is_one(lo) (sentinel), is_one(hi)
     while (hi - lo > 1) {
       const BigInt mid = (lo + hi) / 2;
-      if (mid >= 0 && is_one(mid)) hi = mid; else lo = mid;
+      if (mid >= 0 && is_one(mid))
+        hi = mid;
+      else
+        lo = mid;
     }
     positive_from_ = hi;
   }
@@ -89,7 +101,8 @@ std::optional<double> NoisyDecision::probability_positive(const BigInt& intersec
 
 std::optional<double> NoisyDecision::raw_probability_positive(const BigInt& intersection) const {
   switch (model_.kind) {
-    case NoiseKind::none: return geometry_.positive(intersection) ? 1.0 : 0.0;
+    case NoiseKind::none:
+      return geometry_.positive(intersection) ? 1.0 : 0.0;
     case NoiseKind::shots: {
       const double q = geometry_.overlap_of_intersection(intersection);
       return binomial_upper_tail(model_.shots, q, threshold_);
@@ -104,7 +117,8 @@ std::optional<double> NoisyDecision::raw_probability_positive(const BigInt& inte
   return 0.0;
 }
 
-int NoisyDecision::decide(const BigInt& intersection, const std::optional<double>& probability, Rng& rng) const {
+int NoisyDecision::decide(const BigInt& intersection, const std::optional<double>& probability,
+                          Rng& rng) const {
   if (!probability) {
     const double q = geometry_.overlap_of_intersection(intersection);
     return sample_binomial(rng, model_.shots, q) >= threshold_ ? +1 : -1;
@@ -114,13 +128,16 @@ int NoisyDecision::decide(const BigInt& intersection, const std::optional<double
 
 double NoisyDecision::estimate_overlap(double q, Rng& rng) const {
   if (!(q >= 0.0 && q <= 1.0)) {
-    throw std::invalid_argument(fmt::format("learners::svm::NoisyDecision::estimate_overlap: overlap {} outside [0, 1]", q));
+    throw std::invalid_argument(fmt::format("noisy overlap: overlap {} outside [0, 1]", q));
   }
   switch (model_.kind) {
-    case NoiseKind::none: return q;
+    case NoiseKind::none:
+      return q;
     case NoiseKind::shots:
-      return static_cast<double>(sample_binomial(rng, model_.shots, q)) / static_cast<double>(model_.shots);
-    case NoiseKind::bounded: return q + uniform(rng, -half_width_, half_width_);
+      return static_cast<double>(sample_binomial(rng, model_.shots, q)) /
+             static_cast<double>(model_.shots);
+    case NoiseKind::bounded:
+      return q + uniform(rng, -half_width_, half_width_);
   }
   return q;
 }

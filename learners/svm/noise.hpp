@@ -18,9 +18,9 @@
 #include <optional>
 #include <string>
 
-#include "dlp/bigint.hpp"
-#include "dlp/random.hpp"
-#include "learners/svm/geometry.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
 
 namespace pqrl::learners::svm {
 
@@ -60,7 +60,8 @@ class NoisyDecision {
   /// One draw of h̃ ∈ {+1, -1} given |I|; `probability` is the value of
   /// probability_positive(|I|) when the caller has it cached. Draws nothing when
   /// the probability is exactly 0 or 1 (so noiseless pairs cost no randomness).
-  int decide(const dlp::BigInt& intersection, const std::optional<double>& probability, Rng& rng) const;
+  int decide(const dlp::BigInt& intersection, const std::optional<double>& probability,
+             Rng& rng) const;
   int decide(const dlp::BigInt& intersection, Rng& rng) const {
     return decide(intersection, probability_positive(intersection), rng);
   }

@@ -22,10 +22,10 @@
 #include <optional>
 #include <vector>
 
-#include "dlp/bigint.hpp"
-#include "dlp/concept.hpp"
-#include "dlp/group.hpp"
-#include "envs/dlp_env.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
 
 namespace pqrl::learners::svm {
 

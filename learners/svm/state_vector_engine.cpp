@@ -1,4 +1,4 @@
-#include "learners/svm/state_vector_engine.hpp"
+#include "pqrl/learners/svm/state_vector_engine.hpp"
 
 #include <fmt/format.h>
 
@@ -6,14 +6,15 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
 
 namespace pqrl::learners::svm {
 
 namespace {
 // Both Eq. (17) and Eq. (18) are uniform superpositions over a run
 // start, start·g, …, start·g^(length−1) mod p; basis states sorted for the overlap merge.
-SparseState uniform_run(std::uint64_t start, std::uint64_t length, std::uint64_t g, std::uint64_t p) {
+SparseState uniform_run(std::uint64_t start, std::uint64_t length, std::uint64_t g,
+                        std::uint64_t p) {
   SparseState state;
   state.basis.reserve(length);
   std::uint64_t z = start;
@@ -74,34 +75,38 @@ std::uint64_t common_support(const SparseState& a, const SparseState& b) {
   return count;
 }
 
-StateVectorEngine::StateVectorEngine(const BigInt& p, const BigInt& g, long k) : p_(0), g_(0), k_(k), n_(0) {
+StateVectorEngine::StateVectorEngine(const BigInt& p, const BigInt& g, long k)
+    : p_(0), g_(0), k_(k), n_(0) {
   if (p < 5 || NTL::NumBits(p - 1) > 21 || p - 1 > (1L << 20)) {
-    throw std::invalid_argument(fmt::format(
-        "learners::svm::StateVectorEngine: p = {} outside [5, 2^20 + 1] (the state-vector engine needs n <= 20)",
-        dlp::to_string(p)));
+    throw std::invalid_argument(
+        fmt::format("quantum SVM: p = {} outside [5, 2^20 + 1] (the "
+                    "state-vector engine needs n <= 20)",
+                    dlp::to_string(p)));
   }
   p_ = dlp::to_u64(p);
   if (g < 2 || g >= p) {
-    throw std::invalid_argument(fmt::format("learners::svm::StateVectorEngine: g = {} outside [2, p-1]", dlp::to_string(g)));
+    throw std::invalid_argument(
+        fmt::format("quantum SVM: g = {} outside [2, p-1]", dlp::to_string(g)));
   }
   g_ = dlp::to_u64(g);
   n_ = bits_of_order(p - 1);
   if (k < 1 || (std::uint64_t{1} << k) > (p_ - 1) / 2) {
-    throw std::invalid_argument(fmt::format("learners::svm::StateVectorEngine: k {} outside [1, log2((p-1)/2)]", k));
+    throw std::invalid_argument(fmt::format("quantum SVM: k {} outside [1, log2((p-1)/2)]", k));
   }
 }
 
 SparseState StateVectorEngine::feature_state(const BigInt& x) const {
   if (x < 1 || x >= p_) {
-    throw std::invalid_argument(fmt::format("learners::svm::StateVectorEngine::feature_state: x = {} outside [1, p-1]", dlp::to_string(x)));
+    throw std::invalid_argument(
+        fmt::format("quantum SVM: x = {} outside [1, p-1]", dlp::to_string(x)));
   }
   return uniform_run(dlp::to_u64(x), std::uint64_t{1} << k_, g_, p_);
 }
 
 SparseState StateVectorEngine::variational_state(const BigInt& g_s_prime) const {
   if (g_s_prime < 1 || g_s_prime >= p_) {
-    throw std::invalid_argument(fmt::format("learners::svm::StateVectorEngine::variational_state: g^s' = {} outside [1, p-1]",
-                                            dlp::to_string(g_s_prime)));
+    throw std::invalid_argument(
+        fmt::format("quantum SVM: g^s' = {} outside [1, p-1]", dlp::to_string(g_s_prime)));
   }
   return uniform_run(dlp::to_u64(g_s_prime), (p_ - 1) / 2, g_, p_);
 }
@@ -121,7 +126,8 @@ std::vector<bool> StateVectorEngine::variational_support(std::uint64_t g_s_prime
   return support;
 }
 
-std::uint64_t StateVectorEngine::common_support(std::uint64_t x, const std::vector<bool>& support) const {
+std::uint64_t StateVectorEngine::common_support(std::uint64_t x,
+                                                const std::vector<bool>& support) const {
   std::uint64_t count = 0;
   std::uint64_t z = x;
   for (std::uint64_t i = 0; i < (std::uint64_t{1} << k_); ++i) {

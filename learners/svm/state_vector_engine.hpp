@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dlp/bigint.hpp"
+#include "pqrl/dlp/bigint.hpp"
 
 namespace pqrl::learners::svm {
 

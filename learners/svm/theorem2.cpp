@@ -1,4 +1,4 @@
-#include "learners/svm/theorem2.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -12,12 +12,13 @@ namespace pqrl::learners::svm {
 namespace {
 
 void validate(const Theorem2Input& in, const char* function) {
-  if (in.n < 2) throw std::invalid_argument(fmt::format("learners::svm::{}: n {} < 2", function, in.n));
+  if (in.n < 2) throw std::invalid_argument(fmt::format("{}: n {} < 2", function, in.n));
   if (!(in.epsilon > 0.0 && in.epsilon < 0.5)) {
-    throw std::invalid_argument(fmt::format("learners::svm::{}: epsilon {} outside (0, 0.5)", function, in.epsilon));
+    throw std::invalid_argument(
+        fmt::format("{}: epsilon {} outside (0, 0.5)", function, in.epsilon));
   }
   if (!(in.delta > 0.0 && in.delta < 1.0)) {
-    throw std::invalid_argument(fmt::format("learners::svm::{}: delta {} outside (0, 1)", function, in.delta));
+    throw std::invalid_argument(fmt::format("{}: delta {} outside (0, 1)", function, in.delta));
   }
 }
 
@@ -52,13 +53,14 @@ double lemma8_count(double x, double delta) {
 
 // The Lemma 7 conditions at (c, t, R): the stated ones and the union bound its proof needs.
 void add_lemma7_conditions(ParameterSet& set, double n, double delta) {
-  set.conditions.push_back(make("lemma7.c>=log_n(8/delta)", "c >= log_n(8/delta)", set.c, log_base(n, 8.0 / delta)));
+  set.conditions.push_back(
+      make("lemma7.c>=log_n(8/delta)", "c >= log_n(8/delta)", set.c, log_base(n, 8.0 / delta)));
   set.conditions.push_back(make("lemma7.t>=3c", "t >= 3c", set.t, 3.0 * set.c));
-  set.conditions.push_back(make("lemma7.R>=4n^(2(t+c))/delta", "R >= 4 n^(2(t+c)) / delta", set.shots,
-                                4.0 * std::pow(n, 2.0 * (set.t + set.c)) / delta));
+  set.conditions.push_back(make("lemma7.R>=4n^(2(t+c))/delta", "R >= 4 n^(2(t+c)) / delta",
+                                set.shots, 4.0 * std::pow(n, 2.0 * (set.t + set.c)) / delta));
   // The first union bound of the proof: n^{2c} Δ/2 ≤ δ/4 with Δ ≤ 4n^{-t}.
-  set.conditions.push_back(make("lemma7.union_bound", "delta/4 >= n^(2c) * 4 n^(-t) / 2", delta / 4.0,
-                                2.0 * std::pow(n, 2.0 * set.c - set.t)));
+  set.conditions.push_back(make("lemma7.union_bound", "delta/4 >= n^(2c) * 4 n^(-t) / 2",
+                                delta / 4.0, 2.0 * std::pow(n, 2.0 * set.c - set.t)));
 }
 
 }  // namespace
@@ -86,8 +88,8 @@ ParameterSet lemma8(const Theorem2Input& in) {
   const double count = lemma8_count(in.epsilon, in.delta);
   set.c = log_base(n, count);
   set.train_size = std::ceil(count - 1e-9);
-  set.conditions.push_back(make("lemma8.n^c>=log(delta/2)/log(1-2eps)", "n^c >= log(delta/2) / log(1 - 2 eps)",
-                                std::pow(n, set.c), count));
+  set.conditions.push_back(make("lemma8.n^c>=log(delta/2)/log(1-2eps)",
+                                "n^c >= log(delta/2) / log(1 - 2 eps)", std::pow(n, set.c), count));
   set.valid_k = true;  // Lemma 8 does not involve k.
   finish(set);
   return set;
@@ -104,8 +106,8 @@ ParameterSet corollary1(const Theorem2Input& in) {
   set.shots = 4.0 * std::pow(n, 2.0 * (set.t + set.c)) / in.delta;
   fill_k(set, in.n, set.t);
   add_lemma7_conditions(set, n, in.delta);
-  set.conditions.push_back(make("lemma8.n^c>=log(delta/2)/log(1-2eps)", "n^c >= log(delta/2) / log(1 - 2 eps)",
-                                std::pow(n, set.c), count));
+  set.conditions.push_back(make("lemma8.n^c>=log(delta/2)/log(1-2eps)",
+                                "n^c >= log(delta/2) / log(1 - 2 eps)", std::pow(n, set.c), count));
   finish(set);
   return set;
 }
@@ -123,19 +125,23 @@ ParameterSet theorem2_as_stated(const Theorem2Input& in) {
   set.shots = std::max(4.0 * std::pow(n, 2.0 * (set.t + set.c)) / delta, 128.0 / (eps * eps * eps));
   fill_k(set, in.n, set.t);
   // The statement's own conditions (met by construction).
-  set.conditions.push_back(make("theorem2.t>=max", "t >= max{3 log_n(8/delta), log_n(16/eps)}", set.t,
+  set.conditions.push_back(make("theorem2.t>=max", "t >= max{3 log_n(8/delta), log_n(16/eps)}",
+                                set.t,
                                 std::max(3.0 * log_base(n, 8.0 / delta), log_base(n, 16.0 / eps))));
-  set.conditions.push_back(make("theorem2.c>=max", "c >= max{log_n(8/delta), log_n(log(delta/2)/log(1-2n^-t))}",
-                                set.c, std::max(log_base(n, 8.0 / delta), log_base(n, count))));
-  set.conditions.push_back(make("theorem2.R>=max", "R >= max{4 n^(2(t+c))/delta, 128/eps^3}", set.shots,
-                                std::max(4.0 * std::pow(n, 2.0 * (set.t + set.c)) / delta, 128.0 / (eps * eps * eps))));
+  set.conditions.push_back(make("theorem2.c>=max",
+                                "c >= max{log_n(8/delta), log_n(log(delta/2)/log(1-2n^-t))}", set.c,
+                                std::max(log_base(n, 8.0 / delta), log_base(n, count))));
+  set.conditions.push_back(
+      make("theorem2.R>=max", "R >= max{4 n^(2(t+c))/delta, 128/eps^3}", set.shots,
+           std::max(4.0 * std::pow(n, 2.0 * (set.t + set.c)) / delta, 128.0 / (eps * eps * eps))));
   // What the proof uses on top: Lemma 7 at these (c, t, R) ...
   add_lemma7_conditions(set, n, delta);
   // ... Lemma 8 at ε' = n^{-t} (so that |s'-s| ≤ Δ/2 (p-1)) ...
-  set.conditions.push_back(make("lemma8.at_eps'=n^-t", "n^c >= log(delta/2) / log(1 - 2 n^-t)", std::pow(n, set.c),
-                                count));
+  set.conditions.push_back(make("lemma8.at_eps'=n^-t", "n^c >= log(delta/2) / log(1 - 2 n^-t)",
+                                std::pow(n, set.c), count));
   // ... and the accuracy inequalities of the last step: Δ ≤ 4n^{-t} ≤ ε/4, 4/(Δ²R) ≤ ε/2.
-  set.conditions.push_back(make("theorem2.Delta<=eps/4", "eps/4 >= Delta_max", eps / 4.0, set.delta_max));
+  set.conditions.push_back(
+      make("theorem2.Delta<=eps/4", "eps/4 >= Delta_max", eps / 4.0, set.delta_max));
   set.conditions.push_back(make("theorem2.noise<=eps/2", "eps/2 >= 4 / (Delta_min^2 R)", eps / 2.0,
                                 4.0 / (set.delta_min * set.delta_min * set.shots)));
   finish(set);
@@ -159,11 +165,12 @@ ParameterSet proposed(const Theorem2Input& in) {
   set.train_size = count;
   set.c = log_base(n, count);
   set.shots = std::ceil(16.0 / (set.delta_min * set.delta_min * eps));
-  set.conditions.push_back(make("proposed.boundary<=eps/4", "eps/4 >= Delta_max/2", eps / 4.0, set.delta_max / 2.0));
+  set.conditions.push_back(
+      make("proposed.boundary<=eps/4", "eps/4 >= Delta_max/2", eps / 4.0, set.delta_max / 2.0));
   set.conditions.push_back(make("proposed.noise<=eps/4", "eps/4 >= 4 / (Delta_min^2 R)", eps / 4.0,
                                 4.0 / (set.delta_min * set.delta_min * set.shots)));
-  set.conditions.push_back(make("proposed.distance", "n^c >= 4 log(delta/2) / log(1 - eps/2)", count,
-                                4.0 * lemma8_count(eps / 4.0, in.delta)));
+  set.conditions.push_back(make("proposed.distance", "n^c >= 4 log(delta/2) / log(1 - eps/2)",
+                                count, 4.0 * lemma8_count(eps / 4.0, in.delta)));
   finish(set);
   return set;
 }
@@ -188,7 +195,8 @@ Theorem2Report theorem2_report(const Theorem2Input& in) {
   for (int i = 1; i <= 100000; ++i) {
     const double t = t_max * i / 100000.0;
     if (2.0 * std::pow(n, -t) >= 1.0) continue;
-    const double c_low = std::max(log_base(n, 8.0 / in.delta), log_base(n, lemma8_count(std::pow(n, -t), in.delta)));
+    const double c_low =
+        std::max(log_base(n, 8.0 / in.delta), log_base(n, lemma8_count(std::pow(n, -t), in.delta)));
     const double gap = t / 3.0 - c_low;
     if (gap > best_gap) {
       best_gap = gap;
@@ -205,13 +213,16 @@ Theorem2Report theorem2_report(const Theorem2Input& in) {
   if (!report.theorem.valid_k) violated.push_back("k>=1");
   if (feasible) {
     report.binding = violated.empty() ? "none" : fmt::format("{}", fmt::join(violated, ", "));
-    report.explanation = "the conditions of Lemma 7 and of Lemma 8 at eps' = n^-t can hold together";
+    report.explanation =
+        "the conditions of Lemma 7 and of Lemma 8 at eps' = n^-t can hold together";
   } else {
     report.binding = "lemma7.t>=3c with lemma8.at_eps'=n^-t";
     report.explanation = fmt::format(
-        "Theorem 2 applies Lemma 8 at eps' = n^-t, which needs n^c >= log(delta/2)/log(1-2n^-t) ~ n^t log(2/delta)/2, "
+        "Theorem 2 applies Lemma 8 at eps' = n^-t, which needs n^c >= log(delta/2)/log(1-2n^-t) ~ "
+        "n^t log(2/delta)/2, "
         "i.e. c >~ t, while Lemma 7 needs t >= 3c; no t in (0, {:.4g}] (k >= 1) satisfies both "
-        "(best t = {:.4g} misses by {:.4g} in c). The statement's t >= 3 log_n(8/delta) only bounds t by the first "
+        "(best t = {:.4g} misses by {:.4g} in c). The statement's t >= 3 log_n(8/delta) only "
+        "bounds t by the first "
         "lower bound on c. Violated at the theorem's own parameters: {}.",
         t_max, best_t, -best_gap, fmt::join(violated, ", "));
   }

@@ -1,4 +1,4 @@
-#include "dlp/bigint.hpp"
+#include "pqrl/dlp/bigint.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -28,11 +28,13 @@ TEST(Bigint, RejectsNonDecimalTextNamingIt) {
 }
 
 TEST(Bigint, U64ConversionsRoundTripAtTheEdges) {
-  for (std::uint64_t v : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{1} << 63, ~std::uint64_t{0}}) {
+  for (std::uint64_t v :
+       {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{1} << 63, ~std::uint64_t{0}}) {
     EXPECT_EQ(pqrl::dlp::to_u64(pqrl::dlp::from_u64(v)), v);
   }
   EXPECT_EQ(pqrl::dlp::to_string(pqrl::dlp::from_u64(~std::uint64_t{0})), "18446744073709551615");
-  EXPECT_THROW(pqrl::dlp::to_u64(pqrl::dlp::parse_bigint("18446744073709551616")), std::out_of_range);
+  EXPECT_THROW(pqrl::dlp::to_u64(pqrl::dlp::parse_bigint("18446744073709551616")),
+               std::out_of_range);
   EXPECT_THROW(pqrl::dlp::to_u64(BigInt(-1)), std::out_of_range);
 }
 
@@ -63,7 +65,8 @@ TEST(Bigint, RandomBitsExactHasTheRequestedLength) {
 TEST(Bigint, SameSeedSameDraws) {
   pqrl::Rng a(99), b(99);
   const BigInt n = pqrl::dlp::parse_bigint("123456789012345678901234567890");
-  for (int i = 0; i < 20; ++i) EXPECT_EQ(pqrl::dlp::random_below(a, n), pqrl::dlp::random_below(b, n));
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(pqrl::dlp::random_below(a, n), pqrl::dlp::random_below(b, n));
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
-#include "dlp/dlog.hpp"
+#include "pqrl/dlp/dlog.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dlp/primality.hpp"
-#include "dlp/primes.hpp"
+#include "pqrl/dlp/primality.hpp"
+#include "pqrl/dlp/primes.hpp"
 #include "tests/dlp/brute_force.hpp"
 
 namespace {

@@ -1,9 +1,9 @@
-#include "dlp/factorization.hpp"
+#include "pqrl/dlp/factorization.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/primality.hpp"
 #include "tests/dlp/brute_force.hpp"
 
 namespace {

@@ -1,11 +1,11 @@
-#include "dlp/group.hpp"
+#include "pqrl/dlp/group.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <map>
 
-#include "dlp/primes.hpp"
+#include "pqrl/dlp/primes.hpp"
 #include "tests/dlp/brute_force.hpp"
 
 namespace {

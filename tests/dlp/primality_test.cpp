@@ -1,4 +1,4 @@
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/primality.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "dlp/montgomery.hpp"
+#include "pqrl/dlp/montgomery.hpp"
 #include "tests/dlp/brute_force.hpp"
 
 namespace {

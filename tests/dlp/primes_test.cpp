@@ -1,9 +1,9 @@
-#include "dlp/primes.hpp"
+#include "pqrl/dlp/primes.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/primality.hpp"
 
 namespace {
 

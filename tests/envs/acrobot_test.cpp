@@ -1,7 +1,7 @@
 // Acrobot-v1 against values derived by hand from Gymnasium's "book" equations
 // (/work/shared/facts/classic_control.md). The RK4 step is checked bit for bit against a
 // second implementation in classic_control_reference_test.cpp.
-#include "envs/acrobot.hpp"
+#include "pqrl/envs/acrobot.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 
 namespace {
 
@@ -88,7 +88,7 @@ TEST(Acrobot, RewardIsMinusOneAndZeroOnTheTerminalStep) {
   r = env.step(1);
   EXPECT_TRUE(r.terminated);
   EXPECT_EQ(r.reward, 0.0);
-  EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("envs::Acrobot::step")));
+  EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("Acrobot-v1")));
   // Just below the line: θ1 = π/2, θ2 = 0 gives −0 − cos(π/2) ≈ 0, not terminal.
   env.set_state(vec(pi / 2, 0, 0, 0));
   EXPECT_FALSE(env.step(1).terminated);
@@ -131,7 +131,7 @@ TEST(Acrobot, BadActionsAreOutOfRange) {
   Acrobot env;
   env.reset(0);
   EXPECT_THAT([&] { env.step(3); },
-              ThrowsMessage<std::out_of_range>(HasSubstr("envs::Acrobot::step: action 3 outside [0, 3)")));
+              ThrowsMessage<std::out_of_range>(HasSubstr("Acrobot-v1: action 3 outside [0, 3)")));
   EXPECT_THAT([&] { env.step(-2); }, ThrowsMessage<std::out_of_range>(HasSubstr("action -2")));
 }
 

@@ -1,7 +1,7 @@
 // CartPole-v1 against values derived by hand from Gymnasium's equations
 // (/work/shared/facts/classic_control.md). Multi-step bit-for-bit checks against a
 // second implementation live in classic_control_reference_test.cpp.
-#include "envs/cart_pole.hpp"
+#include "pqrl/envs/cart_pole.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 
 namespace {
 
@@ -76,11 +76,11 @@ TEST(CartPole, TerminatesOutsideEachBoundWithRewardOne) {
     bool terminated;
   };
   const Case cases[] = {
-      {vec({2.39, 1.0, 0, 0}), true},     // x = 2.41 > 2.4
-      {vec({-2.39, -1.0, 0, 0}), true},   // x = −2.41 < −2.4
-      {vec({2.4, 0.0, 0, 0}), false},     // x = 2.4 exactly: not beyond
-      {vec({0, 0, thr, 1.0}), true},      // θ = thr + 0.02
-      {vec({0, 0, -thr, -1.0}), true},    // θ = −thr − 0.02
+      {vec({2.39, 1.0, 0, 0}), true},    // x = 2.41 > 2.4
+      {vec({-2.39, -1.0, 0, 0}), true},  // x = −2.41 < −2.4
+      {vec({2.4, 0.0, 0, 0}), false},    // x = 2.4 exactly: not beyond
+      {vec({0, 0, thr, 1.0}), true},     // θ = thr + 0.02
+      {vec({0, 0, -thr, -1.0}), true},   // θ = −thr − 0.02
       {vec({0, 0, thr - 0.03, 1.0}), false},
   };
   for (const auto& c : cases) {
@@ -94,7 +94,7 @@ TEST(CartPole, TerminatesOutsideEachBoundWithRewardOne) {
 
 TEST(CartPole, StepAfterTheEndAndBeforeResetThrowLogicError) {
   CartPole env;
-  EXPECT_THAT([&] { env.step(0); }, ThrowsMessage<std::logic_error>(HasSubstr("envs::CartPole::step")));
+  EXPECT_THAT([&] { env.step(0); }, ThrowsMessage<std::logic_error>(HasSubstr("CartPole-v1")));
   env.set_state(vec({2.39, 1.0, 0, 0}));
   ASSERT_TRUE(env.step(1).terminated);
   EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("call reset()")));
@@ -106,7 +106,7 @@ TEST(CartPole, BadActionsAreOutOfRangeAndNameTheAction) {
   CartPole env;
   env.reset(1);
   EXPECT_THAT([&] { env.step(2); },
-              ThrowsMessage<std::out_of_range>(HasSubstr("envs::CartPole::step: action 2 outside [0, 2)")));
+              ThrowsMessage<std::out_of_range>(HasSubstr("CartPole-v1: action 2 outside [0, 2)")));
   EXPECT_THAT([&] { env.step(-1); }, ThrowsMessage<std::out_of_range>(HasSubstr("action -1")));
   EXPECT_NO_THROW(env.step(0));  // a rejected action does not end the episode
 }
@@ -114,7 +114,8 @@ TEST(CartPole, BadActionsAreOutOfRangeAndNameTheAction) {
 TEST(CartPole, ResetDrawsEachComponentInTheGymnasiumRange) {
   CartPole env;
   env.reset(11);
-  Eigen::VectorXd low = Eigen::VectorXd::Constant(4, 1.0), high = Eigen::VectorXd::Constant(4, -1.0);
+  Eigen::VectorXd low = Eigen::VectorXd::Constant(4, 1.0),
+                  high = Eigen::VectorXd::Constant(4, -1.0);
   for (int i = 0; i < 2000; ++i) {
     const Eigen::VectorXd obs = env.reset();
     const Eigen::VectorXd s = env.state();
@@ -163,17 +164,24 @@ TEST(CartPole, ObservationIsTheFloat32StateAndSpaceIsGymnasiums) {
   ASSERT_EQ(space.dim(), 4);
   EXPECT_EQ(space.high[0], static_cast<double>(4.8f));
   EXPECT_TRUE(std::isinf(space.high[1]));
-  EXPECT_EQ(space.high[2], static_cast<double>(static_cast<float>(2 * CartPole::theta_threshold_radians)));
+  EXPECT_EQ(space.high[2],
+            static_cast<double>(static_cast<float>(2 * CartPole::theta_threshold_radians)));
   EXPECT_EQ(space.low[0], -space.high[0]);
   EXPECT_EQ(env.num_actions(), 2);
 }
 
 TEST(CartPole, SetStateRejectsBadStates) {
   CartPole env;
-  EXPECT_THAT([&] { env.set_state(vec({0, 0, 0})); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("state has 3 components, expected 4")));
-  EXPECT_THAT([&] { env.set_state(vec({0, 0, NAN, 0})); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("component 2 is nan")));
+  EXPECT_THAT(
+      [&] {
+        env.set_state(vec({0, 0, 0}));
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("state has 3 components, expected 4")));
+  EXPECT_THAT(
+      [&] {
+        env.set_state(vec({0, 0, NAN, 0}));
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("component 2 is nan")));
 }
 
 TEST(CartPole, TimeLimitTruncatesAt500) {

@@ -12,10 +12,10 @@
 #include <numbers>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "envs/acrobot.hpp"
-#include "envs/cart_pole.hpp"
-#include "envs/mountain_car.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/acrobot.hpp"
+#include "pqrl/envs/cart_pole.hpp"
+#include "pqrl/envs/mountain_car.hpp"
 
 namespace {
 
@@ -24,15 +24,16 @@ const double pi = std::numbers::pi;
 
 // ---- CartPole, as the facts file writes it ----
 Vec cartpole_step(const Vec& s, int action) {
-  const double gravity = 9.8, masscart = 1.0, masspole = 0.1, length = 0.5, force_mag = 10.0, tau = 0.02;
+  const double gravity = 9.8, masscart = 1.0, masspole = 0.1, length = 0.5, force_mag = 10.0,
+               tau = 0.02;
   const double total_mass = masspole + masscart;
   const double polemass_length = masspole * length;
   double x = s[0], x_dot = s[1], theta = s[2], theta_dot = s[3];
   const double force = action == 1 ? force_mag : -force_mag;
   const double costheta = std::cos(theta), sintheta = std::sin(theta);
   const double temp = (force + polemass_length * (theta_dot * theta_dot) * sintheta) / total_mass;
-  const double thetaacc =
-      (gravity * sintheta - costheta * temp) / (length * (4.0 / 3.0 - masspole * (costheta * costheta) / total_mass));
+  const double thetaacc = (gravity * sintheta - costheta * temp) /
+                          (length * (4.0 / 3.0 - masspole * (costheta * costheta) / total_mass));
   const double xacc = temp - polemass_length * thetaacc * costheta / total_mass;
   x = x + tau * x_dot;
   x_dot = x_dot + tau * xacc;
@@ -67,14 +68,16 @@ double sq(double x) {
 Vec dsdt(const Vec& y) {
   const double m1 = 1.0, m2 = 1.0, l1 = 1.0, lc1 = 0.5, lc2 = 0.5, I1 = 1.0, I2 = 1.0, g = 9.8;
   const double a = y[4], theta1 = y[0], theta2 = y[1], dtheta1 = y[2], dtheta2 = y[3];
-  const double d1 = m1 * sq(lc1) + m2 * (sq(l1) + sq(lc2) + 2 * l1 * lc2 * std::cos(theta2)) + I1 + I2;
+  const double d1 =
+      m1 * sq(lc1) + m2 * (sq(l1) + sq(lc2) + 2 * l1 * lc2 * std::cos(theta2)) + I1 + I2;
   const double d2 = m2 * (sq(lc2) + l1 * lc2 * std::cos(theta2)) + I2;
   const double phi2 = m2 * lc2 * g * std::cos(theta1 + theta2 - pi / 2.0);
   const double phi1 = -m2 * l1 * lc2 * sq(dtheta2) * std::sin(theta2) -
                       2 * m2 * l1 * lc2 * dtheta2 * dtheta1 * std::sin(theta2) +
                       (m1 * lc1 + m2 * l1) * g * std::cos(theta1 - pi / 2) + phi2;
   const double ddtheta2 =
-      (a + d2 / d1 * phi1 - m2 * l1 * lc2 * sq(dtheta1) * std::sin(theta2) - phi2) / (m2 * sq(lc2) + I2 - sq(d2) / d1);
+      (a + d2 / d1 * phi1 - m2 * l1 * lc2 * sq(dtheta1) * std::sin(theta2) - phi2) /
+      (m2 * sq(lc2) + I2 - sq(d2) / d1);
   const double ddtheta1 = -(d2 * ddtheta2 + phi1) / d1;
   return {dtheta1, dtheta2, ddtheta1, ddtheta2, 0.0};
 }
@@ -118,13 +121,15 @@ Vec to_vec(const Eigen::VectorXd& v) { return Vec(v.begin(), v.end()); }
 // most `steps` steps or until the reference says done; returns the number of steps
 // taken, or −1 if a state component or the termination flag ever differed by a bit.
 template <class Step, class Done>
-int agreeing_steps(pqrl::envs::Env& env, Vec start, int steps, int num_actions, std::uint64_t seed, Step step,
-                   Done done) {
+int agreeing_steps(pqrl::envs::Env& env, Vec start, int steps, int num_actions, std::uint64_t seed,
+                   Step step, Done done) {
   pqrl::Rng rng(seed);
-  env.set_state(Eigen::Map<const Eigen::VectorXd>(start.data(), static_cast<Eigen::Index>(start.size())));
+  env.set_state(
+      Eigen::Map<const Eigen::VectorXd>(start.data(), static_cast<Eigen::Index>(start.size())));
   Vec s = start;
   for (int t = 0; t < steps; ++t) {
-    const int action = static_cast<int>(pqrl::uniform_below(rng, static_cast<std::uint64_t>(num_actions)));
+    const int action =
+        static_cast<int>(pqrl::uniform_below(rng, static_cast<std::uint64_t>(num_actions)));
     s = step(s, action);
     const auto r = env.step(action);
     const Vec mine = to_vec(env.state());
@@ -155,7 +160,8 @@ TEST(ClassicControlReference, CartPoleAgreesBitForBitOverWholeEpisodes) {
     s = cartpole_step(s, action);
     env.step(action);
     const Vec mine = to_vec(env.state());
-    for (int i = 0; i < 4; ++i) ASSERT_TRUE(same_bits(mine[i], s[i])) << "step " << t << " component " << i;
+    for (int i = 0; i < 4; ++i)
+      ASSERT_TRUE(same_bits(mine[i], s[i])) << "step " << t << " component " << i;
   }
 }
 
@@ -214,7 +220,8 @@ int action_at(long long t, int n) { return static_cast<int>(((t * 1103515245 + 1
 // Steps `env` from `start`; restarts from the current state when an episode ends, so the
 // dynamics run on (the Python script never stops).
 Vec run_env(pqrl::envs::Env& env, const Vec& start, int steps, bool balance) {
-  env.set_state(Eigen::Map<const Eigen::VectorXd>(start.data(), static_cast<Eigen::Index>(start.size())));
+  env.set_state(
+      Eigen::Map<const Eigen::VectorXd>(start.data(), static_cast<Eigen::Index>(start.size())));
   for (int t = 0; t < steps; ++t) {
     const Vec s = to_vec(env.state());
     const int action = balance ? (s[2] + 0.5 * s[3] + 0.01 * s[0] + 0.1 * s[1] > 0 ? 1 : 0)
@@ -227,24 +234,29 @@ Vec run_env(pqrl::envs::Env& env, const Vec& start, int steps, bool balance) {
 void expect_bits(const Vec& got, const Vec& want) {
   ASSERT_EQ(got.size(), want.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
-    EXPECT_TRUE(same_bits(got[i], want[i])) << "component " << i << ": " << std::hexfloat << got[i] << " vs "
-                                            << want[i];
+    EXPECT_TRUE(same_bits(got[i], want[i]))
+        << "component " << i << ": " << std::hexfloat << got[i] << " vs " << want[i];
   }
 }
 
 TEST(ClassicControlReference, AgreesWithThePythonTranscriptionBitForBit) {
   pqrl::envs::CartPole cart_pole;
-  expect_bits(run_env(cart_pole, {0.01, -0.02, 0.03, 0.04}, 12, false),
-              {-0x1.71c6bf92e0a46p-7, -0x1.ad89fc086aadbp-2, 0x1.5166491f19d4ap-4, 0x1.a995782de46aep-1});
-  expect_bits(run_env(cart_pole, {0.01, -0.02, 0.03, 0.04}, 500, true),
-              {0x1.504e04d1c8e53p+0, -0x1.d44fc158095d8p-6, -0x1.8f636eae5fe96p-8, 0x1.d5aea3fa8fae0p-3});
+  expect_bits(
+      run_env(cart_pole, {0.01, -0.02, 0.03, 0.04}, 12, false),
+      {-0x1.71c6bf92e0a46p-7, -0x1.ad89fc086aadbp-2, 0x1.5166491f19d4ap-4, 0x1.a995782de46aep-1});
+  expect_bits(
+      run_env(cart_pole, {0.01, -0.02, 0.03, 0.04}, 500, true),
+      {0x1.504e04d1c8e53p+0, -0x1.d44fc158095d8p-6, -0x1.8f636eae5fe96p-8, 0x1.d5aea3fa8fae0p-3});
   pqrl::envs::MountainCar mountain_car;
-  expect_bits(run_env(mountain_car, {-0.5, 0.0}, 200, false), {-0x1.17122bb23f380p-1, 0x1.c8e91705c9149p-11});
+  expect_bits(run_env(mountain_car, {-0.5, 0.0}, 200, false),
+              {-0x1.17122bb23f380p-1, 0x1.c8e91705c9149p-11});
   pqrl::envs::Acrobot acrobot;
-  expect_bits(run_env(acrobot, {0.05, -0.03, 0.02, -0.01}, 500, false),
-              {-0x1.946656c13a886p-3, 0x1.7a9c683807876p-2, 0x1.1f0aee161055ap+0, -0x1.de5d992a8a456p+0});
-  expect_bits(run_env(acrobot, {1.0, -2.0, 10.0, -25.0}, 500, false),
-              {0x1.8025e95267680p-6, -0x1.8af7bd2ee7270p-1, -0x1.e8a07347177e3p+1, 0x1.14af338544a6cp+3});
+  expect_bits(
+      run_env(acrobot, {0.05, -0.03, 0.02, -0.01}, 500, false),
+      {-0x1.946656c13a886p-3, 0x1.7a9c683807876p-2, 0x1.1f0aee161055ap+0, -0x1.de5d992a8a456p+0});
+  expect_bits(
+      run_env(acrobot, {1.0, -2.0, 10.0, -25.0}, 500, false),
+      {0x1.8025e95267680p-6, -0x1.8af7bd2ee7270p-1, -0x1.e8a07347177e3p+1, 0x1.14af338544a6cp+3});
 }
 
 }  // namespace

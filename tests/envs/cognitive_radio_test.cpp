@@ -1,11 +1,11 @@
-#include "envs/cognitive_radio.hpp"
+#include "pqrl/envs/cognitive_radio.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 
 namespace {
 
@@ -83,17 +83,19 @@ TEST(CognitiveRadio, OptionalCollisionLimitTerminates) {
   const auto last = env.step(0);  // collision 3
   EXPECT_TRUE(last.terminated);
   EXPECT_EQ(last.reward, -1.0);
-  EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("envs::CognitiveRadio::step")));
+  EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("CognitiveRadio")));
 }
 
 TEST(CognitiveRadio, BadArgumentsAreRejected) {
-  EXPECT_THAT([] { CognitiveRadio(1); }, ThrowsMessage<std::invalid_argument>(HasSubstr("1 channels")));
-  EXPECT_THAT([] { CognitiveRadio(3, -1); }, ThrowsMessage<std::invalid_argument>(HasSubstr("max_collisions -1")));
+  EXPECT_THAT([] { CognitiveRadio(1); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("1 channels")));
+  EXPECT_THAT([] { CognitiveRadio(3, -1); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("max_collisions -1")));
   CognitiveRadio env(3);
   EXPECT_THROW(env.step(0), std::logic_error);
   env.reset();
-  EXPECT_THAT([&] { env.step(3); },
-              ThrowsMessage<std::out_of_range>(HasSubstr("envs::CognitiveRadio::step: action 3 outside [0, 3)")));
+  EXPECT_THAT([&] { env.step(3); }, ThrowsMessage<std::out_of_range>(
+                                        HasSubstr("CognitiveRadio: action 3 outside [0, 3)")));
   EXPECT_THAT([&] { env.set_state(Eigen::Vector2d(1.5, 0)); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("not a non-negative integer")));
   EXPECT_THAT([&] { env.set_state(Eigen::Vector2d(2, 3)); },

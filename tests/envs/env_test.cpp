@@ -1,4 +1,4 @@
-#include "envs/env.hpp"
+#include "pqrl/envs/env.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@ class Counter final : public pqrl::envs::Env {
     return Eigen::VectorXd::Constant(1, 0.0);
   }
   pqrl::envs::StepResult step(int action) override {
-    if (action < 0 || action >= 2) throw std::out_of_range("Counter::step: bad action");
+    if (action < 0 || action >= 2) throw std::out_of_range("Counter: bad action");
     ++t_;
     return {Eigen::VectorXd::Constant(1, t_), 1.0, t_ == terminal_at_, false};
   }
@@ -86,9 +86,11 @@ TEST(TimeLimit, CloneContinuesFromTheSameCount) {
 TEST(Env, StateAccessorsDefaultToLogicError) {
   Counter env;
   EXPECT_THAT([&] { (void)env.state(); },
-              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("Counter does not expose its state")));
-  EXPECT_THAT([&] { env.set_state(Eigen::VectorXd::Zero(1)); },
-              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("Counter does not support")));
+              ::testing::ThrowsMessage<std::logic_error>(
+                  ::testing::HasSubstr("Counter does not expose its state")));
+  EXPECT_THAT(
+      [&] { env.set_state(Eigen::VectorXd::Zero(1)); },
+      ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("Counter does not support")));
   pqrl::envs::TimeLimit limited(std::make_unique<Counter>(), 2);
   EXPECT_THROW(limited.set_state(Eigen::VectorXd::Zero(1)), std::logic_error);
   EXPECT_THROW(limited.step(0), std::logic_error);  // a failed set_state starts nothing

@@ -1,6 +1,6 @@
 // MountainCar-v0 against values derived by hand from Gymnasium's equations
 // (/work/shared/facts/classic_control.md).
-#include "envs/mountain_car.hpp"
+#include "pqrl/envs/mountain_car.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 
 namespace {
 
@@ -78,7 +78,7 @@ TEST(MountainCar, TerminatesAtTheGoalOnlyWithNonNegativeVelocity) {
   auto r = env.step(1);
   EXPECT_TRUE(r.terminated);
   EXPECT_EQ(r.reward, -1.0);  // −1 also on the terminating step
-  EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("envs::MountainCar::step")));
+  EXPECT_THAT([&] { env.step(1); }, ThrowsMessage<std::logic_error>(HasSubstr("MountainCar-v0")));
   env.set_state(vec(0.6, 0.0));  // v = −0.001 − cos(1.8)·0.0025 ≈ −0.000432 < 0 at p ≈ 0.5996
   r = env.step(0);
   EXPECT_GE(env.state()[0], 0.5);
@@ -108,8 +108,8 @@ TEST(MountainCar, HeightRewardIsMinusOnePlusTheHillHeightAfterTheStep) {
 TEST(MountainCar, BadActionsAreOutOfRange) {
   MountainCar env;
   env.reset(2);
-  EXPECT_THAT([&] { env.step(3); },
-              ThrowsMessage<std::out_of_range>(HasSubstr("envs::MountainCar::step: action 3 outside [0, 3)")));
+  EXPECT_THAT([&] { env.step(3); }, ThrowsMessage<std::out_of_range>(
+                                        HasSubstr("MountainCar-v0: action 3 outside [0, 3)")));
 }
 
 TEST(MountainCar, ResetIsSeededAndInRange) {

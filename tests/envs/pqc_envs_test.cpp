@@ -7,9 +7,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "envs/cliffwalk_pqc.hpp"
-#include "envs/registry.hpp"
-#include "envs/sl_pqc.hpp"
+#include "pqrl/envs/cliffwalk_pqc.hpp"
+#include "pqrl/envs/registry.hpp"
+#include "pqrl/envs/sl_pqc.hpp"
 
 namespace {
 
@@ -102,12 +102,13 @@ TEST(SlPqc, SeedsFixTheStreamAndThePqcSeparately) {
 }
 
 TEST(SlPqc, ErrorsNameTheValue) {
-  EXPECT_THAT([] { SlPqc(0, 0.7); }, ThrowsMessage<std::invalid_argument>(HasSubstr("envs::SlPqc: margin 0.7")));
+  EXPECT_THAT([] { SlPqc(0, 0.7); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("SL-PQC: margin 0.7")));
   SlPqc env;
-  EXPECT_THAT([&] { env.step(0); }, ThrowsMessage<std::logic_error>(HasSubstr("envs::SlPqc::step")));
+  EXPECT_THAT([&] { env.step(0); }, ThrowsMessage<std::logic_error>(HasSubstr("SL-PQC")));
   env.reset(0);
   EXPECT_THAT([&] { env.step(2); },
-              ThrowsMessage<std::out_of_range>(HasSubstr("envs::SlPqc::step: action 2 outside [0, 2)")));
+              ThrowsMessage<std::out_of_range>(HasSubstr("SL-PQC: action 2 outside [0, 2)")));
   EXPECT_THROW(env.set_state(Eigen::VectorXd::Zero(3)), std::invalid_argument);
   EXPECT_EQ(env.set_state(Eigen::Vector2d(1.0, 2.0)), Eigen::Vector2d(1.0, 2.0));
   EXPECT_EQ(env.step(env.labeller().label(1.0, 2.0)).reward, 1.0);
@@ -149,13 +150,14 @@ TEST(CliffwalkPqc, AWrongActionFallsOffTheCliff) {
   CliffwalkPqc env(2);
   for (int k : {0, 7, 19}) {
     env.reset();
-    for (int i = 0; i < k; ++i) ASSERT_EQ(env.step(env.correct_actions()[static_cast<std::size_t>(i)]).reward, 1.0);
+    for (int i = 0; i < k; ++i)
+      ASSERT_EQ(env.step(env.correct_actions()[static_cast<std::size_t>(i)]).reward, 1.0);
     const auto r = env.step(1 - env.correct_actions()[static_cast<std::size_t>(k)]);
     EXPECT_EQ(r.reward, -1.0);
     EXPECT_TRUE(r.terminated);
     EXPECT_EQ(r.observation, env.path()[static_cast<std::size_t>(k)]);
     EXPECT_EQ(env.state()[0], k);
-    EXPECT_THAT([&] { env.step(0); }, ThrowsMessage<std::logic_error>(HasSubstr("envs::CliffwalkPqc::step")));
+    EXPECT_THAT([&] { env.step(0); }, ThrowsMessage<std::logic_error>(HasSubstr("Cliffwalk-PQC")));
   }
 }
 
@@ -176,9 +178,11 @@ TEST(CliffwalkPqc, SetStateStartsAtAPathIndex) {
   EXPECT_EQ(env.set_state(Eigen::VectorXd::Constant(1, 3)), env.path()[3]);
   EXPECT_EQ(env.step(env.correct_actions()[3]).observation, env.path()[4]);
   EXPECT_THAT([&] { env.set_state(Eigen::VectorXd::Constant(1, 20)); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("path index 20 is not an integer in [0, 20)")));
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("path index 20 is not an integer in [0, 20)")));
   EXPECT_THROW(env.set_state(Eigen::VectorXd::Constant(1, 1.5)), std::invalid_argument);
-  EXPECT_THAT([] { CliffwalkPqc(0, 0.1, 0); }, ThrowsMessage<std::invalid_argument>(HasSubstr("path_length 0")));
+  EXPECT_THAT([] { CliffwalkPqc(0, 0.1, 0); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("path_length 0")));
 }
 
 }  // namespace

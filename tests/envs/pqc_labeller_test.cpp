@@ -1,7 +1,7 @@
 // The 4-amplitude evaluator of the generating PQC against a dense-matrix computation
 // written here from the gate definitions (R_P(θ) = cos(θ/2)·I − i·sin(θ/2)·P, Kronecker
 // products with qubit 0 as the most significant factor), and against hand-derived cases.
-#include "envs/pqc_labeller.hpp"
+#include "pqrl/envs/pqc_labeller.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -46,7 +46,8 @@ Matrix4 on(int qubit, const Matrix2& gate) {
 }
 
 // The circuit of the header comment as a product of dense 4×4 matrices.
-Eigen::Vector4cd dense_state(const Eigen::VectorXd& phi, const Eigen::VectorXd& lambda, double s0, double s1) {
+Eigen::Vector4cd dense_state(const Eigen::VectorXd& phi, const Eigen::VectorXd& lambda, double s0,
+                             double s1) {
   Matrix2 h;
   h << 1, 1, 1, -1;
   h /= std::sqrt(2.0);
@@ -83,7 +84,8 @@ TEST(PqcLabeller, AgreesWithDenseMatricesOnRandomParametersAndInputs) {
     const double s0 = pqrl::uniform(rng, 0, 2 * pi), s1 = pqrl::uniform(rng, 0, 2 * pi);
     const Eigen::Vector4cd want = dense_state(phi, lambda, s0, s1);
     const auto got = labeller.amplitudes(s0, s1);
-    for (int i = 0; i < 4; ++i) EXPECT_LT(std::abs(got[static_cast<std::size_t>(i)] - want[i]), 1e-13);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LT(std::abs(got[static_cast<std::size_t>(i)] - want[i]), 1e-13);
     const Matrix4 even = Eigen::Vector4cd(1, 0, 0, 1).asDiagonal();
     const Matrix4 odd = Eigen::Vector4cd(0, 1, 1, 0).asDiagonal();
     const auto p = labeller.probabilities(s0, s1);
@@ -126,7 +128,8 @@ TEST(PqcLabeller, HandDerivedCircuits) {
 }
 
 TEST(PqcLabeller, SeedFixesTheParameters) {
-  const PqcLabeller a = PqcLabeller::from_seed(5), b = PqcLabeller::from_seed(5), c = PqcLabeller::from_seed(6);
+  const PqcLabeller a = PqcLabeller::from_seed(5), b = PqcLabeller::from_seed(5),
+                    c = PqcLabeller::from_seed(6);
   EXPECT_EQ(a.phi(), b.phi());
   EXPECT_NE(a.phi(), c.phi());
   EXPECT_EQ(a.lambda(), Eigen::VectorXd::Ones(16));
@@ -139,7 +142,8 @@ TEST(PqcLabeller, SeedFixesTheParameters) {
 
 TEST(PqcLabeller, RejectsBadParameters) {
   EXPECT_THAT([] { PqcLabeller(Eigen::VectorXd::Zero(19), Eigen::VectorXd::Zero(16)); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("19 phi and 16 lambda")));
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("19 phi and 16 lambda")));
   Eigen::VectorXd phi = Eigen::VectorXd::Zero(20);
   phi[3] = INFINITY;
   EXPECT_THROW(PqcLabeller(phi, Eigen::VectorXd::Zero(16)), std::invalid_argument);
@@ -149,12 +153,14 @@ TEST(PqcLabeller, MarginCheckRejectsImpossibleMargins) {
   const PqcLabeller labeller = PqcLabeller::from_seed(0);
   EXPECT_NO_THROW(pqrl::envs::check_margin("here", labeller, 0.1));
   EXPECT_THAT([&] { pqrl::envs::check_margin("here", labeller, 0.5); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("here: margin 0.5 outside [0, 0.5)")));
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("here: margin 0.5 outside [0, 0.5)")));
   EXPECT_THROW(pqrl::envs::check_margin("here", labeller, -0.1), std::invalid_argument);
   // The all-zero circuit has margin 0 everywhere: any positive margin is impossible.
   const PqcLabeller flat(Eigen::VectorXd::Zero(20), Eigen::VectorXd::Zero(16));
-  EXPECT_THAT([&] { pqrl::envs::check_margin("there", flat, 0.05); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("leaves no state")));
+  EXPECT_THAT(
+      [&] { pqrl::envs::check_margin("there", flat, 0.05); },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("leaves no state")));
   EXPECT_NO_THROW(pqrl::envs::check_margin("there", flat, 0.0));
 }
 

@@ -1,13 +1,13 @@
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "envs/cognitive_radio.hpp"
-#include "envs/mountain_car.hpp"
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/cognitive_radio.hpp"
+#include "pqrl/envs/mountain_car.hpp"
 
 namespace {
 
@@ -21,8 +21,9 @@ TEST(Registry, MakesEveryIdInItsStandardTimeLimit) {
     int actions;
     int dim;
   };
-  const Expected expected[] = {{"CartPole-v1", 500, 2, 4}, {"MountainCar-v0", 200, 3, 2}, {"Acrobot-v1", 500, 3, 6},
-                               {"SL-PQC", 20, 2, 2},       {"Cliffwalk-PQC", 20, 2, 2},   {"CognitiveRadio", 100, 4, 4}};
+  const Expected expected[] = {{"CartPole-v1", 500, 2, 4},  {"MountainCar-v0", 200, 3, 2},
+                               {"Acrobot-v1", 500, 3, 6},   {"SL-PQC", 20, 2, 2},
+                               {"Cliffwalk-PQC", 20, 2, 2}, {"CognitiveRadio", 100, 4, 4}};
   std::vector<std::string> ids;
   for (const auto& e : expected) ids.emplace_back(e.id);
   EXPECT_EQ(pqrl::envs::env_ids(), ids);
@@ -58,7 +59,8 @@ TEST(Registry, OptionsReachTheEnvironment) {
 
 TEST(Registry, BadIdsAndOptionsAreNamed) {
   EXPECT_THAT([] { pqrl::envs::make("CartPole-v0"); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("unknown environment 'CartPole-v0' (known: CartPole-v1")));
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("unknown environment 'CartPole-v0' (known: CartPole-v1")));
   pqrl::envs::EnvOptions options;
   options.max_steps = 0;
   EXPECT_THAT([&] { pqrl::envs::make("Acrobot-v1", options); },
@@ -96,7 +98,8 @@ std::vector<double> play(pqrl::envs::Env& env, std::uint64_t seed, int episodes)
     trace.insert(trace.end(), obs.begin(), obs.end());
     pqrl::envs::StepResult r;
     do {
-      r = env.step(static_cast<int>(pqrl::uniform_below(actions, static_cast<std::uint64_t>(env.num_actions()))));
+      r = env.step(static_cast<int>(
+          pqrl::uniform_below(actions, static_cast<std::uint64_t>(env.num_actions()))));
       trace.insert(trace.end(), r.observation.begin(), r.observation.end());
       trace.push_back(r.reward);
       trace.push_back(r.terminated);
@@ -138,7 +141,8 @@ TEST(Registry, ObservationsStayInTheirSpace) {
           ASSERT_GE(obs[i], space.low[i]) << id << " component " << i;
           ASSERT_LE(obs[i], space.high[i]) << id << " component " << i;
         }
-        r = env->step(static_cast<int>(pqrl::uniform_below(actions, static_cast<std::uint64_t>(env->num_actions()))));
+        r = env->step(static_cast<int>(
+            pqrl::uniform_below(actions, static_cast<std::uint64_t>(env->num_actions()))));
         obs = r.observation;
       } while (!r.done());
     }

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the built pqrl binary and captures exit code, stdout and stderr, for the
 // command-line contract tests.
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -8,7 +9,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace pqrl::testing {
 
@@ -32,8 +32,8 @@ inline CliResult run_pqrl(const std::string& arguments) {
   const auto tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto out_path = dir / ("pqrl_cli_out_" + tag);
   const auto err_path = dir / ("pqrl_cli_err_" + tag);
-  const std::string command = std::string(PQRL_CLI_PATH) + " " + arguments + " >" + out_path.string() +
-                              " 2>" + err_path.string() + " </dev/null";
+  const std::string command = std::string(PQRL_CLI_PATH) + " " + arguments + " >" +
+                              out_path.string() + " 2>" + err_path.string() + " </dev/null";
   const int status = std::system(command.c_str());
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

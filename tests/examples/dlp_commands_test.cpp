@@ -9,9 +9,9 @@
 #include <string>
 #include <utility>
 
-#include "dlp/concept.hpp"
-#include "dlp/group.hpp"
-#include "dlp/primality.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primality.hpp"
 #include "tests/examples/cli_runner.hpp"
 
 namespace {

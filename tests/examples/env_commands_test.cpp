@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "envs/registry.hpp"
+#include "pqrl/envs/registry.hpp"
 #include "tests/examples/cli_runner.hpp"
 
 namespace {
@@ -47,7 +47,8 @@ TEST(EnvCommands, ListPrintsEveryId) {
 }
 
 TEST(EnvCommands, ReplayPrintsTheLibrarysStepsExactly) {
-  const auto r = run_pqrl("env replay --env Acrobot-v1 --state=0.05,-0.03,0.02,-0.01 --actions 0,2,1,2,2,0");
+  const auto r =
+      run_pqrl("env replay --env Acrobot-v1 --state=0.05,-0.03,0.02,-0.01 --actions 0,2,1,2,2,0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 6u);
@@ -77,7 +78,8 @@ TEST(EnvCommands, ReplayHandDerivedCartPoleStep) {
   const auto line = lines_of(r.out).at(0);
   EXPECT_NEAR(line["state"][1].get<double>(), 88.0 / 451.0, 1e-16);
   EXPECT_NEAR(line["state"][3].get<double>(), -12.0 / 41.0, 1e-16);
-  EXPECT_EQ(line["obs"][1].get<double>(), static_cast<double>(static_cast<float>(line["state"][1].get<double>())));
+  EXPECT_EQ(line["obs"][1].get<double>(),
+            static_cast<double>(static_cast<float>(line["state"][1].get<double>())));
   EXPECT_EQ(line["reward"], 1.0);
 }
 
@@ -100,20 +102,23 @@ TEST(EnvCommands, ReplayTruncatesAtTheTimeLimit) {
   EXPECT_EQ(lines.back()["truncated"], true);
   EXPECT_EQ(lines.back()["terminated"], false);
   EXPECT_EQ(lines[198]["truncated"], false);
-  const auto short_limit = run_pqrl("env replay --env MountainCar-v0 --state=-0.5,0 --max-steps 3 --actions " + actions);
+  const auto short_limit =
+      run_pqrl("env replay --env MountainCar-v0 --state=-0.5,0 --max-steps 3 --actions " + actions);
   EXPECT_EQ(lines_of(short_limit.out).size(), 3u);
 }
 
 TEST(EnvCommands, ReplayHonoursEnvironmentOptions) {
-  const auto height = run_pqrl("env replay --env MountainCar-v0 --reward height --state=-0.5,0 --actions 1");
+  const auto height =
+      run_pqrl("env replay --env MountainCar-v0 --reward height --state=-0.5,0 --actions 1");
   ASSERT_EQ(height.exit_code, 0) << height.err;
   const auto line = lines_of(height.out).at(0);
   const double p = line["state"][0].get<double>();
   EXPECT_NEAR(line["reward"].get<double>(), -1.0 + 0.45 * std::sin(3 * p) + 0.55, 1e-15);
   // Channel t mod 3 is busy at step t: actions 2 and 0 are free, the third action 2
   // collides and, with --max-collisions 1, ends the episode before the fourth action.
-  const auto radio =
-      run_pqrl("env replay --env CognitiveRadio --channels 3 --max-collisions 1 --state 0,0 --actions 2,0,2,1");
+  const auto radio = run_pqrl(
+      "env replay --env CognitiveRadio --channels 3 --max-collisions 1 --state 0,0 --actions "
+      "2,0,2,1");
   ASSERT_EQ(radio.exit_code, 0) << radio.err;
   const auto radio_lines = lines_of(radio.out);
   ASSERT_EQ(radio_lines.size(), 3u);
@@ -125,13 +130,18 @@ TEST(EnvCommands, ReplayHonoursEnvironmentOptions) {
 }
 
 TEST(EnvCommands, BadInputIsExitTwoWithOneLineNamingTheValue) {
-  expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --state 0,0,0,0 --actions 1,2"), "action 2");
-  expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --state 0,0,q,0 --actions 1"), "'q'");
-  expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --state 0,0 --actions 1"), "2 components, expected 4");
+  expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --state 0,0,0,0 --actions 1,2"),
+                        "action 2");
+  expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --state 0,0,q,0 --actions 1"),
+                        "'q'");
+  expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --state 0,0 --actions 1"),
+                        "2 components, expected 4");
   expect_one_error_line(run_pqrl("env replay --env Pong-v5 --state 0 --actions 1"), "'Pong-v5'");
-  expect_one_error_line(run_pqrl("env replay --env MountainCar-v0 --reward tall --state 0,0 --actions 1"), "'tall'");
+  expect_one_error_line(
+      run_pqrl("env replay --env MountainCar-v0 --reward tall --state 0,0 --actions 1"), "'tall'");
   expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --actions 1"), "--state");
-  expect_one_error_line(run_pqrl("env replay --env SL-PQC --margin 0.6 --seed 1 --actions 1"), "margin 0.6");
+  expect_one_error_line(run_pqrl("env replay --env SL-PQC --margin 0.6 --seed 1 --actions 1"),
+                        "margin 0.6");
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
 #include "tests/examples/cli_runner.hpp"
 
 namespace {
@@ -25,7 +25,8 @@ nlohmann::json run_json(const std::string& args) {
 }
 
 std::string temp_file(const std::string& name, const std::string& contents) {
-  const auto path = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+  const auto path =
+      std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
   std::ofstream(path) << contents;
   return path.string();
 }
@@ -38,7 +39,8 @@ void expect_usage_error(const std::string& args, const std::string& message) {
 }
 
 TEST(PqcEval, DefaultsMatchTheLibraryWithSeedZero) {
-  const auto j = run_json("pqc eval --preset cartpole-softmax --input 0.1,-0.2,0.3,0.05 --action 1 --json");
+  const auto j =
+      run_json("pqc eval --preset cartpole-softmax --input 0.1,-0.2,0.3,0.05 --action 1 --json");
   EXPECT_EQ(j["num_params"], 119);
   EXPECT_EQ(j["grad_log_prob"]["phi"].size(), 48u);
   EXPECT_EQ(j["grad_log_prob"]["theta"].size(), 30u);
@@ -62,10 +64,13 @@ TEST(PqcEval, HandDerivedStateFromAParamsFile) {
   const pol::PqcModel m = pol::preset_model("cartpole-softmax", 1);
   std::vector<double> phi(16, 0.0);
   for (int q = 0; q < 4; ++q) phi[static_cast<std::size_t>(q * 2)] = -std::numbers::pi / 2;
-  const nlohmann::json params{{"phi", phi}, {"theta", std::vector<double>(6, 0.0)},
-                              {"lambda", std::vector<double>(8, 0.0)}, {"w", {0.75}}};
+  const nlohmann::json params{{"phi", phi},
+                              {"theta", std::vector<double>(6, 0.0)},
+                              {"lambda", std::vector<double>(8, 0.0)},
+                              {"w", {0.75}}};
   const auto file = temp_file("params.json", params.dump());
-  const auto j = run_json("pqc eval --preset cartpole-softmax --depth 1 --params " + file + " --input 1,2,3,4 --json");
+  const auto j = run_json("pqc eval --preset cartpole-softmax --depth 1 --params " + file +
+                          " --input 1,2,3,4 --json");
   EXPECT_NEAR(j["expectations"][0].get<double>(), 0.75, 1e-12);
   EXPECT_NEAR(j["expectations"][1].get<double>(), -0.75, 1e-12);
   EXPECT_NEAR(j["probabilities"][0].get<double>(), std::exp(1.5) / (std::exp(1.5) + 1.0), 1e-12);
@@ -78,8 +83,10 @@ TEST(PqcEval, HandDerivedStateFromAParamsFile) {
 }
 
 TEST(PqcEval, ShotsAreSeeded) {
-  const std::string base = "pqc eval --preset mountaincar-raw --depth 4 --input 0.3,-0.1 --action 2 --shots 64 --json";
-  const auto a = run_pqrl(base + " --seed 9"), b = run_pqrl(base + " --seed 9"), c = run_pqrl(base + " --seed 10");
+  const std::string base =
+      "pqc eval --preset mountaincar-raw --depth 4 --input 0.3,-0.1 --action 2 --shots 64 --json";
+  const auto a = run_pqrl(base + " --seed 9"), b = run_pqrl(base + " --seed 9"),
+             c = run_pqrl(base + " --seed 10");
   EXPECT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(a.out, b.out);
   EXPECT_NE(a.out, c.out);
@@ -96,7 +103,8 @@ TEST(PqcEval, PresetJsonAsModelFileGivesTheSameResult) {
   ASSERT_EQ(preset.exit_code, 0);
   const auto file = temp_file("model.json", preset.out);
   const std::string tail = " --input 0.1,0.2,0.3,0.4,0.5,0.6 --json";
-  EXPECT_EQ(run_pqrl("pqc eval --model " + file + tail).out, run_pqrl("pqc eval --preset acrobot-raw --depth 2" + tail).out);
+  EXPECT_EQ(run_pqrl("pqc eval --model " + file + tail).out,
+            run_pqrl("pqc eval --preset acrobot-raw --depth 2" + tail).out);
   std::filesystem::remove(file);
 }
 
@@ -140,18 +148,23 @@ TEST(PqcHelp, GroupIsListedAndNeedsASubcommand) {
   EXPECT_THAT(help.out, HasSubstr("pqc"));
   const auto pqc_help = run_pqrl("pqc --help");
   EXPECT_EQ(pqc_help.exit_code, 0);
-  for (const char* sub : {"eval", "info", "preset", "presets"}) EXPECT_THAT(pqc_help.out, HasSubstr(sub));
+  for (const char* sub : {"eval", "info", "preset", "presets"})
+    EXPECT_THAT(pqc_help.out, HasSubstr(sub));
   EXPECT_EQ(run_pqrl("pqc").exit_code, 2);
 }
 
 TEST(PqcErrors, BadInputIsExitTwoWithOneLine) {
   expect_usage_error("pqc eval --preset pendulum --input 1", "unknown preset 'pendulum'");
-  expect_usage_error("pqc eval --preset cartpole-softmax --input 1,2,3", "--input: 3 values, the model has 4 qubits");
+  expect_usage_error("pqc eval --preset cartpole-softmax --input 1,2,3",
+                     "--input: 3 values, the model has 4 qubits");
   expect_usage_error("pqc eval --preset cartpole-softmax --input 1,2,x,4", "'x' is not a number");
-  expect_usage_error("pqc eval --preset cartpole-softmax --input 1,2,3,4 --action 2", "--action: 2 outside [0, 2)");
-  expect_usage_error("pqc eval --preset cartpole-raw --input 1,2,3,4 --beta 2", "--beta applies to softmax");
+  expect_usage_error("pqc eval --preset cartpole-softmax --input 1,2,3,4 --action 2",
+                     "--action: 2 outside [0, 2)");
+  expect_usage_error("pqc eval --preset cartpole-raw --input 1,2,3,4 --beta 2",
+                     "--beta applies to softmax");
   expect_usage_error("pqc eval --input 1,2,3,4", "exactly one of --preset NAME, --model FILE");
-  expect_usage_error("pqc eval --model /nonexistent/model.json --input 1", "cannot read '/nonexistent/model.json'");
+  expect_usage_error("pqc eval --model /nonexistent/model.json --input 1",
+                     "cannot read '/nonexistent/model.json'");
   expect_usage_error("pqc eval --preset cartpole-softmax --depth -2 --input 1,2,3,4", "depth -2");
   expect_usage_error("pqc preset cognitive-radio-softmax --qubits 7", "does not take 7 qubits");
   const auto bad = temp_file("bad.json", R"({"phi": [1, 2]})");

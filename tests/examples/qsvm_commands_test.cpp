@@ -35,7 +35,9 @@ TEST(Theorem2Command, JsonHasHandComputedValues) {
 TEST(Theorem2Command, PlainOutputIsOneLine) {
   const auto r = run_pqrl("theorem2 --n 16 --epsilon 0.1 --delta 0.5");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.out, "unsatisfiable (lemma7.t>=3c with lemma8.at_eps'=n^-t); proposed k=9 t=1.75 train_size=112 shots=655360\n");
+  EXPECT_EQ(r.out,
+            "unsatisfiable (lemma7.t>=3c with lemma8.at_eps'=n^-t); proposed k=9 t=1.75 "
+            "train_size=112 shots=655360\n");
 }
 
 TEST(Theorem2Command, BadInputIsExitTwoNamingTheValue) {
@@ -50,7 +52,9 @@ TEST(QsvmTrainCommand, ReportsConsistentValuesAndMeetsTheTarget) {
   const NTL::ZZ p = NTL::conv<NTL::ZZ>(j["p"].get<std::string>().c_str());
   EXPECT_EQ(NTL::NumBits(p), 24);
   const NTL::ZZ N = p - 1;
-  NTL::ZZ d = (NTL::conv<NTL::ZZ>(j["s_prime"].get<std::string>().c_str()) - NTL::conv<NTL::ZZ>(j["s"].get<std::string>().c_str())) % N;
+  NTL::ZZ d = (NTL::conv<NTL::ZZ>(j["s_prime"].get<std::string>().c_str()) -
+               NTL::conv<NTL::ZZ>(j["s"].get<std::string>().c_str())) %
+              N;
   if (2 * d > N) d = N - d;
   EXPECT_NEAR(j["distance"].get<double>(), NTL::conv<double>(d) / NTL::conv<double>(N), 1e-15);
   EXPECT_EQ(j["train_size"].get<long>(), 476);  // proposed for n = 24, eps 0.05, delta 0.1
@@ -61,10 +65,13 @@ TEST(QsvmTrainCommand, ReportsConsistentValuesAndMeetsTheTarget) {
 }
 
 TEST(QsvmTrainCommand, SameSeedSameResultAndEnginesAgree) {
-  auto a = parse(run_pqrl("qsvm train --bits 14 --seed 8 --train-size 120 --shots 300 --test-size 200 --json"));
-  auto b = parse(run_pqrl("qsvm train --bits 14 --seed 8 --train-size 120 --shots 300 --test-size 200 --json"));
-  auto c = parse(run_pqrl(
-      "qsvm train --bits 14 --seed 8 --train-size 120 --shots 300 --test-size 200 --engine statevector --json"));
+  auto a = parse(run_pqrl(
+      "qsvm train --bits 14 --seed 8 --train-size 120 --shots 300 --test-size 200 --json"));
+  auto b = parse(run_pqrl(
+      "qsvm train --bits 14 --seed 8 --train-size 120 --shots 300 --test-size 200 --json"));
+  auto c =
+      parse(run_pqrl("qsvm train --bits 14 --seed 8 --train-size 120 --shots 300 --test-size 200 "
+                     "--engine statevector --json"));
   for (auto* j : {&a, &b, &c}) j->erase("seconds");
   EXPECT_EQ(a, b);
   c.erase("engine");
@@ -73,21 +80,23 @@ TEST(QsvmTrainCommand, SameSeedSameResultAndEnginesAgree) {
 }
 
 TEST(QsvmTrainCommand, OptionsChangeTheModel) {
-  const auto none = parse(run_pqrl("qsvm train --bits 20 --seed 2 --noise none --t 1.5 --test-size 100 --json"));
+  const auto none =
+      parse(run_pqrl("qsvm train --bits 20 --seed 2 --noise none --t 1.5 --test-size 100 --json"));
   EXPECT_EQ(none["noise"], "none");
   EXPECT_EQ(none["shots"].get<long>(), 0);
   EXPECT_EQ(none["k"].get<long>(), 13);  // floor(20 − 1.5·log2 20) = floor(13.52)
-  const auto bounded = parse(run_pqrl("qsvm train --bits 20 --seed 2 --noise bounded --shots 5000 --test-size 100 --json"));
+  const auto bounded = parse(run_pqrl(
+      "qsvm train --bits 20 --seed 2 --noise bounded --shots 5000 --test-size 100 --json"));
   EXPECT_EQ(bounded["noise"], "bounded");
   EXPECT_EQ(bounded["shots"].get<long>(), 5000);
 }
 
 TEST(QsvmTrainCommand, BadInputsAreExitTwo) {
-  for (const char* args : {"qsvm train --bits 40 --seed 1 --engine statevector --json",
-                           "qsvm train --bits 16 --seed 1 --noise loud --json",
-                           "qsvm train --bits 16 --seed 1 --train-size 0 --json",
-                           "qsvm train --bits 16 --seed 1 --t 0 --json",
-                           "qsvm train --bits 8 --seed 1 --json"}) {
+  for (const char* args :
+       {"qsvm train --bits 40 --seed 1 --engine statevector --json",
+        "qsvm train --bits 16 --seed 1 --noise loud --json",
+        "qsvm train --bits 16 --seed 1 --train-size 0 --json",
+        "qsvm train --bits 16 --seed 1 --t 0 --json", "qsvm train --bits 8 --seed 1 --json"}) {
     const auto r = run_pqrl(args);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

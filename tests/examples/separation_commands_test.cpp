@@ -1,7 +1,7 @@
 // `pqrl separation`: the same seed reproduces a whole run bit for bit (apart from the
 // wall-clock "timing" fields), for any --jobs; a run stopped part-way (and one whose
-// cell file was torn, or a SIGKILLed one) resumes to the same result without redoing finished cells;
-// sharded + merged equals unsharded; bad input exits 2 naming the value.
+// cell file was torn, or a SIGKILLed one) resumes to the same result without redoing finished
+// cells; sharded + merged equals unsharded; bad input exits 2 naming the value.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -36,8 +36,9 @@ const char* small_config = R"({
 class SeparationCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() / ("pqrl_separation_test_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() /
+            ("pqrl_separation_test_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
     std::ofstream(root_ / "config.json") << small_config;
@@ -45,8 +46,8 @@ class SeparationCli : public ::testing::Test {
   void TearDown() override { fs::remove_all(root_); }
 
   std::string run(const std::string& out, const std::string& extra = "") {
-    const auto r = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
-                            (root_ / out).string() + " " + extra);
+    const auto r = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() +
+                            " --out " + (root_ / out).string() + " " + extra);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.out;
   }
@@ -73,8 +74,9 @@ TEST_F(SeparationCli, SameSeedSameResultsBitForBitForAnyJobs) {
     EXPECT_NE(cell.at("seeds").at("instance"), cell.at("seeds").at("agent"));
   }
   // A different master seed changes the instances.
-  const auto r = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
-                          (root_ / "c").string() + " --master-seed 8 --bits 8 --envs sl --agents random --seeds 1");
+  const auto r = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() +
+                          " --out " + (root_ / "c").string() +
+                          " --master-seed 8 --bits 8 --envs sl --agents random --seeds 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(json::parse(slurp(root_ / "c" / "results.json")).at("cells")[0].at("instance").at("p"),
             a.at("cells")[0].at("instance").at("p"));
@@ -89,12 +91,14 @@ TEST_F(SeparationCli, InterruptedRunResumesToTheSameResult) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("stopped with 5 of 48 cells"));
   std::vector<fs::path> cells;
-  for (const auto& entry : fs::directory_iterator(root_ / "part" / "cells")) cells.push_back(entry.path());
+  for (const auto& entry : fs::directory_iterator(root_ / "part" / "cells"))
+    cells.push_back(entry.path());
   ASSERT_EQ(cells.size(), 5u);
   std::ofstream(cells.front(), std::ios::trunc) << "{\"torn";
   std::ofstream(root_ / "part" / "cells" / "b0008-sl-quantum-s00.json.tmp.12345") << "garbage";
-  const auto resumed = run_pqrl("separation --json --quiet --config " + (root_ / "config.json").string() + " --out " +
-                                (root_ / "part").string());
+  const auto resumed =
+      run_pqrl("separation --json --quiet --config " + (root_ / "config.json").string() +
+               " --out " + (root_ / "part").string());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   const json summary = json::parse(resumed.out);
   EXPECT_EQ(summary.at("reused"), 4u);  // the torn cell is redone, the other four are not
@@ -107,9 +111,10 @@ TEST_F(SeparationCli, SigkilledRunResumesToTheSameResult) {
   run("full");
   // SIGKILL at an arbitrary moment (possibly mid-write); whatever was left, the resumed
   // run must end with exactly the uninterrupted results.
-  const std::string command = "timeout -s KILL 0.3 " + std::string(PQRL_CLI_PATH) + " separation --quiet --jobs 2 --config " +
-                              (root_ / "config.json").string() + " --out " + (root_ / "killed").string() +
-                              " >/dev/null 2>&1";
+  const std::string command = "timeout -s KILL 0.3 " + std::string(PQRL_CLI_PATH) +
+                              " separation --quiet --jobs 2 --config " +
+                              (root_ / "config.json").string() + " --out " +
+                              (root_ / "killed").string() + " >/dev/null 2>&1";
   (void)std::system(command.c_str());
   run("killed");
   EXPECT_EQ(results("killed").dump(), results("full").dump());
@@ -121,16 +126,19 @@ TEST_F(SeparationCli, ShardedAndMergedEqualsUnsharded) {
   run("s1", "--shard 1/3 --jobs 2");
   run("s2", "--shard 2/3");
   EXPECT_EQ(json::parse(slurp(root_ / "s1" / "results.json")).at("cells").size(), 16u);
-  const auto merged = run_pqrl("separation merge " + (root_ / "s0").string() + " " + (root_ / "s1").string() + " " +
-                               (root_ / "s2").string() + " --out " + (root_ / "merged").string());
+  const auto merged =
+      run_pqrl("separation merge " + (root_ / "s0").string() + " " + (root_ / "s1").string() + " " +
+               (root_ / "s2").string() + " --out " + (root_ / "merged").string());
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_EQ(merged.out, table);
   EXPECT_EQ(results("merged").dump(), results("full").dump());
   // Merging a directory of other settings is refused, naming it.
-  const auto other = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
-                              (root_ / "other").string() + " --master-seed 9 --bits 8 --envs sl --agents random --seeds 1");
+  const auto other = run_pqrl("separation --quiet --config " + (root_ / "config.json").string() +
+                              " --out " + (root_ / "other").string() +
+                              " --master-seed 9 --bits 8 --envs sl --agents random --seeds 1");
   ASSERT_EQ(other.exit_code, 0);
-  const auto refused = run_pqrl("separation merge " + (root_ / "s0").string() + " " + (root_ / "other").string());
+  const auto refused =
+      run_pqrl("separation merge " + (root_ / "s0").string() + " " + (root_ / "other").string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.err, HasSubstr("other settings"));
 }
@@ -170,7 +178,8 @@ TEST(SeparationCliInput, BadInputIsExitTwoNamingTheValue) {
   r = run_pqrl("separation --bits 8,4 --out /tmp/pqrl_never");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("bits 4"));
-  const auto dir = std::filesystem::temp_directory_path() / ("pqrl_sep_bad_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("pqrl_sep_bad_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "c.json") << R"({"sl": {"gama": 0.5}})";
   r = run_pqrl("separation --config " + (dir / "c.json").string() + " --out /tmp/pqrl_never");

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "learners/io/atomic_file.hpp"
+#include "pqrl/core/atomic_file.hpp"
 #include "tests/examples/cli_runner.hpp"
 
 namespace {
@@ -21,7 +21,8 @@ using ::testing::HasSubstr;
 struct Scratch {
   fs::path dir;
   explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("pqrl_train_test_" + name + "_" + std::to_string(::getpid()))) {
+      : dir(fs::temp_directory_path() /
+            ("pqrl_train_test_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -61,7 +62,8 @@ nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse
 
 TEST(TrainCommand, WritesCurveParamsAndProgress) {
   Scratch s("outputs");
-  const auto r = run_pqrl("train --env CartPole-v1 --model softmax --episodes 30 --seed 4 --json --out " + s / "run");
+  const auto r = run_pqrl(
+      "train --env CartPole-v1 --model softmax --episodes 30 --seed 4 --json --out " + s / "run");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary.at("episodes"), 30);
@@ -72,7 +74,8 @@ TEST(TrainCommand, WritesCurveParamsAndProgress) {
 
   const auto rows = read_csv(s / "run/curve.csv");
   ASSERT_EQ(rows.size(), 31u);
-  EXPECT_EQ(rows[0].cells, (std::vector<std::string>{"episode", "return", "length", "mean_last_10", "beta", "wall_seconds"}));
+  EXPECT_EQ(rows[0].cells, (std::vector<std::string>{"episode", "return", "length", "mean_last_10",
+                                                     "beta", "wall_seconds"}));
   double window = 0.0;
   for (std::size_t k = 1; k <= 30; ++k) {
     ASSERT_EQ(rows[k].cells.size(), 6u);
@@ -82,7 +85,8 @@ TEST(TrainCommand, WritesCurveParamsAndProgress) {
     EXPECT_LE(std::stod(rows[k].cells[2]), 500.0);
     window += std::stod(rows[k].cells[1]);
     if (k > 10) window -= std::stod(rows[k - 10].cells[1]);
-    EXPECT_NEAR(std::stod(rows[k].cells[3]), window / static_cast<double>(std::min<std::size_t>(k, 10)), 1e-9);
+    EXPECT_NEAR(std::stod(rows[k].cells[3]),
+                window / static_cast<double>(std::min<std::size_t>(k, 10)), 1e-9);
     EXPECT_EQ(rows[k].cells[4], "1");  // CartPole's final β is 1
   }
   EXPECT_EQ(summary.at("final_mean_last_10").get<double>(), std::stod(rows[30].cells[3]));
@@ -99,7 +103,8 @@ TEST(TrainCommand, WritesCurveParamsAndProgress) {
 
 TEST(TrainCommand, ResumeAfterKillEqualsTheUninterruptedRun) {
   Scratch s("resume");
-  const std::string common = "train --env CartPole-v1 --model softmax --episodes 60 --seed 9 --checkpoint-every 2 --quiet";
+  const std::string common =
+      "train --env CartPole-v1 --model softmax --episodes 60 --seed 9 --checkpoint-every 2 --quiet";
   ASSERT_EQ(run_pqrl(common + " --out " + s / "whole").exit_code, 0);
 
   // SIGKILL after batch 3: the checkpoint on disk is the one of batch 2.
@@ -124,9 +129,11 @@ TEST(TrainCommand, ResumeAfterKillEqualsTheUninterruptedRun) {
 
 TEST(TrainCommand, SameSeedSameCurveForAnyThreadCount) {
   Scratch s("seeds");
-  const std::string common = "train --env CognitiveRadio --qubits 3 --model softmax --episodes 20 --quiet";
+  const std::string common =
+      "train --env CognitiveRadio --qubits 3 --model softmax --episodes 20 --quiet";
   ASSERT_EQ(run_pqrl(common + " --seed 5 --out " + s / "a").exit_code, 0);
-  ASSERT_EQ(run_pqrl(common + " --seed 5 --threads 2 --batch-size 4 --out " + s / "b").exit_code, 0);
+  ASSERT_EQ(run_pqrl(common + " --seed 5 --threads 2 --batch-size 4 --out " + s / "b").exit_code,
+            0);
   ASSERT_EQ(run_pqrl(common + " --seed 5 --batch-size 4 --out " + s / "c").exit_code, 0);
   ASSERT_EQ(run_pqrl(common + " --seed 6 --out " + s / "d").exit_code, 0);
   EXPECT_EQ(curve_without_wall(s / "b/curve.csv"), curve_without_wall(s / "c/curve.csv"));
@@ -146,7 +153,8 @@ TEST(TrainCommand, DefaultsFollowTables2And3) {
   EXPECT_EQ(mc.at("trainer").at("final_beta"), 1.5);
   EXPECT_EQ(mc.at("trainer").at("batch_size"), 10);
   EXPECT_EQ(mc.at("trainer").at("baseline"), true);
-  EXPECT_EQ(mc.at("trainer").at("learning_rates"), (nlohmann::json{{"phi", 0.01}, {"w", 0.1}, {"lambda", 0.01}}));
+  EXPECT_EQ(mc.at("trainer").at("learning_rates"),
+            (nlohmann::json{{"phi", 0.01}, {"w", 0.1}, {"lambda", 0.01}}));
   EXPECT_EQ(mc.at("env").at("reward"), "height");
   EXPECT_EQ(mc.at("model").at("model").at("depth"), 6);
 
@@ -164,11 +172,14 @@ TEST(TrainCommand, DefaultsFollowTables2And3) {
 
   const auto radio = run_json("--env CognitiveRadio --qubits 5 --model softmax", "radio");
   EXPECT_EQ(radio.at("trainer").at("batch_size"), 1);
-  EXPECT_EQ(radio.at("trainer").at("learning_rates"), (nlohmann::json{{"phi", 0.01}, {"w", 0.1}, {"lambda", 0.1}}));
+  EXPECT_EQ(radio.at("trainer").at("learning_rates"),
+            (nlohmann::json{{"phi", 0.01}, {"w", 0.1}, {"lambda", 0.1}}));
   EXPECT_EQ(radio.at("env").at("channels"), 5);
   EXPECT_EQ(radio.at("model").at("model").at("qubits"), 5);
 
-  const auto over = run_json("--env Cliffwalk-PQC --model softmax --gamma 0.5 --lr w=0.2 --baseline on --final-beta 2", "over");
+  const auto over = run_json(
+      "--env Cliffwalk-PQC --model softmax --gamma 0.5 --lr w=0.2 --baseline on --final-beta 2",
+      "over");
   EXPECT_EQ(over.at("trainer").at("gamma"), 0.5);
   EXPECT_EQ(over.at("trainer").at("final_beta"), 2.0);
   EXPECT_EQ(over.at("trainer").at("baseline"), true);
@@ -179,10 +190,11 @@ TEST(TrainCommand, DefaultsFollowTables2And3) {
 TEST(TrainCommand, ModelFileTrainsLikeThePresetItDescribes) {
   Scratch s("modelfile");
   const std::string common = "train --env CartPole-v1 --episodes 20 --seed 3 --quiet";
-  ASSERT_EQ(run_pqrl(common + " --model cartpole-softmax --depth 1 --out " + s / "preset").exit_code, 0);
+  ASSERT_EQ(
+      run_pqrl(common + " --model cartpole-softmax --depth 1 --out " + s / "preset").exit_code, 0);
   const auto model = read_json(s / "preset/run.json").at("model").at("model");
   EXPECT_EQ(model.at("depth"), 1);
-  pqrl::learners::io::write_file_atomically(s.dir / "model.json", model.dump());
+  pqrl::write_file_atomically(s.dir / "model.json", model.dump());
   const auto r = run_pqrl(common + " --json --model " + s / "model.json" + " --out " + s / "file");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out).at("num_parameters"), 31);
@@ -192,14 +204,18 @@ TEST(TrainCommand, ModelFileTrainsLikeThePresetItDescribes) {
 
 TEST(TrainCommand, DnnShapeOptions) {
   Scratch s("dnn");
-  const auto r = run_pqrl("train --env CartPole-v1 --model dnn --hidden 8 --activation tanh --episodes 10 --quiet --json --out " +
-                          s / "run");
+  const auto r = run_pqrl(
+      "train --env CartPole-v1 --model dnn --hidden 8 --activation tanh --episodes 10 --quiet "
+      "--json --out " +
+      s / "run");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // (4 + 1)·8 + (8 + 1)·2 weights and biases.
   EXPECT_EQ(nlohmann::json::parse(r.out).at("num_parameters"), 58);
   EXPECT_EQ(read_json(s / "run/params.json").at("weights").size(), 58u);
   EXPECT_EQ(read_json(s / "run/run.json").at("model").at("activation"), "tanh");
-  const auto bad = run_pqrl("train --env CartPole-v1 --model dnn --activation sigmoid --episodes 1 --quiet --out " + s / "x");
+  const auto bad = run_pqrl(
+      "train --env CartPole-v1 --model dnn --activation sigmoid --episodes 1 --quiet --out " +
+      s / "x");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("unknown activation 'sigmoid'"));
 }
@@ -215,7 +231,8 @@ TEST(TrainCommand, BadInputIsExitTwoWithOneLine) {
   expect_bad("--env Pong-v5 --model softmax", "unknown environment 'Pong-v5'");
   expect_bad("--env CartPole-v1 --model nonsense", "--model 'nonsense' is neither a preset");
   expect_bad("--env CartPole-v1 --model softmax --lr weights=0.1", "no parameter group 'weights'");
-  expect_bad("--env CartPole-v1 --model softmax --reward height", "--reward applies to MountainCar-v0 only");
+  expect_bad("--env CartPole-v1 --model softmax --reward height",
+             "--reward applies to MountainCar-v0 only");
   expect_bad("--env SL-PQC --model raw", "no RAW-PQC preset for SL-PQC");
   expect_bad("--env CartPole-v1 --model softmax --gamma 2", "gamma 2 outside [0, 1]");
   expect_bad("--model softmax", "--env and --model are required");

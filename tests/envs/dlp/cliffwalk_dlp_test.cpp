@@ -1,4 +1,4 @@
-#include "envs/dlp/cliffwalk_dlp.hpp"
+#include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/envs/dlp/cliffwalk_value.hpp"
 #include "tests/envs/dlp/dlp_test_groups.hpp"
 
 namespace {

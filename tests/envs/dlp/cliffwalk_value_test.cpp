@@ -1,4 +1,4 @@
-#include "envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/envs/dlp/cliffwalk_value.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "envs/dlp/cliffwalk_dlp.hpp"
+#include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 #include "tests/envs/dlp/dlp_test_groups.hpp"
 
 namespace {
@@ -36,11 +36,14 @@ TEST(CliffwalkBounds, PublishedConstants) {
   EXPECT_NEAR(envs::cliffwalk_lower_bound(0.99, 0.9), -0.1, 1e-12);
   EXPECT_DOUBLE_EQ(envs::cliffwalk_upper_bound(1.0, 0.9, 0.86), 0.0);
   // g is increasing in x and decreasing in δ (the proof's (i) and (ii)).
-  EXPECT_LT(envs::cliffwalk_hardness_gap(0.4, 0.86, 0.9), envs::cliffwalk_hardness_gap(0.51, 0.86, 0.9));
-  EXPECT_LT(envs::cliffwalk_hardness_gap(0.51, 0.95, 0.9), envs::cliffwalk_hardness_gap(0.51, 0.86, 0.9));
+  EXPECT_LT(envs::cliffwalk_hardness_gap(0.4, 0.86, 0.9),
+            envs::cliffwalk_hardness_gap(0.51, 0.86, 0.9));
+  EXPECT_LT(envs::cliffwalk_hardness_gap(0.51, 0.95, 0.9),
+            envs::cliffwalk_hardness_gap(0.51, 0.86, 0.9));
   // (iii) g(0.51, 0.86, γ) increases in γ on [0, 1).
   for (double gamma = 0.0; gamma < 0.99; gamma += 0.01) {
-    EXPECT_LT(envs::cliffwalk_hardness_gap(0.51, 0.86, gamma), envs::cliffwalk_hardness_gap(0.51, 0.86, gamma + 0.01));
+    EXPECT_LT(envs::cliffwalk_hardness_gap(0.51, 0.86, gamma),
+              envs::cliffwalk_hardness_gap(0.51, 0.86, gamma + 0.01));
   }
 }
 
@@ -61,7 +64,8 @@ TEST(CliffwalkExactValue, RandomAndOptimalPoliciesMatchClosedForms) {
   for (double gamma : {0.0, 0.5, 0.9}) {
     for (double delta : {0.0, 0.3, 0.86, 1.0}) {
       const std::vector<double> random(100, 0.5), optimal(100, 1.0);
-      EXPECT_NEAR(envs::cliffwalk_exact_values(random, gamma, delta).initial_value, -1.0 / (2.0 - gamma), 1e-12);
+      EXPECT_NEAR(envs::cliffwalk_exact_values(random, gamma, delta).initial_value,
+                  -1.0 / (2.0 - gamma), 1e-12);
       EXPECT_NEAR(envs::cliffwalk_exact_values(optimal, gamma, delta).initial_value, 0.0, 1e-12);
     }
   }
@@ -75,11 +79,13 @@ TEST(CliffwalkExactValue, CycleSolveEqualsDenseLuSolve) {
     const auto fast = envs::cliffwalk_exact_values(pi, 0.9, delta);
     const auto dense = envs::cliffwalk_exact_values_dense(pi, 0.9, delta);
     ASSERT_EQ(fast.values.size(), dense.values.size());
-    for (std::size_t i = 0; i < fast.values.size(); ++i) EXPECT_NEAR(fast.values[i], dense.values[i], 1e-11);
+    for (std::size_t i = 0; i < fast.values.size(); ++i)
+      EXPECT_NEAR(fast.values[i], dense.values[i], 1e-11);
     // Eq. (11) itself, state by state.
     for (std::size_t i = 0; i < pi.size(); ++i) {
       const double next = fast.values[(i + 1) % pi.size()];
-      const double rhs = pi[i] * 0.9 * ((1 - delta) * next + delta * fast.initial_value) - (1 - pi[i]);
+      const double rhs =
+          pi[i] * 0.9 * ((1 - delta) * next + delta * fast.initial_value) - (1 - pi[i]);
       EXPECT_NEAR(fast.values[i], rhs, 1e-12);
     }
   }
@@ -107,7 +113,8 @@ TEST(CliffwalkExactValue, BoundsBracketExactValueWhichMatchesMonteCarlo) {
   const double gamma = 0.9;
   for (double delta : {0.3, 0.86}) {
     const auto exact = envs::cliffwalk_exact_values(pi, gamma, delta);
-    EXPECT_LE(exact.initial_value, envs::cliffwalk_upper_bound(exact.accuracy, gamma, delta) + 1e-12);
+    EXPECT_LE(exact.initial_value,
+              envs::cliffwalk_upper_bound(exact.accuracy, gamma, delta) + 1e-12);
     EXPECT_GE(exact.initial_value, envs::cliffwalk_lower_bound(exact.accuracy, gamma) - 1e-12);
 
     envs::CliffwalkDlpConfig config;
@@ -123,7 +130,8 @@ TEST(CliffwalkExactValue, BoundsBracketExactValueWhichMatchesMonteCarlo) {
       double ret = 0.0, discount = 1.0;
       for (;;) {
         const long x = NTL::conv<long>(obs.x);
-        const int action = pqrl::bernoulli(agent, prob_plus(x)) ? envs::action_plus_one : envs::action_minus_one;
+        const int action =
+            pqrl::bernoulli(agent, prob_plus(x)) ? envs::action_plus_one : envs::action_minus_one;
         const auto step = env.step(action);
         ret += discount * step.reward;
         discount *= gamma;

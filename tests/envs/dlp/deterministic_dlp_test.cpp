@@ -1,4 +1,4 @@
-#include "envs/dlp/deterministic_dlp.hpp"
+#include "pqrl/envs/dlp/deterministic_dlp.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -2,11 +2,11 @@
 // Groups and concepts shared by the DLP-environment tests.
 #include <cstdint>
 
-#include "dlp/bigint.hpp"
-#include "dlp/concept.hpp"
-#include "dlp/group.hpp"
-#include "dlp/primes.hpp"
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primes.hpp"
 
 namespace pqrl::testing {
 
@@ -16,7 +16,6 @@ struct SmallGroup {
   dlp::BigInt g;
   explicit SmallGroup(long p) : group(dlp::BigInt(p)), g(group.smallest_generator()) {}
 };
-
 
 struct LargeGroup {
   dlp::Group group;

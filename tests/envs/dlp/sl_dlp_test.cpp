@@ -1,4 +1,4 @@
-#include "envs/dlp/sl_dlp.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -25,7 +25,8 @@ TEST(SlDlp, RewardIsPlusOneExactlyForTheBruteForceLabel) {
     const auto obs = env.reset();
     EXPECT_EQ(obs.label, 0) << "SL-DLP must not show labels";
     const int correct = truth.label(obs.x);
-    const int action = episode % 2 == 0 ? pqrl::envs::action_of_label(correct) : pqrl::envs::action_of_label(-correct);
+    const int action = episode % 2 == 0 ? pqrl::envs::action_of_label(correct)
+                                        : pqrl::envs::action_of_label(-correct);
     const auto step = env.step(action);
     EXPECT_EQ(step.reward, episode % 2 == 0 ? 1.0 : -1.0);
     EXPECT_TRUE(step.terminated);  // H = 1

@@ -1,6 +1,6 @@
 // Classical baselines and the data they can collect, on tiny instances (p < 100)
 // whose labels the test double computes by brute force.
-#include "learners/agents/classical_baselines.hpp"
+#include "pqrl/learners/agents/classical_baselines.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "learners/agents/collect.hpp"
+#include "pqrl/learners/agents/collect.hpp"
 #include "tests/learners/agents/tiny_dlp_env.hpp"
 
 namespace {
@@ -133,7 +133,12 @@ TEST(TabularAgent, DeterministicTestStateSeenInTheChainIsAnsweredRight) {
   // whose test state is new: the memoriser is right on the first, random on the second.
   bool found_repeat = false, found_new = false;
   for (std::uint64_t seed = 1; seed < 400 && !(found_repeat && found_new); ++seed) {
-    TinyDlpEnv env({.kind = TinyKind::deterministic, .p = 23, .g = 5, .s = 4, .chain = 6, .instance_seed = seed});
+    TinyDlpEnv env({.kind = TinyKind::deterministic,
+                    .p = 23,
+                    .g = 5,
+                    .s = 4,
+                    .chain = 6,
+                    .instance_seed = seed});
     const auto& chain = env.chain();
     const std::uint64_t test = chain.back();
     const bool repeat = std::find(chain.begin(), chain.end() - 1, test) != chain.end() - 1;
@@ -198,7 +203,16 @@ TEST(LinearAgent, LearnsTheParityBitWhenLabelsFollowIt) {
   agents::LinearAgent agent;
   Rng rng(0);
   agent.learn(env, 0, rng);
-  show(agent, {{1, +1}, {3, +1}, {9, +1}, {17, +1}, {33, +1}, {2, -1}, {4, -1}, {10, -1}, {18, -1}, {34, -1}});
+  show(agent, {{1, +1},
+               {3, +1},
+               {9, +1},
+               {17, +1},
+               {33, +1},
+               {2, -1},
+               {4, -1},
+               {10, -1},
+               {18, -1},
+               {34, -1}});
   for (std::uint64_t x = 1; x < 83; ++x) {
     EXPECT_EQ(agent.probability_plus_one({from_u64(x), 0}), x % 2 == 1 ? 1.0 : 0.0) << x;
   }

@@ -2,10 +2,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dlp/group.hpp"
-#include "learners/agents/dlp_solver_agent.hpp"
-#include "learners/agents/dnn_agent.hpp"
-#include "learners/agents/evaluation.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/learners/agents/dlp_solver_agent.hpp"
+#include "pqrl/learners/agents/dnn_agent.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 #include "tests/learners/agents/tiny_dlp_env.hpp"
 
 namespace {
@@ -35,12 +35,14 @@ TEST(FitHalfInterval, HandExamples) {
 
 TEST(DlpSolverAgent, SolvesSmallPAndLabelsNearlyEverything) {
   TinyDlpEnv env({.kind = TinyKind::sl, .p = 83, .g = 2, .s = 61});
-  agents::DlpSolverAgent agent(pqrl::dlp::Group(from_u64(83)), from_u64(2), {.max_group_operations = 1u << 16, .train_size = 64});
+  agents::DlpSolverAgent agent(pqrl::dlp::Group(from_u64(83)), from_u64(2),
+                               {.max_group_operations = 1u << 16, .train_size = 64});
   Rng rng(3);
   agent.learn(env, 400, rng);
   EXPECT_EQ(env.log_reads(), 0u);  // it computed the logs itself
   int right = 0;
-  for (std::uint64_t x = 1; x < 83; ++x) right += (*agent.probability_plus_one({from_u64(x), 0}) == 1.0) == (env.label(x) > 0);
+  for (std::uint64_t x = 1; x < 83; ++x)
+    right += (*agent.probability_plus_one({from_u64(x), 0}) == 1.0) == (env.label(x) > 0);
   // 64 distinct training logs leave s' at most a few steps from s (gaps of 82/64 on average).
   EXPECT_GE(right, 78);
   EXPECT_EQ(agent.describe()["gave_up"], false);
@@ -49,26 +51,37 @@ TEST(DlpSolverAgent, SolvesSmallPAndLabelsNearlyEverything) {
 TEST(DlpSolverAgent, GivesUpAfterEightFailedLogsAndActsAtRandom) {
   TinyDlpEnv env({.kind = TinyKind::sl, .p = 83, .g = 2, .s = 61});
   // One group operation cannot solve any log of a nontrivial element.
-  agents::DlpSolverAgent agent(pqrl::dlp::Group(from_u64(83)), from_u64(2), {.max_group_operations = 1, .train_size = 64});
+  agents::DlpSolverAgent agent(pqrl::dlp::Group(from_u64(83)), from_u64(2),
+                               {.max_group_operations = 1, .train_size = 64});
   Rng rng(3);
   agent.learn(env, 400, rng);
   const auto info = agent.describe();
   EXPECT_EQ(info["gave_up"], true);
   EXPECT_LE(info["logs_attempted"].get<int>(), 8);
   EXPECT_EQ(agent.probability_plus_one({from_u64(5), 0}), 0.5);
-  EXPECT_THROW(agents::DlpSolverAgent(pqrl::dlp::Group(from_u64(83)), from_u64(2), {.max_group_operations = 0}),
+  EXPECT_THROW(agents::DlpSolverAgent(pqrl::dlp::Group(from_u64(83)), from_u64(2),
+                                      {.max_group_operations = 0}),
                std::invalid_argument);
-  EXPECT_THROW(agents::DlpSolverAgent(pqrl::dlp::Group(from_u64(83)), from_u64(4), {}), std::domain_error);
+  EXPECT_THROW(agents::DlpSolverAgent(pqrl::dlp::Group(from_u64(83)), from_u64(4), {}),
+               std::domain_error);
 }
 
 TEST(DlpSolverAgent, DeterministicChainIsEnough) {
   int wins = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    TinyDlpEnv env({.kind = TinyKind::deterministic, .p = 83, .g = 2, .s = 17, .gamma = 1.0, .chain = 300, .instance_seed = seed});
-    agents::DlpSolverAgent agent(pqrl::dlp::Group(from_u64(83)), from_u64(2), {.max_group_operations = 1u << 16, .train_size = 300});
+    TinyDlpEnv env({.kind = TinyKind::deterministic,
+                    .p = 83,
+                    .g = 2,
+                    .s = 17,
+                    .gamma = 1.0,
+                    .chain = 300,
+                    .instance_seed = seed});
+    agents::DlpSolverAgent agent(pqrl::dlp::Group(from_u64(83)), from_u64(2),
+                                 {.max_group_operations = 1u << 16, .train_size = 300});
     Rng rng(seed);
     agent.learn(env, 0, rng);
-    wins += agents::evaluate_agent(agent, env, {.episodes = 1, .max_steps = 1000}, rng).returns.front() == 1.0;
+    wins += agents::evaluate_agent(agent, env, {.episodes = 1, .max_steps = 1000}, rng)
+                .returns.front() == 1.0;
   }
   // 300 chain states cover all 82 (miss probability < 82·(81/82)^300 ≈ 2%), so s' ∈ {s}:
   // every test state is labelled right except with a chance of a missed boundary state.
@@ -112,7 +125,8 @@ TEST(DnnAgent, StatesItsSoftmaxAndSpendsExactlyItsBudget) {
   EXPECT_GT(plus, 0.0);
   EXPECT_LT(plus, 1.0);
   int count = 0;
-  for (int i = 0; i < 4000; ++i) count += agent.act({from_u64(4), 0}, rng) == pqrl::envs::action_plus_one;
+  for (int i = 0; i < 4000; ++i)
+    count += agent.act({from_u64(4), 0}, rng) == pqrl::envs::action_plus_one;
   EXPECT_NEAR(count / 4000.0, plus, 5 * std::sqrt(plus * (1 - plus) / 4000));
 }
 

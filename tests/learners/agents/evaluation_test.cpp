@@ -1,6 +1,6 @@
 // Evaluation: confidence intervals against published values, and Monte-Carlo
 // estimates from the environment against the exact value of Eq. (11).
-#include "learners/agents/evaluation.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "envs/dlp/cliffwalk_value.hpp"
-#include "learners/agents/classical_baselines.hpp"
+#include "pqrl/envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/learners/agents/classical_baselines.hpp"
 #include "tests/learners/agents/tiny_dlp_env.hpp"
 
 namespace {
@@ -43,16 +43,20 @@ TEST(WilsonCi95, PublishedIntervals) {
 TEST(EvaluateAgent, MonteCarloCliffwalkValueMatchesTheExactOne) {
   // A memoriser that saw part of the cliff: π ∈ {0, 1/2, 1}; its exact value lies
   // strictly between V_rand and 0, and the environment's Monte-Carlo estimate covers it.
-  TinyDlpEnv env({.kind = TinyKind::cliffwalk, .p = 83, .g = 2, .s = 30, .gamma = 0.9, .delta = 0.5});
+  TinyDlpEnv env(
+      {.kind = TinyKind::cliffwalk, .p = 83, .g = 2, .s = 30, .gamma = 0.9, .delta = 0.5});
   agents::TabularAgent agent;
   Rng rng(5);
   agent.learn(env, 40, rng);
-  const auto correct = agents::correct_probabilities(agent, 83, [&](std::uint64_t x) { return env.label(x); });
+  const auto correct =
+      agents::correct_probabilities(agent, 83, [&](std::uint64_t x) { return env.label(x); });
   const double exact = pqrl::envs::cliffwalk_exact_values(correct, 0.9, 0.5).initial_value;
   EXPECT_GT(exact, -1.0 / 1.1 + 0.05);
   EXPECT_LT(exact, -0.05);
-  const auto evaluation = agents::evaluate_agent(agent, env, {.episodes = 20000, .max_steps = 300}, rng);
-  EXPECT_NEAR(evaluation.value.mean, exact, 1.5 * evaluation.value.half_width);  // ≈ 3 standard errors
+  const auto evaluation =
+      agents::evaluate_agent(agent, env, {.episodes = 20000, .max_steps = 300}, rng);
+  EXPECT_NEAR(evaluation.value.mean, exact,
+              1.5 * evaluation.value.half_width);  // ≈ 3 standard errors
   // Accuracy from first steps (uniform states) against the exact mean of π(i).
   double acc = 0;
   for (double c : correct) acc += c;
@@ -73,10 +77,12 @@ TEST(EvaluateAgent, SlValueIsTwiceTheAccuracyMinusOne) {
 
 TEST(EvaluateAgent, DeterministicMemoriserWithTheWholeGroupInTheChainScoresOne) {
   // A chain of 400 states over 22 elements holds every state w.h.p. (miss < 22·(21/22)^400).
-  TinyDlpEnv env({.kind = TinyKind::deterministic, .p = 23, .g = 5, .s = 7, .gamma = 1.0, .chain = 400});
+  TinyDlpEnv env(
+      {.kind = TinyKind::deterministic, .p = 23, .g = 5, .s = 7, .gamma = 1.0, .chain = 400});
   agents::TabularAgent agent;
   Rng rng(8);
-  const auto evaluation = agents::evaluate_agent(agent, env, {.episodes = 3, .max_steps = 1000}, rng);
+  const auto evaluation =
+      agents::evaluate_agent(agent, env, {.episodes = 3, .max_steps = 1000}, rng);
   EXPECT_EQ(evaluation.returns, (std::vector<double>{1.0, 1.0, 1.0}));
   EXPECT_EQ(evaluation.accuracy->mean, 1.0);
 }
@@ -84,15 +90,24 @@ TEST(EvaluateAgent, DeterministicMemoriserWithTheWholeGroupInTheChainScoresOne) 
 TEST(EvaluateAgent, DeterministicLimboKeepsAWrongAgentAtZero) {
   // An always-"+1" agent on an instance whose test label is −1 falls into limbo and stays.
   for (std::uint64_t seed = 1; seed < 50; ++seed) {
-    TinyDlpEnv env({.kind = TinyKind::deterministic, .p = 23, .g = 5, .s = 7, .gamma = 1.0, .chain = 3, .instance_seed = seed});
+    TinyDlpEnv env({.kind = TinyKind::deterministic,
+                    .p = 23,
+                    .g = 5,
+                    .s = 7,
+                    .gamma = 1.0,
+                    .chain = 3,
+                    .instance_seed = seed});
     if (env.label(env.chain().back()) != -1) continue;
     struct AlwaysPlus final : agents::Agent {
       std::string name() const override { return "plus"; }
       void learn(pqrl::envs::DlpEnv&, std::uint64_t, Rng&) override {}
-      int act(const pqrl::envs::DlpObservation&, Rng&) override { return pqrl::envs::action_plus_one; }
+      int act(const pqrl::envs::DlpObservation&, Rng&) override {
+        return pqrl::envs::action_plus_one;
+      }
     } plus;
     Rng rng(1);
-    const auto evaluation = agents::evaluate_agent(plus, env, {.episodes = 3, .max_steps = 100}, rng);
+    const auto evaluation =
+        agents::evaluate_agent(plus, env, {.episodes = 3, .max_steps = 100}, rng);
     EXPECT_EQ(evaluation.returns, (std::vector<double>{0.0, 0.0, 0.0}));
     // Only the first episode reached the test state; later ones sat in limbo.
     EXPECT_EQ(evaluation.accuracy->samples, 1u);

@@ -1,11 +1,11 @@
 // The bounds printed beside measured values and the violation flag.
-#include "learners/agents/lemma_checks.hpp"
+#include "pqrl/learners/agents/lemma_checks.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "learners/agents/evaluation.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 
 namespace {
 
@@ -15,8 +15,10 @@ using agents::EnvKind;
 
 agents::MeanCi ci(double mean, double half) { return {mean, half, mean - half, mean + half, 100}; }
 
-const agents::BoundCheck* find(const std::vector<agents::BoundCheck>& checks, const std::string& name) {
-  auto it = std::find_if(checks.begin(), checks.end(), [&](const auto& c) { return c.name == name; });
+const agents::BoundCheck* find(const std::vector<agents::BoundCheck>& checks,
+                               const std::string& name) {
+  auto it =
+      std::find_if(checks.begin(), checks.end(), [&](const auto& c) { return c.name == name; });
   return it == checks.end() ? nullptr : &*it;
 }
 
@@ -119,7 +121,8 @@ TEST(LemmaChecks, DlpSolverIsJudgedByTheHardnessOfItsInstance) {
   checks = agents::lemma_checks(in);
   EXPECT_EQ(find(checks, "lemma6.dlp_solver"), nullptr);
   ASSERT_NE(find(checks, "lemma6.classical"), nullptr);
-  EXPECT_TRUE(find(checks, "lemma6.classical")->violated);  // V = 1 on a hard instance would break it
+  EXPECT_TRUE(
+      find(checks, "lemma6.classical")->violated);  // V = 1 on a hard instance would break it
 }
 
 }  // namespace

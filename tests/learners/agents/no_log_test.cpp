@@ -8,12 +8,12 @@
 #include <memory>
 #include <type_traits>
 
-#include "dlp/group.hpp"
-#include "learners/agents/classical_baselines.hpp"
-#include "learners/agents/dlp_solver_agent.hpp"
-#include "learners/agents/dnn_agent.hpp"
-#include "learners/agents/evaluation.hpp"
-#include "learners/agents/quantum_agents.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/learners/agents/classical_baselines.hpp"
+#include "pqrl/learners/agents/dlp_solver_agent.hpp"
+#include "pqrl/learners/agents/dnn_agent.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
+#include "pqrl/learners/agents/quantum_agents.hpp"
 #include "tests/learners/agents/tiny_dlp_env.hpp"
 
 namespace {
@@ -40,15 +40,19 @@ std::vector<std::unique_ptr<agents::Agent>> classical_agents() {
   list.push_back(std::make_unique<agents::NearestNeighbourAgent>());
   list.push_back(std::make_unique<agents::LinearAgent>());
   list.push_back(std::make_unique<agents::DnnAgent>(agents::DnnAgentConfig{{8}, 0.01, 10, 1}));
-  list.push_back(std::make_unique<agents::DlpSolverAgent>(pqrl::dlp::Group(from_u64(83)), from_u64(2),
-                                                          agents::DlpSolverConfig{1u << 16, 32, 0}));
+  list.push_back(std::make_unique<agents::DlpSolverAgent>(
+      pqrl::dlp::Group(from_u64(83)), from_u64(2), agents::DlpSolverConfig{1u << 16, 32, 0}));
   return list;
 }
 
 TEST(NoLog, ClassicalBaselinesNeverReadTheLogRecord) {
   for (auto kind : {TinyKind::sl, TinyKind::cliffwalk, TinyKind::deterministic}) {
     for (auto& agent : classical_agents()) {
-      TinyDlpEnv env({.kind = kind, .p = 83, .g = 2, .s = 30, .gamma = kind == TinyKind::deterministic ? 1.0 : 0.9,
+      TinyDlpEnv env({.kind = kind,
+                      .p = 83,
+                      .g = 2,
+                      .s = 30,
+                      .gamma = kind == TinyKind::deterministic ? 1.0 : 0.9,
                       .chain = 40});
       Rng rng(1);
       agents::BudgetedEnv budgeted(env, 200);
@@ -61,7 +65,8 @@ TEST(NoLog, ClassicalBaselinesNeverReadTheLogRecord) {
 
 TEST(NoLog, TheQuantumAgentReadsItThroughItsOracle) {
   TinyDlpEnv env({.kind = TinyKind::sl, .p = 83, .g = 2, .s = 30});
-  auto oracle = std::make_unique<pqrl::learners::svm::SimulationOracle>(pqrl::dlp::Group(from_u64(83)), from_u64(2));
+  auto oracle = std::make_unique<pqrl::learners::svm::SimulationOracle>(
+      pqrl::dlp::Group(from_u64(83)), from_u64(2));
   oracle->attach_environment(env);
   agents::QuantumAgent agent(std::move(oracle), {.train_size = 30, .votes = 1, .k = 1});
   Rng rng(1);

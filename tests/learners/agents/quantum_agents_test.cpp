@@ -3,15 +3,15 @@
 // m_k = ceil(2/√2) = 2), h_{s'} says +1 exactly on logs s' … s'+9, while f_s is +1 on
 // s … s+10. So h_s errs on one state (log s+10), h_{s+1} on one (log s), every other
 // candidate on at least three: argmin over a set holding every state picks s or s+1.
-#include "learners/agents/quantum_agents.hpp"
+#include "pqrl/learners/agents/quantum_agents.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "dlp/group.hpp"
-#include "learners/agents/evaluation.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 #include "tests/learners/agents/tiny_dlp_env.hpp"
 
 namespace {
@@ -55,17 +55,24 @@ TEST(QuantumAgent, RejectsBadConfigs) {
 TEST(QuantumAgent, DeterministicChainCoveringTheGroupGivesSPrimeSOrSPlusOne) {
   // p = 23, g = 5, s = 4; three segments of 200 chain states each.
   for (std::uint64_t seed : {1, 2, 3}) {
-    TinyDlpEnv env({.kind = TinyKind::deterministic, .p = 23, .g = 5, .s = 4, .gamma = 1.0, .chain = 600,
+    TinyDlpEnv env({.kind = TinyKind::deterministic,
+                    .p = 23,
+                    .g = 5,
+                    .s = 4,
+                    .gamma = 1.0,
+                    .chain = 600,
                     .instance_seed = seed});
     // Every segment must hold every one of the 22 states for the hand fact to apply.
     for (int m = 0; m < 3; ++m) {
-      std::set<std::uint64_t> seen(env.chain().begin() + 200 * m, env.chain().begin() + 200 * (m + 1));
+      std::set<std::uint64_t> seen(env.chain().begin() + 200 * m,
+                                   env.chain().begin() + 200 * (m + 1));
       ASSERT_EQ(seen.size(), 22u) << "seed " << seed << " segment " << m;
     }
     auto agent = make_agent(env, 23, 5, {.train_size = 200, .votes = 3, .k = 1});
     Rng rng(seed);
     agent->learn(env, 0, rng);
-    const auto evaluation = agents::evaluate_agent(*agent, env, {.episodes = 1, .max_steps = 1000}, rng);
+    const auto evaluation =
+        agents::evaluate_agent(*agent, env, {.episodes = 1, .max_steps = 1000}, rng);
     ASSERT_EQ(agent->classifiers().size(), 3u);
     for (const auto& c : agent->classifiers()) {
       const auto s_prime = to_u64(c.s_prime());
@@ -108,7 +115,8 @@ TEST(QuantumAgent, SlAgentIsNearOptimalAndReadsLogsOnlyThroughItsOracle) {
 TEST(QuantumAgent, ShotNoiseProbabilityMatchesActingFrequency) {
   // Few shots make boundary decisions random; the stated π(+1|x) must be the law of act().
   TinyDlpEnv env({.kind = TinyKind::sl, .p = 83, .g = 2, .s = 50});
-  auto agent = make_agent(env, 83, 2, {.train_size = 200, .votes = 3, .k = 3, .noise = {svm::NoiseKind::shots, 6}});
+  auto agent = make_agent(
+      env, 83, 2, {.train_size = 200, .votes = 3, .k = 3, .noise = {svm::NoiseKind::shots, 6}});
   Rng rng(4);
   agent->learn(env, 600, rng);
   int checked = 0;
@@ -118,7 +126,8 @@ TEST(QuantumAgent, ShotNoiseProbabilityMatchesActingFrequency) {
     ++checked;
     const int trials = 4000;
     int count = 0;
-    for (int i = 0; i < trials; ++i) count += agent->act({from_u64(x), 0}, rng) == pqrl::envs::action_plus_one;
+    for (int i = 0; i < trials; ++i)
+      count += agent->act({from_u64(x), 0}, rng) == pqrl::envs::action_plus_one;
     const double sd = std::sqrt(plus * (1 - plus) / trials);
     EXPECT_NEAR(count / static_cast<double>(trials), plus, 5 * sd) << "x = " << x;
   }
@@ -126,14 +135,16 @@ TEST(QuantumAgent, ShotNoiseProbabilityMatchesActingFrequency) {
 }
 
 TEST(QuantumAgent, CliffwalkTrainsOnDistinctStates) {
-  TinyDlpEnv env({.kind = TinyKind::cliffwalk, .p = 83, .g = 2, .s = 20, .gamma = 0.9, .delta = 0.9});
+  TinyDlpEnv env(
+      {.kind = TinyKind::cliffwalk, .p = 83, .g = 2, .s = 20, .gamma = 0.9, .delta = 0.9});
   auto agent = make_agent(env, 83, 2, {.train_size = 20, .votes = 3, .k = 1});
   Rng rng(5);
   agent->learn(env, 2000, rng);
   const auto info = agent->describe();
   // 60 distinct states wanted, 82 exist: three segments of 20 distinct states each.
   EXPECT_EQ(info["segment_sizes"], (std::vector<std::size_t>{20, 20, 20}));
-  const auto evaluation = agents::evaluate_agent(*agent, env, {.episodes = 300, .max_steps = 100}, rng);
+  const auto evaluation =
+      agents::evaluate_agent(*agent, env, {.episodes = 300, .max_steps = 100}, rng);
   EXPECT_GT(evaluation.accuracy->mean, 0.9);
 }
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "dlp/bigint.hpp"
-#include "dlp/random.hpp"
-#include "envs/dlp_env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/dlp/bigint.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
 
 namespace pqrl::testing {
 
@@ -25,15 +25,16 @@ struct TinyConfig {
   std::uint64_t g = 5;
   std::uint64_t s = 3;
   double gamma = 0.9;
-  double delta = 0.9;   // Cliffwalk slip probability
-  int horizon = 1;      // SL episode length
-  int chain = 8;        // Deterministic-DLP training states k
+  double delta = 0.9;  // Cliffwalk slip probability
+  int horizon = 1;     // SL episode length
+  int chain = 8;       // Deterministic-DLP training states k
   std::uint64_t instance_seed = 1;
 };
 
 class TinyDlpEnv final : public envs::DlpEnv {
  public:
-  explicit TinyDlpEnv(TinyConfig config) : c_(config), p_(dlp::from_u64(config.p)), g_(dlp::from_u64(config.g)), rng_(0) {
+  explicit TinyDlpEnv(TinyConfig config)
+      : c_(config), p_(dlp::from_u64(config.p)), g_(dlp::from_u64(config.g)), rng_(0) {
     log_.assign(c_.p, 0);
     pow_.assign(c_.p - 1, 0);
     std::uint64_t x = 1;
@@ -54,9 +55,12 @@ class TinyDlpEnv final : public envs::DlpEnv {
 
   std::string id() const override {
     switch (c_.kind) {
-      case TinyKind::sl: return "SL-DLP";
-      case TinyKind::cliffwalk: return "Cliffwalk-DLP";
-      case TinyKind::deterministic: return "Deterministic-DLP";
+      case TinyKind::sl:
+        return "SL-DLP";
+      case TinyKind::cliffwalk:
+        return "Cliffwalk-DLP";
+      case TinyKind::deterministic:
+        return "Deterministic-DLP";
     }
     return "";
   }
@@ -82,8 +86,12 @@ class TinyDlpEnv final : public envs::DlpEnv {
     t_ = 0;
     active_ = true;
     switch (c_.kind) {
-      case TinyKind::sl: state_ = draw(); break;
-      case TinyKind::cliffwalk: state_ = draw(); break;
+      case TinyKind::sl:
+        state_ = draw();
+        break;
+      case TinyKind::cliffwalk:
+        state_ = draw();
+        break;
       case TinyKind::deterministic:
         if (position_ != limbo) position_ = 0;  // memory across episodes: limbo stays limbo
         break;
@@ -92,7 +100,7 @@ class TinyDlpEnv final : public envs::DlpEnv {
   }
 
   envs::DlpStepResult step(int action) override {
-    if (!active_) throw std::logic_error("TinyDlpEnv::step: no active episode");
+    if (!active_) throw std::logic_error("TinyDlpEnv: no active episode");
     const int chosen = envs::label_of_action(action);
     envs::DlpStepResult r;
     ++t_;

@@ -1,10 +1,10 @@
 // The experiment's config (strict JSON, round trip), grid order, seeds and shards.
-#include "learners/experiment/config.hpp"
+#include "pqrl/learners/experiment/config.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "learners/experiment/runner.hpp"
+#include "pqrl/learners/experiment/runner.hpp"
 
 namespace {
 
@@ -15,7 +15,8 @@ TEST(ExperimentConfig, JsonRoundTripAndDefaults) {
   const auto config = experiment::default_config();
   const auto back = experiment::config_from_json(experiment::to_json(config));
   EXPECT_EQ(experiment::to_json(back).dump(), experiment::to_json(config).dump());
-  const auto partial = experiment::config_from_json(nlohmann::json::parse(R"({"bits": [8], "sl": {"horizon": 3}})"));
+  const auto partial =
+      experiment::config_from_json(nlohmann::json::parse(R"({"bits": [8], "sl": {"horizon": 3}})"));
   EXPECT_EQ(partial.bits, (std::vector<long>{8}));
   EXPECT_EQ(partial.sl.horizon, 3);
   EXPECT_EQ(partial.cliffwalk.delta, config.cliffwalk.delta);

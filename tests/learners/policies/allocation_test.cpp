@@ -7,8 +7,8 @@
 #include <atomic>
 #include <cstdlib>
 
-#include "learners/policies/pqc_policy.hpp"
-#include "learners/quantum/adjoint.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/quantum/adjoint.hpp"
 
 namespace {
 std::atomic<bool> counting{false};
@@ -29,11 +29,13 @@ extern "C" void* malloc(std::size_t size) {
 namespace {
 
 using namespace pqrl::learners;
+namespace quantum = pqrl::quantum;
 
 #ifdef PQRL_COUNTS_MALLOC
 #define PQRL_SKIP_UNLESS_COUNTING() (void)0
 #else
-#define PQRL_SKIP_UNLESS_COUNTING() GTEST_SKIP() << "malloc is not interposable here (non-glibc or sanitizer build)"
+#define PQRL_SKIP_UNLESS_COUNTING() \
+  GTEST_SKIP() << "malloc is not interposable here (non-glibc or sanitizer build)"
 #endif
 
 // Allocations made by f().
@@ -95,7 +97,10 @@ TEST(Allocation, TheCounterSeesAllocations) {
   PQRL_SKIP_UNLESS_COUNTING();
   // The checks above can fail: a fresh policy allocates, and so does an Eigen vector.
   pqrl::Rng rng(4);
-  EXPECT_GT(allocations_in([&] { (void)policies::make_pqc_policy(policies::preset_model("cartpole-raw"), rng); }), 0);
+  EXPECT_GT(allocations_in([&] {
+              (void)policies::make_pqc_policy(policies::preset_model("cartpole-raw"), rng);
+            }),
+            0);
   Eigen::VectorXd v;
   EXPECT_GT(allocations_in([&] { v.resize(1000); }), 0);
   // And a policy call whose output must grow allocates.

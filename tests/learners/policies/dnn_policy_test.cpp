@@ -1,4 +1,4 @@
-#include "learners/policies/dnn_policy.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -103,7 +103,9 @@ void expect_gradient_matches_finite_differences(Activation act, double beta) {
   }
 }
 
-TEST(DnnPolicy, GradientMatchesFiniteDifferencesTanh) { expect_gradient_matches_finite_differences(Activation::tanh, 1.0); }
+TEST(DnnPolicy, GradientMatchesFiniteDifferencesTanh) {
+  expect_gradient_matches_finite_differences(Activation::tanh, 1.0);
+}
 
 TEST(DnnPolicy, GradientMatchesFiniteDifferencesReluWithBeta) {
   expect_gradient_matches_finite_differences(Activation::relu, 1.7);
@@ -159,7 +161,7 @@ TEST(DnnPolicy, ErrorsNameTheFunctionAndValue) {
     policy.probabilities(s3, probs);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("DnnPolicy::probabilities: input of length 3, expected 2"));
+    EXPECT_THAT(e.what(), HasSubstr("DNN policy: input of length 3, expected 2"));
   }
   try {
     policy.grad_log_prob(Eigen::VectorXd::Zero(2), 2, grad);

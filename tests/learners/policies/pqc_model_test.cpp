@@ -4,8 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "learners/policies/pqc_policy.hpp"
-#include "tests/learners/quantum/dense_oracle.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "tests/quantum/dense_oracle.hpp"
 
 namespace {
 
@@ -62,12 +62,15 @@ Matrix hand_built(const PqcModel& m, const Eigen::VectorXd& p, const Eigen::Vect
 
 TEST(Ansatz, CircuitEqualsTheHandBuiltUnitary) {
   pqrl::Rng rng(61);
-  for (const char* preset : {"cartpole-softmax", "mountaincar-raw", "acrobot-softmax", "cognitive-radio-softmax"}) {
-    const PqcModel m = preset_model(preset, 2, std::string_view(preset).starts_with("cognitive") ? 3 : 0);
+  for (const char* preset :
+       {"cartpole-softmax", "mountaincar-raw", "acrobot-softmax", "cognitive-radio-softmax"}) {
+    const PqcModel m =
+        preset_model(preset, 2, std::string_view(preset).starts_with("cognitive") ? 3 : 0);
     PqcInit init;
     init.lambda = 0.8;
     Eigen::VectorXd p = initial_parameters(m, rng, init);
-    for (Eigen::Index k = layout_of(m).lambda_offset; k < layout_of(m).w_offset; ++k) p[k] = pqrl::uniform(rng, -2, 2);
+    for (Eigen::Index k = layout_of(m).lambda_offset; k < layout_of(m).w_offset; ++k)
+      p[k] = pqrl::uniform(rng, -2, 2);
     Eigen::VectorXd s(m.qubits);
     for (auto& v : s) v = pqrl::uniform(rng, -1.0, 1.0);
     auto policy = make_pqc_policy(m, p);
@@ -80,8 +83,8 @@ TEST(Ansatz, EveryFlatIndexDrivesTheDocumentedGate) {
   const PqcModel m = preset_model("cartpole-softmax", 2);
   const PqcLayout l = layout_of(m);
   const auto c = build_circuit(m);
-  using pqrl::learners::quantum::AngleSource;
-  using pqrl::learners::quantum::Gate;
+  using pqrl::quantum::AngleSource;
+  using pqrl::quantum::Gate;
   const auto find = [&](Eigen::Index index) {
     int found = -1;
     for (std::size_t k = 0; k < c.size(); ++k) {
@@ -111,7 +114,8 @@ TEST(Ansatz, EveryFlatIndexDrivesTheDocumentedGate) {
       }
     }
   }
-  const std::vector<std::pair<int, int>> lexicographic{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  const std::vector<std::pair<int, int>> lexicographic{{0, 1}, {0, 2}, {0, 3},
+                                                       {1, 2}, {1, 3}, {2, 3}};
   for (int layer = 0; layer < 2; ++layer) {
     for (int k = 0; k < 6; ++k) {
       const auto op = find(l.theta(layer, k));
@@ -157,8 +161,10 @@ TEST(ModelJson, RawModelKeepsItsBetaThroughJson) {
 
 TEST(ModelJson, CartPolePresetHasTheTable3Observables) {
   const auto j = to_json(preset_model("cartpole-softmax"));
-  EXPECT_EQ(j["observables"], nlohmann::json::parse(
-      R"([[{"z":[0,1,2,3],"coefficient":1.0,"weight":0}],[{"z":[0,1,2,3],"coefficient":-1.0,"weight":0}]])"));
+  EXPECT_EQ(
+      j["observables"],
+      nlohmann::json::parse(
+          R"([[{"z":[0,1,2,3],"coefficient":1.0,"weight":0}],[{"z":[0,1,2,3],"coefficient":-1.0,"weight":0}]])"));
   EXPECT_EQ(j["topology"], "all-to-all");
   EXPECT_EQ(j["trainable_entanglement"], true);
   const auto raw = preset_model("acrobot-raw");
@@ -184,16 +190,35 @@ TEST(ModelJson, DefaultsAndErrors) {
       EXPECT_THAT(e.what(), HasSubstr(message)) << text;
     }
   };
-  expect_error(R"({"depth": 1, "topology": "none", "kind": "raw", "projectors": [[0, 1]]})", "missing field 'qubits'");
-  expect_error(R"({"qubits": 1, "depth": 1, "topology": "ring", "kind": "raw", "projectors": [[0, 1]]})", "unknown topology 'ring'");
-  expect_error(R"({"qubits": 1, "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0]]})", "basis state 1 in no projector");
-  expect_error(R"({"qubits": 1, "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0, 1], [1]]})", "basis state 1 in projectors 0 and 1");
-  expect_error(R"({"qubits": 2, "depth": 1, "topology": "none", "kind": "softmax", "observables": [[{"z": [0], "weight": 1}]]})", "weight index 0 unused");
-  expect_error(R"({"qubits": 2, "depth": 1, "topology": "none", "kind": "softmax", "observables": [[{"z": [2]}]]})", "invalid for 2 qubits");
-  expect_error(R"({"qubits": 3, "depth": 1, "topology": "one-to-one", "kind": "raw", "projectors": [[0,1,2,3,4,5,6,7]]})", "one-to-one topology needs 2 qubits");
-  expect_error(R"({"qubits": 2, "depth": 0, "topology": "none", "kind": "raw", "projectors": [[0,1,2,3]]})", "depth 0");
-  expect_error(R"({"qubits": "two", "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0,1,2,3]]})", "field 'qubits' is not an integer");
-  expect_error(R"({"qubits": 2, "depth": 1, "topology": "none", "kind": "softmax", "beta": -1, "observables": [[]]})", "beta -1");
+  expect_error(R"({"depth": 1, "topology": "none", "kind": "raw", "projectors": [[0, 1]]})",
+               "missing field 'qubits'");
+  expect_error(
+      R"({"qubits": 1, "depth": 1, "topology": "ring", "kind": "raw", "projectors": [[0, 1]]})",
+      "unknown topology 'ring'");
+  expect_error(
+      R"({"qubits": 1, "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0]]})",
+      "basis state 1 in no projector");
+  expect_error(
+      R"({"qubits": 1, "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0, 1], [1]]})",
+      "basis state 1 in projectors 0 and 1");
+  expect_error(
+      R"({"qubits": 2, "depth": 1, "topology": "none", "kind": "softmax", "observables": [[{"z": [0], "weight": 1}]]})",
+      "weight index 0 unused");
+  expect_error(
+      R"({"qubits": 2, "depth": 1, "topology": "none", "kind": "softmax", "observables": [[{"z": [2]}]]})",
+      "invalid for 2 qubits");
+  expect_error(
+      R"({"qubits": 3, "depth": 1, "topology": "one-to-one", "kind": "raw", "projectors": [[0,1,2,3,4,5,6,7]]})",
+      "one-to-one topology needs 2 qubits");
+  expect_error(
+      R"({"qubits": 2, "depth": 0, "topology": "none", "kind": "raw", "projectors": [[0,1,2,3]]})",
+      "depth 0");
+  expect_error(
+      R"({"qubits": "two", "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0,1,2,3]]})",
+      "field 'qubits' is not an integer");
+  expect_error(
+      R"({"qubits": 2, "depth": 1, "topology": "none", "kind": "softmax", "beta": -1, "observables": [[]]})",
+      "beta -1");
 }
 
 TEST(ParameterJson, RoundTripsAndChecksGroupSizes) {
@@ -225,7 +250,8 @@ TEST(Init, SeededUniformAnglesAndConstantScalings) {
   const PqcModel m = preset_model("cartpole-softmax", 5);
   const PqcLayout l = layout_of(m);
   pqrl::Rng a(7), b(7), c(8);
-  const Eigen::VectorXd pa = initial_parameters(m, a), pb = initial_parameters(m, b), pc = initial_parameters(m, c);
+  const Eigen::VectorXd pa = initial_parameters(m, a), pb = initial_parameters(m, b),
+                        pc = initial_parameters(m, c);
   EXPECT_EQ(pa, pb);
   EXPECT_NE(pa, pc);
   const auto angles = pa.head(l.lambda_offset);

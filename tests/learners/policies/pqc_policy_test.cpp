@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "learners/policies/pqc_policy.hpp"
-#include "tests/learners/quantum/dense_oracle.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "tests/quantum/dense_oracle.hpp"
 
 namespace {
 
@@ -31,7 +31,8 @@ Eigen::VectorXd random_parameters(const PqcModel& m, pqrl::Rng& rng) {
 std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 // π(·|s) from the dense oracle state and dense observables, written from Def. 1.
-Eigen::VectorXd dense_policy(const PqcModel& m, const Eigen::VectorXd& p, const Eigen::VectorXd& s) {
+Eigen::VectorXd dense_policy(const PqcModel& m, const Eigen::VectorXd& p,
+                             const Eigen::VectorXd& s) {
   const auto psi = pqrl::testing::dense_state(build_circuit(m), to_std(p), to_std(s));
   const Eigen::Index dim = psi.size();
   Eigen::VectorXd out(m.num_actions());
@@ -39,7 +40,8 @@ Eigen::VectorXd dense_policy(const PqcModel& m, const Eigen::VectorXd& p, const 
   if (m.kind == PolicyKind::raw) {
     for (int a = 0; a < m.num_actions(); ++a) {
       double sum = 0;
-      for (const auto i : m.projectors[static_cast<std::size_t>(a)]) sum += std::norm(psi[static_cast<Eigen::Index>(i)]);
+      for (const auto i : m.projectors[static_cast<std::size_t>(a)])
+        sum += std::norm(psi[static_cast<Eigen::Index>(i)]);
       out[a] = sum;
     }
     return out;
@@ -48,7 +50,8 @@ Eigen::VectorXd dense_policy(const PqcModel& m, const Eigen::VectorXd& p, const 
   for (int a = 0; a < m.num_actions(); ++a) {
     Eigen::MatrixXcd o = Eigen::MatrixXcd::Zero(dim, dim);
     for (const auto& t : m.observables[static_cast<std::size_t>(a)]) {
-      std::vector<Eigen::MatrixXcd> f(static_cast<std::size_t>(m.qubits), pqrl::testing::pauli('I'));
+      std::vector<Eigen::MatrixXcd> f(static_cast<std::size_t>(m.qubits),
+                                      pqrl::testing::pauli('I'));
       for (const int q : t.qubits) f[static_cast<std::size_t>(q)] = pqrl::testing::pauli('Z');
       o += t.coefficient * (t.weight >= 0 ? p[l.w(t.weight)] : 1.0) * pqrl::testing::tensor(f);
     }
@@ -104,7 +107,8 @@ TEST(PqcPolicy, GradLogProbMatchesFiniteDifferencesForEveryPresetAndAction) {
         probe->set_parameters(minus);
         probe->probabilities(s, pm);
         const double fd = (std::log(pp[a]) - std::log(pm[a])) / (2 * h);
-        EXPECT_NEAR(g[k], fd, 2e-7 * std::max(1.0, std::abs(fd))) << name << " action " << a << " parameter " << k;
+        EXPECT_NEAR(g[k], fd, 2e-7 * std::max(1.0, std::abs(fd)))
+            << name << " action " << a << " parameter " << k;
       }
       probe->set_parameters(p);
     }
@@ -166,7 +170,7 @@ TEST(PqcPolicy, RawZeroProbabilityActionIsADomainErrorNotANan) {
     policy->grad_log_prob(s, 1, g);
     FAIL();
   } catch (const std::domain_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("RawPqcPolicy::grad_log_prob: pi(1|s)"));
+    EXPECT_THAT(e.what(), HasSubstr("RAW-PQC policy: pi(1|s)"));
   }
   EXPECT_NEAR(policy->grad_log_prob(s, 0, g), 0.0, 1e-15);
   EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-13);  // log 1 has no gradient
@@ -180,7 +184,7 @@ TEST(PqcPolicy, BadInputsAndActionsThrowNamingTheValue) {
     policy->probabilities(Eigen::VectorXd::Zero(3), probs);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("SoftmaxPqcPolicy::probabilities: input of length 3, expected 4"));
+    EXPECT_THAT(e.what(), HasSubstr("SOFTMAX-PQC policy: input of length 3, expected 4"));
   }
   try {
     policy->grad_log_prob(Eigen::VectorXd::Zero(4), 2, g);
@@ -192,7 +196,8 @@ TEST(PqcPolicy, BadInputsAndActionsThrowNamingTheValue) {
   nan_input[1] = std::nan("");
   EXPECT_THROW(policy->probabilities(nan_input, probs), std::invalid_argument);
   EXPECT_THROW(policy->set_parameters(Eigen::VectorXd::Zero(5)), std::invalid_argument);
-  EXPECT_THROW(SoftmaxPqcPolicy(preset_model("cartpole-raw"), Eigen::VectorXd::Zero(118)), std::invalid_argument);
+  EXPECT_THROW(SoftmaxPqcPolicy(preset_model("cartpole-raw"), Eigen::VectorXd::Zero(118)),
+               std::invalid_argument);
 }
 
 TEST(PqcPolicy, CachedForwardPassGivesTheSameResultsAsAFreshPolicy) {
@@ -203,8 +208,8 @@ TEST(PqcPolicy, CachedForwardPassGivesTheSameResultsAsAFreshPolicy) {
   const Eigen::VectorXd s1 = random_input(6, rng), s2 = random_input(6, rng);
   Eigen::VectorXd probs, g1, g2, g_fresh;
   policy->probabilities(s1, probs);
-  policy->grad_log_prob(s1, 2, g1);   // reuses the state of s1
-  policy->grad_log_prob(s2, 0, g2);   // new input
+  policy->grad_log_prob(s1, 2, g1);  // reuses the state of s1
+  policy->grad_log_prob(s2, 0, g2);  // new input
   policy->grad_log_prob(s1, 2, g_fresh);
   EXPECT_EQ(g1, g_fresh);
   auto fresh = make_pqc_policy(m, p);

@@ -1,7 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
 
 namespace {
 
@@ -34,16 +34,18 @@ TEST_P(Table3Counts, ParameterCountMatchesThePaper) {
 
 INSTANTIATE_TEST_SUITE_P(
     Presets, Table3Counts,
-    ::testing::Values(CountCase{"cartpole-raw", 1, 0, 30}, CountCase{"cartpole-raw", 5, 0, 118},
-                      CountCase{"cartpole-softmax", 1, 0, 31}, CountCase{"cartpole-softmax", 5, 0, 119},
-                      CountCase{"mountaincar-raw", 4, 0, 36}, CountCase{"mountaincar-raw", 6, 0, 52},
-                      CountCase{"mountaincar-softmax", 4, 0, 39}, CountCase{"mountaincar-softmax", 6, 0, 55},
-                      CountCase{"acrobot-raw", 2, 0, 72}, CountCase{"acrobot-raw", 5, 0, 162},
-                      CountCase{"acrobot-softmax", 2, 0, 90}, CountCase{"acrobot-softmax", 5, 0, 180},
-                      CountCase{"sl-pqc-softmax", 4, 0, 37}, CountCase{"cliffwalk-pqc-softmax", 4, 0, 37},
-                      CountCase{"cognitive-radio-softmax", 3, 2, 30}, CountCase{"cognitive-radio-softmax", 3, 3, 45},
-                      CountCase{"cognitive-radio-softmax", 3, 4, 60},
-                      CountCase{"cognitive-radio-softmax", 3, 5, 75}));
+    ::testing::Values(
+        CountCase{"cartpole-raw", 1, 0, 30}, CountCase{"cartpole-raw", 5, 0, 118},
+        CountCase{"cartpole-softmax", 1, 0, 31}, CountCase{"cartpole-softmax", 5, 0, 119},
+        CountCase{"mountaincar-raw", 4, 0, 36}, CountCase{"mountaincar-raw", 6, 0, 52},
+        CountCase{"mountaincar-softmax", 4, 0, 39}, CountCase{"mountaincar-softmax", 6, 0, 55},
+        CountCase{"acrobot-raw", 2, 0, 72}, CountCase{"acrobot-raw", 5, 0, 162},
+        CountCase{"acrobot-softmax", 2, 0, 90}, CountCase{"acrobot-softmax", 5, 0, 180},
+        CountCase{"sl-pqc-softmax", 4, 0, 37}, CountCase{"cliffwalk-pqc-softmax", 4, 0, 37},
+        CountCase{"cognitive-radio-softmax", 3, 2, 30},
+        CountCase{"cognitive-radio-softmax", 3, 3, 45},
+        CountCase{"cognitive-radio-softmax", 3, 4, 60},
+        CountCase{"cognitive-radio-softmax", 3, 5, 75}));
 
 TEST(Presets, DefaultDepthsAreTheDeepestOfTable2) {
   EXPECT_EQ(preset_model("cartpole-softmax").depth, 5);

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
 
 namespace {
 
@@ -48,8 +48,10 @@ TEST(Lemma2, TotalVariationIsBoundedByTwoSinhTwoBetaEpsilon) {
       pqrl::Rng rng(92);
       constexpr int trials = 300, shots = 200;
       constexpr double delta = 0.05;
-      // Hoeffding: each <O_a>~ is a mean of R values in [-|w_a|, |w_a|]; union bound over the actions.
-      const double eps_delta = max_weight(*setup.policy) * std::sqrt(2.0 * std::log(2.0 * actions / delta) / shots);
+      // Hoeffding: each <O_a>~ is a mean of R values in [-|w_a|, |w_a|]; union bound over the
+      // actions.
+      const double eps_delta =
+          max_weight(*setup.policy) * std::sqrt(2.0 * std::log(2.0 * actions / delta) / shots);
       int exceed = 0;
       double mean_tv = 0.0;
       for (int t = 0; t < trials; ++t) {
@@ -77,7 +79,9 @@ TEST(Lemma2, TotalVariationShrinksAtOneOverSqrtR) {
     double sum = 0.0;
     constexpr int trials = 60;
     for (int t = 0; t < trials; ++t) {
-      sum += (setup.policy->estimate_with_shots(setup.s, 0, shots, rng).probabilities - exact_pi).cwiseAbs().sum();
+      sum += (setup.policy->estimate_with_shots(setup.s, 0, shots, rng).probabilities - exact_pi)
+                 .cwiseAbs()
+                 .sum();
     }
     return sum / trials;
   };

@@ -1,4 +1,4 @@
-#include "learners/rl/adam.hpp"
+#include "pqrl/learners/rl/adam.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,8 +22,8 @@ TEST(Adam, TwoStepsMatchTheHandComputation) {
   EXPECT_DOUBLE_EQ(p[0], 1.0 - 0.1 * 2.0 / (2.0 + 1e-7));
   const double after_one = p[0];
   adam.descend(p, Eigen::VectorXd::Constant(1, -1.0));
-  const double m = 0.9 * 0.2 + 0.1 * -1.0;         // 0.08
-  const double v = 0.999 * 0.004 + 0.001 * 1.0;    // 0.004996
+  const double m = 0.9 * 0.2 + 0.1 * -1.0;       // 0.08
+  const double v = 0.999 * 0.004 + 0.001 * 1.0;  // 0.004996
   const double mhat = m / (1 - 0.81);
   const double vhat = v / (1 - 0.999 * 0.999);
   EXPECT_NEAR(p[0], after_one - 0.1 * mhat / (std::sqrt(vhat) + 1e-7), 1e-15);
@@ -72,12 +72,14 @@ TEST(Adam, StateRoundTripsExactly) {
   a.descend(pa, g);
   b.descend(pb, g);
   EXPECT_EQ(pa, pb);
-  EXPECT_THROW(Adam(Eigen::VectorXd::Constant(2, 0.05)).restore_state(a.state_json()), std::invalid_argument);
+  EXPECT_THROW(Adam(Eigen::VectorXd::Constant(2, 0.05)).restore_state(a.state_json()),
+               std::invalid_argument);
 }
 
 TEST(Adam, LearningRatesForGroups) {
   const std::vector<ParameterGroup> groups = {{"phi", 0, 3}, {"lambda", 3, 2}, {"w", 5, 1}};
-  const Eigen::VectorXd r = pqrl::learners::rl::learning_rates_for(groups, 6, {{"lambda", 0.1}, {"w", 0.2}}, 0.01);
+  const Eigen::VectorXd r =
+      pqrl::learners::rl::learning_rates_for(groups, 6, {{"lambda", 0.1}, {"w", 0.2}}, 0.01);
   Eigen::VectorXd expected(6);
   expected << 0.01, 0.01, 0.01, 0.1, 0.1, 0.2;
   EXPECT_EQ(r, expected);
@@ -87,7 +89,8 @@ TEST(Adam, LearningRatesForGroups) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("no parameter group 'theta' (groups: phi, lambda, w)"));
   }
-  EXPECT_THROW(pqrl::learners::rl::learning_rates_for(groups, 6, {{"w", -1.0}}, 0.01), std::invalid_argument);
+  EXPECT_THROW(pqrl::learners::rl::learning_rates_for(groups, 6, {{"w", -1.0}}, 0.01),
+               std::invalid_argument);
 }
 
 TEST(Adam, RejectsBadConstantsAndSizes) {
@@ -100,7 +103,7 @@ TEST(Adam, RejectsBadConstantsAndSizes) {
     adam.descend(p, Eigen::VectorXd::Zero(3));
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("Adam::descend: 3 parameters and 3 gradient entries, expected 2"));
+    EXPECT_THAT(e.what(), HasSubstr("Adam: 3 parameters and 3 gradient entries, expected 2"));
   }
 }
 

@@ -1,10 +1,10 @@
-#include "learners/rl/baseline.hpp"
+#include "pqrl/learners/rl/baseline.hpp"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "dlp/random.hpp"
+#include "pqrl/core/random.hpp"
 
 namespace {
 

@@ -3,11 +3,11 @@
 
 #include <filesystem>
 
-#include "envs/registry.hpp"
-#include "learners/io/atomic_file.hpp"
-#include "learners/policies/pqc_policy.hpp"
-#include "learners/policies/presets.hpp"
-#include "learners/rl/reinforce.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/envs/registry.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/presets.hpp"
+#include "pqrl/learners/rl/reinforce.hpp"
 
 namespace {
 
@@ -57,7 +57,8 @@ TEST(ReinforcePqc, SoftmaxCartPoleIsIdenticalForOneAndTwoThreadsAndAnnealsBeta) 
 
 TEST(ReinforcePqc, RawCartPoleResumesExactlyAndRecordsBetaOne) {
   namespace fs = std::filesystem;
-  const fs::path file = fs::temp_directory_path() / ("pqrl_reinforce_pqc_" + std::to_string(::getpid()) + ".json");
+  const fs::path file =
+      fs::temp_directory_path() / ("pqrl_reinforce_pqc_" + std::to_string(::getpid()) + ".json");
   const auto env = pqrl::envs::make("CartPole-v1");
   const auto policy = preset_policy("cartpole-raw", 1);
   TrainerConfig config = cartpole_config();

@@ -1,4 +1,4 @@
-#include "learners/rl/reinforce.hpp"
+#include "pqrl/learners/rl/reinforce.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "learners/io/atomic_file.hpp"
-#include "learners/policies/dnn_policy.hpp"
+#include "pqrl/core/atomic_file.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
 #include "test_envs.hpp"
 
 namespace {
@@ -93,7 +93,8 @@ struct GradientSample {
   Eigen::VectorXd batch_variance;
 };
 
-GradientSample sample_gradients(const pqrl::envs::Env& env, const DnnPolicy& policy, TrainerConfig config) {
+GradientSample sample_gradients(const pqrl::envs::Env& env, const DnnPolicy& policy,
+                                TrainerConfig config) {
   config.default_learning_rate = 0.0;
   ReinforceTrainer trainer(env, policy, config);
   const long batches = trainer.num_batches();
@@ -160,7 +161,8 @@ TEST(Reinforce, BaselineKeepsTheEstimatorUnbiasedAndLowersItsVariance) {
   const GradientSample with_baseline = sample_gradients(env, fixed_three_arm_policy(), config);
   const Eigen::VectorXd truth = closed_form_gradient(means);
   for (Eigen::Index k = 0; k < truth.size(); ++k) {
-    EXPECT_NEAR(with_baseline.mean[k], truth[k], 4.5 * with_baseline.standard_error[k]) << "component " << k;
+    EXPECT_NEAR(with_baseline.mean[k], truth[k], 4.5 * with_baseline.standard_error[k])
+        << "component " << k;
     // E[r²] ≈ 0.58 without a baseline against Var(r) + (m_a − J)² ≈ 0.3 with one.
     EXPECT_LT(with_baseline.batch_variance[k], 0.8 * plain.batch_variance[k]) << "component " << k;
   }
@@ -181,7 +183,8 @@ TEST(Reinforce, MultiStepEstimatorHasTheClosedFormExpectation) {
     config.seed = 5;
     const GradientSample s = sample_gradients(env, fixed_three_arm_policy(), config);
     for (Eigen::Index k = 0; k < truth.size(); ++k) {
-      EXPECT_NEAR(s.mean[k], truth[k], 4.5 * s.standard_error[k]) << "gamma " << gamma << " component " << k;
+      EXPECT_NEAR(s.mean[k], truth[k], 4.5 * s.standard_error[k])
+          << "gamma " << gamma << " component " << k;
       EXPECT_LT(s.standard_error[k], 0.02);
     }
   }
@@ -241,7 +244,8 @@ TEST(Reinforce, SameSeedGivesTheSameCurveForAnyThreadCount) {
 
 TEST(Reinforce, ResumeAfterKillEqualsTheUninterruptedRun) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("pqrl_reinforce_resume_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("pqrl_reinforce_resume_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const fs::path file = dir / "checkpoint.json";
   Chain env;
@@ -307,14 +311,15 @@ TEST(Reinforce, BetaIsAnnealedLinearlyFromOneToTheFinalValue) {
   trainer.run();
   const double expected[] = {1.0, 1.5, 2.0, 2.5, 3.0};
   ASSERT_EQ(trainer.curve().size(), 23u);
-  for (std::size_t k = 0; k < 23; ++k) EXPECT_DOUBLE_EQ(trainer.curve()[k].beta, expected[k / 5]) << k;
+  for (std::size_t k = 0; k < 23; ++k)
+    EXPECT_DOUBLE_EQ(trainer.curve()[k].beta, expected[k / 5]) << k;
   EXPECT_DOUBLE_EQ(trainer.policy().beta(), 3.0);
   EXPECT_TRUE(trainer.finished());
   try {
     trainer.train_batch();
     FAIL();
   } catch (const std::logic_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("ReinforceTrainer::train_batch: training has finished"));
+    EXPECT_THAT(e.what(), HasSubstr("REINFORCE: training has finished"));
   }
 }
 

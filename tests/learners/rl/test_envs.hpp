@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "dlp/random.hpp"
-#include "envs/env.hpp"
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/env.hpp"
 
 namespace pqrl::testing {
 
@@ -31,12 +31,14 @@ class RepeatedBandit final : public envs::Env {
     return Eigen::VectorXd::Ones(1);
   }
   envs::StepResult step(int action) override {
-    if (!live_) throw std::logic_error("RepeatedBandit::step: episode ended");
-    if (action < 0 || action >= num_actions()) throw std::out_of_range(fmt::format("RepeatedBandit::step: action {}", action));
+    if (!live_) throw std::logic_error("RepeatedBandit: episode ended");
+    if (action < 0 || action >= num_actions())
+      throw std::out_of_range(fmt::format("RepeatedBandit: action {}", action));
     envs::StepResult r;
     r.observation = Eigen::VectorXd::Ones(1);
-    r.reward = bernoulli_ ? (pqrl::bernoulli(rng_, means_[static_cast<std::size_t>(action)]) ? 1.0 : 0.0)
-                          : means_[static_cast<std::size_t>(action)];
+    r.reward = bernoulli_
+                   ? (pqrl::bernoulli(rng_, means_[static_cast<std::size_t>(action)]) ? 1.0 : 0.0)
+                   : means_[static_cast<std::size_t>(action)];
     r.terminated = ++t_ >= horizon_;
     live_ = !r.terminated;
     return r;
@@ -45,7 +47,9 @@ class RepeatedBandit final : public envs::Env {
   envs::BoxSpace observation_space() const override {
     return {Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1)};
   }
-  std::unique_ptr<envs::Env> clone() const override { return std::make_unique<RepeatedBandit>(*this); }
+  std::unique_ptr<envs::Env> clone() const override {
+    return std::make_unique<RepeatedBandit>(*this);
+  }
 
  private:
   std::vector<double> means_;
@@ -72,8 +76,8 @@ class Chain final : public envs::Env {
     return observe();
   }
   envs::StepResult step(int action) override {
-    if (!live_) throw std::logic_error("Chain::step: episode ended");
-    if (action < 0 || action > 1) throw std::out_of_range(fmt::format("Chain::step: action {}", action));
+    if (!live_) throw std::logic_error("Chain: episode ended");
+    if (action < 0 || action > 1) throw std::out_of_range(fmt::format("Chain: action {}", action));
     envs::StepResult r;
     if (action == 1) {
       ++pos_;
@@ -92,7 +96,9 @@ class Chain final : public envs::Env {
     return r;
   }
   int num_actions() const override { return 2; }
-  envs::BoxSpace observation_space() const override { return {Eigen::VectorXd::Zero(4), Eigen::VectorXd::Ones(4)}; }
+  envs::BoxSpace observation_space() const override {
+    return {Eigen::VectorXd::Zero(4), Eigen::VectorXd::Ones(4)};
+  }
   std::unique_ptr<envs::Env> clone() const override { return std::make_unique<Chain>(*this); }
 
   static Eigen::VectorXd one_hot(int pos) {

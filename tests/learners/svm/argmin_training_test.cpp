@@ -1,4 +1,4 @@
-#include "learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/argmin_training.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dlp/concept.hpp"
-#include "dlp/primes.hpp"
-#include "learners/svm/geometry.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
 
 namespace {
 
@@ -66,8 +66,8 @@ std::vector<double> reference_losses(const Problem& problem, const svm::ArgminCo
 
 std::vector<svm::NoiseModel> noise_models() {
   return {{svm::NoiseKind::none, 0},
-          {svm::NoiseKind::shots, 30},        // random bulk decisions: every pair visited
-          {svm::NoiseKind::shots, 1000000},   // deterministic bulk: prefix sums + boundary points
+          {svm::NoiseKind::shots, 30},       // random bulk decisions: every pair visited
+          {svm::NoiseKind::shots, 1000000},  // deterministic bulk: prefix sums + boundary points
           {svm::NoiseKind::bounded, 40},
           {svm::NoiseKind::bounded, 100000}};
 }
@@ -141,7 +141,8 @@ TEST(ArgminTraining, NoiselessLossOfTheTrueSecretIsItsBoundaryError) {
     // Noiseless loss = fraction of points where h_{s_j} and the labels disagree.
     int errors = 0;
     const BigInt sj = problem.oracle.log(problem.points[j].x);
-    for (const auto& pt : problem.points) errors += geo.noiseless_label(problem.oracle.log(pt.x), sj) != pt.label;
+    for (const auto& pt : problem.points)
+      errors += geo.noiseless_label(problem.oracle.log(pt.x), sj) != pt.label;
     ASSERT_EQ(result.losses[j], static_cast<double>(errors) / problem.points.size());
   }
 }
@@ -149,13 +150,14 @@ TEST(ArgminTraining, NoiselessLossOfTheTrueSecretIsItsBoundaryError) {
 double wilson(int hits, int trials, double z, double sign) {
   const double rate = static_cast<double>(hits) / trials;
   const double centre = (rate + z * z / (2.0 * trials)) / (1 + z * z / trials);
-  const double half = z * std::sqrt(rate * (1 - rate) / trials + z * z / (4.0 * trials * trials)) / (1 + z * z / trials);
+  const double half = z * std::sqrt(rate * (1 - rate) / trials + z * z / (4.0 * trials * trials)) /
+                      (1 + z * z / trials);
   return centre + sign * half;
 }
 
 struct Lemma8Counts {
-  int no_point_near = 0;   // no training log within ε(p−1) of s (what Lemma 8's proof bounds)
-  int argmin_far = 0;      // the argmin's s' is farther than ε(p−1) from s (what Lemma 8 claims)
+  int no_point_near = 0;  // no training log within ε(p−1) of s (what Lemma 8's proof bounds)
+  int argmin_far = 0;     // the argmin's s' is farther than ε(p−1) from s (what Lemma 8 claims)
 };
 
 Lemma8Counts lemma8_counts(const pqrl::dlp::Group& group, std::size_t m, double eps, int seeds) {
@@ -168,7 +170,8 @@ Lemma8Counts lemma8_counts(const pqrl::dlp::Group& group, std::size_t m, double 
     const auto result = svm::train_argmin(problem.oracle, problem.points, config);
     counts.argmin_far += svm::cyclic_distance(result.s_prime, problem.s, group.order()) > eps;
     bool near = false;
-    for (const auto& pt : problem.points) near |= svm::cyclic_distance(problem.oracle.log(pt.x), problem.s, group.order()) <= eps;
+    for (const auto& pt : problem.points)
+      near |= svm::cyclic_distance(problem.oracle.log(pt.x), problem.s, group.order()) <= eps;
     counts.no_point_near += !near;
   }
   return counts;
@@ -188,7 +191,8 @@ TEST(ArgminTraining, Lemma8EventHasItsPredictedRate) {
   const double predicted = std::pow(1 - 2 * eps, static_cast<double>(m));
   EXPECT_LE(wilson(counts.no_point_near, seeds, 3.29, -1), predicted);
   EXPECT_GE(wilson(counts.no_point_near, seeds, 3.29, +1), predicted);
-  RecordProperty("no_point_near_rate", std::to_string(static_cast<double>(counts.no_point_near) / seeds));
+  RecordProperty("no_point_near_rate",
+                 std::to_string(static_cast<double>(counts.no_point_near) / seeds));
   RecordProperty("argmin_far_rate", std::to_string(static_cast<double>(counts.argmin_far) / seeds));
 }
 
@@ -201,8 +205,10 @@ TEST(ArgminTraining, RecoversSecretAtLemma8RateWithFourfoldSet) {
   const double eps = 0.05, delta = 0.2;
   const int seeds = 400;
   const auto counts = lemma8_counts(group, 4 * 22, eps, seeds);
-  EXPECT_LE(wilson(counts.argmin_far, seeds, 2.326, +1), delta / 2) << counts.argmin_far << "/" << seeds;
-  RecordProperty("argmin_far_rate_4x", std::to_string(static_cast<double>(counts.argmin_far) / seeds));
+  EXPECT_LE(wilson(counts.argmin_far, seeds, 2.326, +1), delta / 2)
+      << counts.argmin_far << "/" << seeds;
+  RecordProperty("argmin_far_rate_4x",
+                 std::to_string(static_cast<double>(counts.argmin_far) / seeds));
 }
 
 // Lemma 7 on its own: with Δ small enough that n^{2c}·Δ/2 ≤ δ/4 and R ≥ 16|X|²/(Δ²δ)
@@ -218,7 +224,8 @@ TEST(ArgminTraining, Lemma7NoisyArgminEqualsNoiselessAtItsShotCount) {
   const long k = 15;
   const double Delta = svm::QsvmGeometry(group.order(), k).delta();
   ASSERT_LE(static_cast<double>(m * m) * Delta / 2, delta / 4);
-  const auto lemma7_shots = static_cast<std::uint64_t>(std::ceil(16.0 * m * m / (Delta * Delta * delta)));
+  const auto lemma7_shots =
+      static_cast<std::uint64_t>(std::ceil(16.0 * m * m / (Delta * Delta * delta)));
   const int seeds = 200;
   int differ = 0, differ_few_shots = 0;
   for (int seed = 0; seed < seeds; ++seed) {
@@ -230,12 +237,14 @@ TEST(ArgminTraining, Lemma7NoisyArgminEqualsNoiselessAtItsShotCount) {
     config.noise = {svm::NoiseKind::shots, lemma7_shots};
     differ += svm::train_argmin(problem.oracle, problem.points, config).index != noiseless.index;
     config.noise = {svm::NoiseKind::shots, 20};
-    differ_few_shots += svm::train_argmin(problem.oracle, problem.points, config).index != noiseless.index;
+    differ_few_shots +=
+        svm::train_argmin(problem.oracle, problem.points, config).index != noiseless.index;
   }
   EXPECT_LE(wilson(differ, seeds, 2.326, -1), delta / 2) << differ << "/" << seeds;
   EXPECT_GT(differ_few_shots, seeds / 2) << "with R = 20 the argmin should usually move";
   RecordProperty("lemma7_differ", std::to_string(differ) + "/" + std::to_string(seeds));
-  RecordProperty("few_shots_differ", std::to_string(differ_few_shots) + "/" + std::to_string(seeds));
+  RecordProperty("few_shots_differ",
+                 std::to_string(differ_few_shots) + "/" + std::to_string(seeds));
 }
 
 TEST(QuantumSvmClassifier, InfiniteShotsEqualNoiselessOnEveryStateAndCandidate) {
@@ -250,9 +259,11 @@ TEST(QuantumSvmClassifier, InfiniteShotsEqualNoiselessOnEveryStateAndCandidate) 
   pqrl::Rng rng(21);
   for (long sp = 0; sp < 1018; sp += 37) {
     for (auto kind : {svm::NoiseKind::shots, svm::NoiseKind::bounded}) {
-      const svm::QuantumSvmClassifier classifier(oracle, 6, BigInt(sp), {kind, std::uint64_t{1} << 62});
+      const svm::QuantumSvmClassifier classifier(oracle, 6, BigInt(sp),
+                                                 {kind, std::uint64_t{1} << 62});
       for (long z = 1; z < 1019; ++z) {
-        ASSERT_EQ(classifier.predict(BigInt(z), rng), classifier.predict_noiseless(BigInt(z))) << sp << " " << z;
+        ASSERT_EQ(classifier.predict(BigInt(z), rng), classifier.predict_noiseless(BigInt(z)))
+            << sp << " " << z;
       }
     }
   }

@@ -1,4 +1,4 @@
-#include "learners/svm/binomial.hpp"
+#include "pqrl/learners/svm/binomial.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@ std::vector<double> exact_pmf(int trials, double q) {
   std::vector<double> pmf(static_cast<std::size_t>(trials) + 1);
   for (int j = 0; j <= trials; ++j) {
     pmf[static_cast<std::size_t>(j)] =
-        std::exp(std::lgamma(trials + 1.0) - std::lgamma(j + 1.0) - std::lgamma(trials - j + 1.0) + j * std::log(q) +
-                 (trials - j) * std::log1p(-q));
+        std::exp(std::lgamma(trials + 1.0) - std::lgamma(j + 1.0) - std::lgamma(trials - j + 1.0) +
+                 j * std::log(q) + (trials - j) * std::log1p(-q));
   }
   return pmf;
 }
@@ -64,7 +64,8 @@ TEST(Binomial, HugeTrialsHaveBinomialMeanAndVariance) {
     double sum = 0.0, sum_sq = 0.0;
     const double mean = trials * q, var = trials * q * (1 - q);
     for (int i = 0; i < draws; ++i) {
-      const double z = (static_cast<double>(svm::sample_binomial(rng, trials, q)) - mean) / std::sqrt(var);
+      const double z =
+          (static_cast<double>(svm::sample_binomial(rng, trials, q)) - mean) / std::sqrt(var);
       sum += z;
       sum_sq += z * z;
     }
@@ -104,8 +105,9 @@ TEST(Binomial, LogPmfMatchesLgammaAndSumsToOne) {
   for (std::uint64_t j = 0; j <= trials; ++j) {
     const long double lp = svm::binomial_log_pmf(j, trials, q);
     total += std::exp(lp);
-    const double direct = std::lgamma(trials + 1.0) - std::lgamma(j + 1.0) - std::lgamma(trials - j + 1.0) +
-                          j * std::log(q) + (trials - j) * std::log1p(-q);
+    const double direct = std::lgamma(trials + 1.0) - std::lgamma(j + 1.0) -
+                          std::lgamma(trials - j + 1.0) + j * std::log(q) +
+                          (trials - j) * std::log1p(-q);
     if (direct > -700) {
       ASSERT_NEAR(static_cast<double>(lp), direct, 1e-9 * std::max(1.0, std::fabs(direct))) << j;
     }
@@ -128,7 +130,8 @@ TEST(Binomial, UpperTailMatchesDirectSummation) {
   // Far tails are exactly 0 and 1; a near-mean tail of a huge variance is deferred.
   EXPECT_EQ(*svm::binomial_upper_tail(1'000'000'000'000ULL, 0.01, 5'000'000'000ULL), 1.0);
   EXPECT_EQ(*svm::binomial_upper_tail(1'000'000'000'000ULL, 0.01, 20'000'000'000ULL), 0.0);
-  EXPECT_FALSE(svm::binomial_upper_tail(1'000'000'000'000'000ULL, 0.5, 500'000'000'000'000ULL, 1000).has_value());
+  EXPECT_FALSE(svm::binomial_upper_tail(1'000'000'000'000'000ULL, 0.5, 500'000'000'000'000ULL, 1000)
+                   .has_value());
 }
 
 TEST(Binomial, TailEqualsSampledFrequency) {

@@ -1,4 +1,4 @@
-#include "learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dlp/group.hpp"
-#include "learners/svm/state_vector_engine.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/learners/svm/state_vector_engine.hpp"
 
 namespace {
 
@@ -26,9 +26,12 @@ TEST(CyclicIntersection, EqualsBruteForceCountOnSmallCycles) {
               const bool in_b = (z - b + N) % N < lb;
               count += in_a && in_b;
             }
-            ASSERT_EQ(svm::cyclic_intersection(BigInt(a), BigInt(la), BigInt(b), BigInt(lb), BigInt(N)), count)
+            ASSERT_EQ(
+                svm::cyclic_intersection(BigInt(a), BigInt(la), BigInt(b), BigInt(lb), BigInt(N)),
+                count)
                 << N << " " << a << " " << la << " " << b << " " << lb;
-            ASSERT_EQ(svm::cyclic_intersection(static_cast<std::uint64_t>(a), la, b, lb, N), static_cast<std::uint64_t>(count));
+            ASSERT_EQ(svm::cyclic_intersection(static_cast<std::uint64_t>(a), la, b, lb, N),
+                      static_cast<std::uint64_t>(count));
           }
         }
       }
@@ -37,10 +40,10 @@ TEST(CyclicIntersection, EqualsBruteForceCountOnSmallCycles) {
 }
 
 TEST(KFromT, HandComputedCases) {
-  EXPECT_EQ(svm::k_from_t(16, 1.0), 12);   // 16 − 4
-  EXPECT_EQ(svm::k_from_t(20, 2.0), 11);   // 20 − 2·4.3219 = 11.356
-  EXPECT_EQ(svm::k_from_t(32, 3.0), 17);   // 32 − 15
-  EXPECT_EQ(svm::k_from_t(8, 5.0), 1);     // clamped
+  EXPECT_EQ(svm::k_from_t(16, 1.0), 12);  // 16 − 4
+  EXPECT_EQ(svm::k_from_t(20, 2.0), 11);  // 20 − 2·4.3219 = 11.356
+  EXPECT_EQ(svm::k_from_t(32, 3.0), 17);  // 32 − 15
+  EXPECT_EQ(svm::k_from_t(8, 5.0), 1);    // clamped
   EXPECT_EQ(svm::bits_of_order(BigInt(65536)), 16);
   EXPECT_EQ(svm::bits_of_order(BigInt(65537)), 17);
   EXPECT_THROW(svm::k_from_t(1, 1.0), std::invalid_argument);
@@ -76,7 +79,9 @@ TEST(QsvmGeometry, NoiselessAccuracyEqualsBruteForceCount) {
         const int truth = (y - s + N) % N < N / 2 ? +1 : -1;
         agree += geo.noiseless_label(BigInt(y), BigInt(sp)) == truth;
       }
-      ASSERT_NEAR(geo.noiseless_accuracy(BigInt(sp), BigInt(s)), static_cast<double>(agree) / N, 1e-15) << s << " " << sp;
+      ASSERT_NEAR(geo.noiseless_accuracy(BigInt(sp), BigInt(s)), static_cast<double>(agree) / N,
+                  1e-15)
+          << s << " " << sp;
     }
   }
   // At s' = s the noiseless classifier errs on exactly 2^k − 1 points (about Δ/2 of the
@@ -115,19 +120,25 @@ TEST(OverlapEngines, StateVectorEqualsAnalyticForEveryPair) {
       }
       std::vector<svm::SparseState> features, variationals;
       for (long y = 0; y < p - 1; ++y) {
-        features.push_back(engine.feature_state(BigInt(element_of_log[static_cast<std::size_t>(y)])));
-        variationals.push_back(engine.variational_state(BigInt(element_of_log[static_cast<std::size_t>(y)])));
+        features.push_back(
+            engine.feature_state(BigInt(element_of_log[static_cast<std::size_t>(y)])));
+        variationals.push_back(
+            engine.variational_state(BigInt(element_of_log[static_cast<std::size_t>(y)])));
         ASSERT_NEAR(features.back().norm_squared(), 1.0, 1e-12);
         ASSERT_NEAR(variationals.back().norm_squared(), 1.0, 1e-12);
       }
       for (long b = 0; b < p - 1; ++b) {
-        const auto support = engine.variational_support(element_of_log[static_cast<std::size_t>(b)]);
+        const auto support =
+            engine.variational_support(element_of_log[static_cast<std::size_t>(b)]);
         const auto& var = variationals[static_cast<std::size_t>(b)];
         for (long a = 0; a < p - 1; ++a) {
           const auto& phi = features[static_cast<std::size_t>(a)];
           const BigInt I = geo.intersection(BigInt(a), BigInt(b));
-          ASSERT_EQ(BigInt(svm::common_support(phi, var)), I) << "p " << p << " a " << a << " b " << b;
-          ASSERT_EQ(BigInt(engine.common_support(element_of_log[static_cast<std::size_t>(a)], support)), I);
+          ASSERT_EQ(BigInt(svm::common_support(phi, var)), I)
+              << "p " << p << " a " << a << " b " << b;
+          ASSERT_EQ(
+              BigInt(engine.common_support(element_of_log[static_cast<std::size_t>(a)], support)),
+              I);
           const double amp = svm::inner_product(phi, var);
           ASSERT_NEAR(amp * amp, geo.overlap(BigInt(a), BigInt(b)), 1e-14);
           const int from_vector = amp * amp / geo.delta() >= 0.5 ? +1 : -1;

@@ -1,4 +1,4 @@
-#include "learners/svm/noise.hpp"
+#include "pqrl/learners/svm/noise.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -48,9 +48,11 @@ TEST(NoisyDecision, DecisionLawEqualsThresholdedEstimate) {
       pqrl::Rng rng(static_cast<std::uint64_t>(I));
       const int draws = 40000;
       int plus = 0;
-      for (int i = 0; i < draws; ++i) plus += d.decide_from_estimate(d.estimate_overlap(q, rng)) > 0;
+      for (int i = 0; i < draws; ++i)
+        plus += d.decide_from_estimate(d.estimate_overlap(q, rng)) > 0;
       const double sigma = std::sqrt(std::max(p * (1 - p), 1e-4) / draws);
-      EXPECT_NEAR(static_cast<double>(plus) / draws, p, 5 * sigma) << svm::to_string(kind) << " I " << I;
+      EXPECT_NEAR(static_cast<double>(plus) / draws, p, 5 * sigma)
+          << svm::to_string(kind) << " I " << I;
     }
   }
 }
@@ -70,9 +72,9 @@ TEST(NoisyDecision, BoundedModelMeetsItsThreeConditions) {
       max_abs = std::max(max_abs, std::fabs(e));
     }
     const double var = sum_sq / draws;
-    EXPECT_LE(max_abs, geo.delta());                                        // e ∈ [−Δ, Δ]
-    EXPECT_NEAR(sum / draws, 0.0, 5 * std::sqrt(var / draws) + 1e-300);     // E e = 0
-    EXPECT_LE(var, (1.0 / R) * (1 + 5 * std::sqrt(2.0 / draws)));           // Var e ≤ 1/R
+    EXPECT_LE(max_abs, geo.delta());                                     // e ∈ [−Δ, Δ]
+    EXPECT_NEAR(sum / draws, 0.0, 5 * std::sqrt(var / draws) + 1e-300);  // E e = 0
+    EXPECT_LE(var, (1.0 / R) * (1 + 5 * std::sqrt(2.0 / draws)));        // Var e ≤ 1/R
   }
 }
 
@@ -84,7 +86,8 @@ TEST(NoisyDecision, ShotNoiseObeysChebyshevBoundOfEq20) {
     pqrl::Rng rng(R + 1);
     const int draws = 40000;
     int large = 0;
-    for (int i = 0; i < draws; ++i) large += std::fabs(d.estimate_overlap(delta, rng) - delta) >= delta / 2;
+    for (int i = 0; i < draws; ++i)
+      large += std::fabs(d.estimate_overlap(delta, rng) - delta) >= delta / 2;
     const double bound = 4.0 / (delta * delta * static_cast<double>(R));
     EXPECT_LE(static_cast<double>(large) / draws, bound + 5 * std::sqrt(bound / draws));
   }

@@ -1,12 +1,12 @@
-#include "learners/svm/simulation_oracle.hpp"
+#include "pqrl/learners/svm/simulation_oracle.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "dlp/dlog.hpp"
-#include "envs/dlp/sl_dlp.hpp"
+#include "pqrl/dlp/dlog.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
 
 namespace {
 
@@ -16,7 +16,9 @@ namespace svm = pqrl::learners::svm;
 // A classical agent holding a DlpEnv& cannot read the record: recorded_log is
 // protected, so this expression does not compile outside SimulationOracleAccess.
 template <class Env>
-concept CanReadRecordDirectly = requires(const Env& env, const BigInt& x) { env.recorded_log(x); };
+concept CanReadRecordDirectly = requires(const Env& env, const BigInt& x) {
+  env.recorded_log(x);
+};
 static_assert(!CanReadRecordDirectly<pqrl::envs::DlpEnv>);
 static_assert(!CanReadRecordDirectly<pqrl::envs::SlDlp>);
 

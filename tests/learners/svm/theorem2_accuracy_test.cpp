@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "dlp/concept.hpp"
-#include "dlp/primes.hpp"
-#include "learners/svm/argmin_training.hpp"
-#include "learners/svm/theorem2.hpp"
+#include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
 
 namespace {
 
@@ -18,7 +18,8 @@ namespace svm = pqrl::learners::svm;
 double wilson_lower(int successes, int trials, double z) {
   const double p = static_cast<double>(successes) / trials;
   const double centre = (p + z * z / (2.0 * trials)) / (1 + z * z / trials);
-  const double half = z * std::sqrt(p * (1 - p) / trials + z * z / (4.0 * trials * trials)) / (1 + z * z / trials);
+  const double half =
+      z * std::sqrt(p * (1 - p) / trials + z * z / (4.0 * trials * trials)) / (1 + z * z / trials);
   return centre - half;
 }
 
@@ -29,7 +30,8 @@ struct Outcome {
 
 // One seed: fresh concept over `group`, proposed |X| samples, argmin training with
 // shot noise, then `test_size` fresh noisy predictions.
-Outcome run_seed(const pqrl::dlp::Group& group, const svm::ParameterSet& params, std::uint64_t seed, int test_size) {
+Outcome run_seed(const pqrl::dlp::Group& group, const svm::ParameterSet& params, std::uint64_t seed,
+                 int test_size) {
   pqrl::Rng rng(seed);
   const BigInt g = group.random_generator(rng);
   const BigInt s = pqrl::dlp::random_below(rng, group.order());
@@ -71,14 +73,16 @@ TEST(Theorem2Accuracy, ProposedParametersMeetTheTargetForSmallN) {
     int successes = 0;
     double worst = 1.0;
     for (int seed = 0; seed < seeds; ++seed) {
-      const auto outcome = run_seed(group, params, 5000 * static_cast<std::uint64_t>(bits) + seed, 2000);
+      const auto outcome =
+          run_seed(group, params, 5000 * static_cast<std::uint64_t>(bits) + seed, 2000);
       successes += outcome.test_accuracy >= 1 - eps;
       worst = std::min(worst, outcome.noiseless_accuracy);
     }
     EXPECT_GE(wilson_lower(successes, seeds, 1.645), 1 - delta)
         << bits << " bits: " << successes << "/" << seeds << " seeds reached accuracy " << 1 - eps;
     RecordProperty("worst_noiseless_accuracy_" + std::to_string(bits), std::to_string(worst));
-    RecordProperty("successes_" + std::to_string(bits), std::to_string(successes) + "/" + std::to_string(seeds));
+    RecordProperty("successes_" + std::to_string(bits),
+                   std::to_string(successes) + "/" + std::to_string(seeds));
   }
 }
 

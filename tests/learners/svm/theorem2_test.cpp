@@ -1,4 +1,4 @@
-#include "learners/svm/theorem2.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -78,7 +78,8 @@ TEST(Theorem2, NeverJointlySatisfiableOverAGridOfInputs) {
   for (long n : {8L, 16L, 64L, 256L, 2048L}) {
     for (double eps : {0.01, 0.1, 0.4}) {
       for (double delta : {0.01, 0.3, 0.9}) {
-        EXPECT_FALSE(svm::theorem2_report({n, eps, delta}).jointly_satisfiable) << n << " " << eps << " " << delta;
+        EXPECT_FALSE(svm::theorem2_report({n, eps, delta}).jointly_satisfiable)
+            << n << " " << eps << " " << delta;
       }
     }
   }

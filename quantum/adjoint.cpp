@@ -1,0 +1,153 @@
+#include "pqrl/quantum/adjoint.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "pqrl/quantum/kernels.hpp"
+
+namespace pqrl::quantum {
+
+AdjointDifferentiator::AdjointDifferentiator(int num_qubits)
+    : phi_(num_qubits), lambda_(num_qubits) {}
+
+double AdjointDifferentiator::gradient(const Simulator& simulator, std::span<const double> diagonal,
+                                       std::span<double> gradient) {
+  if (gradient.size() != static_cast<std::size_t>(simulator.circuit().num_parameters())) {
+    throw std::invalid_argument(
+        fmt::format("adjoint gradient: gradient of length {}, the circuit "
+                    "has {} parameters",
+                    gradient.size(), simulator.circuit().num_parameters()));
+  }
+  return backward(simulator, diagonal, gradient, true);
+}
+
+double AdjointDifferentiator::gradient(const Simulator& simulator,
+                                       const DiagonalObservable& observable,
+                                       Eigen::VectorXd& gradient) {
+  gradient.resize(simulator.circuit().num_parameters());
+  return this->gradient(
+      simulator, observable.span(),
+      std::span<double>(gradient.data(), static_cast<std::size_t>(gradient.size())));
+}
+
+double AdjointDifferentiator::angle_gradient(const Simulator& simulator,
+                                             std::span<const double> diagonal,
+                                             std::span<double> per_op) {
+  if (per_op.size() != simulator.circuit().size()) {
+    throw std::invalid_argument(
+        fmt::format("adjoint gradient: output of length {}, the "
+                    "circuit has {} ops",
+                    per_op.size(), simulator.circuit().size()));
+  }
+  return backward(simulator, diagonal, per_op, false);
+}
+
+void AdjointDifferentiator::jacobian(const Simulator& simulator,
+                                     std::span<const DiagonalObservable> observables,
+                                     Eigen::MatrixXd& jacobian) {
+  const int p = simulator.circuit().num_parameters();
+  jacobian.resize(static_cast<Eigen::Index>(observables.size()), p);
+  Eigen::VectorXd row(p);
+  for (std::size_t a = 0; a < observables.size(); ++a) {
+    gradient(simulator, observables[a], row);
+    jacobian.row(static_cast<Eigen::Index>(a)) = row.transpose();
+  }
+}
+
+double AdjointDifferentiator::backward(const Simulator& simulator, std::span<const double> diagonal,
+                                       std::span<double> out, bool per_parameter) {
+  const int n = simulator.num_qubits();
+  if (n != phi_.num_qubits()) {
+    throw std::invalid_argument(fmt::format(
+        "adjoint gradient: {}-qubit circuit, {}-qubit workspace", n, phi_.num_qubits()));
+  }
+  const std::uint64_t dim = std::uint64_t{1} << n;
+  if (diagonal.size() != dim) {
+    throw std::invalid_argument(fmt::format(
+        "adjoint gradient: observable diagonal of length {}, expected {}", diagonal.size(), dim));
+  }
+  std::fill(out.begin(), out.end(), 0.0);
+  const double* psi = simulator.state().real_data();
+  double* phi = phi_.real_data();
+  double* lam = lambda_.real_data();
+  double value = 0.0;
+  for (std::uint64_t i = 0; i < dim; ++i) {
+    const double r = psi[2 * i], im = psi[2 * i + 1], m = diagonal[i];
+    phi[2 * i] = r;
+    phi[2 * i + 1] = im;
+    lam[2 * i] = m * r;
+    lam[2 * i + 1] = m * im;
+    value += m * (r * r + im * im);
+  }
+  const auto& ops = simulator.circuit().ops();
+  const auto& steps = simulator.steps();
+  const auto trainable = [&](std::size_t k) {
+    const AngleSource src = ops[k].angle.source;
+    return src == AngleSource::parameter || src == AngleSource::scaled_input;
+  };
+  // Nothing before the step holding the first trainable op needs un-applying.
+  std::size_t first_step = steps.size();
+  for (std::size_t j = 0; j < steps.size() && first_step == steps.size(); ++j) {
+    if (trainable(steps[j].op) || (steps[j].fused && trainable(steps[j].op + 1))) first_step = j;
+  }
+  const auto input = simulator.input();
+  const auto record = [&](std::size_t k, double d) {
+    const Op& op = ops[k];
+    if (!per_parameter) {
+      out[k] = d;
+    } else if (op.angle.source == AngleSource::parameter) {
+      out[static_cast<std::size_t>(op.angle.parameter)] += d;
+    } else {
+      out[static_cast<std::size_t>(op.angle.parameter)] +=
+          d * input[static_cast<std::size_t>(op.angle.input)];
+    }
+  };
+  // One op: derivative at this position, then its inverse on φ and λ, in one pass.
+  const auto step_back = [&](std::size_t k) {
+    const Op& op = ops[k];
+    if (!trainable(k)) {
+      simulator.apply_op(k, phi, true);
+      simulator.apply_op(k, lam, true);
+      return;
+    }
+    const unsigned b0 = bit_of(n, op.qubit0);
+    const double c = simulator.cos_half(k), s = simulator.sin_half(k);
+    double d = 0.0;
+    switch (op.gate) {
+      case Gate::rx:
+        d = kernels::adjoint_rx(phi, lam, dim, b0, c, s);
+        break;
+      case Gate::ry:
+        d = kernels::adjoint_ry(phi, lam, dim, b0, c, s);
+        break;
+      case Gate::rz:
+        d = kernels::adjoint_rz(phi, lam, dim, b0, c, s);
+        break;
+      case Gate::rzz:
+        d = kernels::adjoint_rzz(phi, lam, dim, b0, bit_of(n, op.qubit1), c, s);
+        break;
+      default:
+        break;
+    }
+    record(k, d);
+  };
+  for (std::size_t j = steps.size(); j-- > first_step;) {
+    const std::size_t k = steps[j].op;
+    if (steps[j].fused && trainable(k) && trainable(k + 1)) {
+      double d_ry = 0.0, d_rz = 0.0;
+      kernels::adjoint_ry_rz(phi, lam, dim, bit_of(n, ops[k].qubit0), simulator.cos_half(k),
+                             simulator.sin_half(k), simulator.cos_half(k + 1),
+                             simulator.sin_half(k + 1), d_ry, d_rz);
+      record(k + 1, d_rz);
+      record(k, d_ry);
+    } else {
+      if (steps[j].fused) step_back(k + 1);
+      step_back(k);
+    }
+  }
+  return value;
+}
+
+}  // namespace pqrl::quantum

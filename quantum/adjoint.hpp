@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// Adjoint differentiation (Jones & Gacon 2020; Qulacs' GradCalculator sits beside
+/// the circuit in the same way). After Simulator::run(), one backward pass with
+/// two extra state vectors gives ∂<ψ|M|ψ>/∂p for every trainable parameter:
+/// walking the ops from last to first with φ = state after op k and
+/// λ = (ops after k)† M |ψ>, a rotation exp(-iθP/2) contributes
+/// ∂<M>/∂θ_k = Im<λ|P|φ>, then both vectors are multiplied by the op's inverse.
+/// The chain rule maps angle derivatives to parameters: ∂θ_k/∂p = 1 for θ = p,
+/// s_j for θ = p·s_j (the scaling parameters λ). A parameter used by several ops
+/// accumulates every contribution. The pass stops at the first trainable op.
+
+#include <Eigen/Core>
+
+#include <span>
+
+#include "pqrl/quantum/observable.hpp"
+#include "pqrl/quantum/simulator.hpp"
+#include "pqrl/quantum/state_vector.hpp"
+
+namespace pqrl::quantum {
+
+/// Workspace (two state vectors) for adjoint gradients on n qubits.
+class AdjointDifferentiator {
+ public:
+  /// Allocates the two work vectors; throws std::invalid_argument outside [1, max_qubits].
+  explicit AdjointDifferentiator(int num_qubits);
+
+  /// Number of qubits of the workspace.
+  int num_qubits() const noexcept { return phi_.num_qubits(); }
+
+  /// For the state of `simulator`'s last run(): writes ∂<M>/∂p_k for every circuit
+  /// parameter into `gradient` (length simulator.circuit().num_parameters()) and
+  /// returns <M>, with M = diag(diagonal) (length 2^n). Throws std::invalid_argument
+  /// on a size mismatch. No allocation.
+  double gradient(const Simulator& simulator, std::span<const double> diagonal,
+                  std::span<double> gradient);
+
+  /// As gradient(), into an Eigen vector (resized to num_parameters()).
+  double gradient(const Simulator& simulator, const DiagonalObservable& observable,
+                  Eigen::VectorXd& gradient);
+
+  /// ∂<M>/∂θ_k for every op k (0 for fixed gates and constant angles), length
+  /// simulator.circuit().size(); returns <M>. Throws std::invalid_argument on a size mismatch.
+  double angle_gradient(const Simulator& simulator, std::span<const double> diagonal,
+                        std::span<double> per_op);
+
+  /// Jacobian J(a, k) = ∂<M_a>/∂p_k, one backward pass per observable; resizes `jacobian`.
+  void jacobian(const Simulator& simulator, std::span<const DiagonalObservable> observables,
+                Eigen::MatrixXd& jacobian);
+
+ private:
+  double backward(const Simulator& simulator, std::span<const double> diagonal,
+                  std::span<double> out, bool per_parameter);
+  StateVector phi_, lambda_;
+};
+
+}  // namespace pqrl::quantum

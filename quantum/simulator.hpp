@@ -1,0 +1,89 @@
+#pragma once
+/// \file
+/// Simulator: the workspace that runs one Circuit. It owns the circuit, the bound
+/// angles (θ, cos θ/2, sin θ/2 per op) and the output state, all allocated once.
+/// bind_parameters() and bind_input() recompute only the sines and cosines that
+/// depend on what changed (parameter angles on new parameters; encoding angles
+/// p[k]·s[j] on either), so the forward pass and the adjoint pass never call a
+/// trigonometric function. No allocation after construction.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pqrl/quantum/circuit.hpp"
+#include "pqrl/quantum/state_vector.hpp"
+
+namespace pqrl::quantum {
+
+/// Runs a circuit on |0…0> with bound parameters and input.
+class Simulator {
+ public:
+  /// One pass over the state: op `op` alone, or (fused = true) ops `op` = Ry and
+  /// `op + 1` = Rz on the same qubit, applied pair by pair in one pass (the same
+  /// arithmetic per amplitude as two passes, so the same bits; half the memory traffic).
+  struct Step {
+    std::uint32_t op;
+    bool fused;
+  };
+
+  /// Takes the circuit and allocates every workspace. A circuit without
+  /// trainable angles (or without encoding gates) counts as bound for them.
+  explicit Simulator(Circuit circuit);
+
+  /// The circuit being simulated.
+  const Circuit& circuit() const noexcept { return circuit_; }
+  /// Number of qubits.
+  int num_qubits() const noexcept { return circuit_.num_qubits(); }
+
+  /// Binds the trainable parameters p (length circuit().num_parameters(), else
+  /// std::invalid_argument). Recomputes sin/cos of the angles that use p.
+  void bind_parameters(std::span<const double> parameters);
+  /// Binds the input s (length circuit().input_dim(), else std::invalid_argument).
+  void bind_input(std::span<const double> input);
+
+  /// state() = U(p, s)|0…0>. Throws std::logic_error when parameters or input are
+  /// needed but were never bound.
+  void run();
+  /// As run(), with the angle of op `op` shifted by `shift` radians (parameter
+  /// shift); the bound angles are left unchanged. Throws std::out_of_range for a
+  /// bad op index, std::invalid_argument when that op is not a rotation.
+  void run_shifted(std::size_t op, double shift);
+
+  /// The state after the last run().
+  const StateVector& state() const noexcept { return state_; }
+  /// The bound parameters (empty before bind_parameters()).
+  std::span<const double> parameters() const noexcept { return parameters_; }
+  /// The bound input.
+  std::span<const double> input() const noexcept { return input_; }
+  /// Bound angle θ of op k (0 for fixed gates); unchecked.
+  double angle(std::size_t k) const noexcept { return angle_[k]; }
+  /// cos(θ_k / 2); unchecked.
+  double cos_half(std::size_t k) const noexcept { return cos_[k]; }
+  /// sin(θ_k / 2); unchecked.
+  double sin_half(std::size_t k) const noexcept { return sin_[k]; }
+
+  /// The passes of run(), in order (built once from the circuit).
+  const std::vector<Step>& steps() const noexcept { return steps_; }
+
+  /// Applies op k of the circuit to `amplitudes` (forward) or its inverse (inverse =
+  /// true), with the bound angle; unchecked: 2^(n+1) interleaved doubles, 16-byte
+  /// aligned, as StateVector::real_data() gives.
+  void apply_op(std::size_t k, double* amplitudes, bool inverse) const noexcept;
+
+ private:
+  void check_bound(const char* where) const;
+  void run_steps();
+
+  Circuit circuit_;
+  std::vector<Step> steps_;
+  StateVector state_;
+  std::vector<double> angle_, cos_, sin_;
+  std::vector<std::uint32_t> parameter_ops_, scaled_ops_;
+  std::vector<double> parameters_, input_;
+  bool parameters_bound_, input_bound_;
+};
+
+}  // namespace pqrl::quantum
