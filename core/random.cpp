@@ -1,6 +1,6 @@
 #include "pqrl/core/random.hpp"
 
-#include "pqrl/dlp/int128.hpp"
+#include "pqrl/core/int128.hpp"
 
 #include <cmath>
 #include <numbers>

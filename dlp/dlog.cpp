@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "pqrl/dlp/int128.hpp"
+#include "pqrl/core/int128.hpp"
 #include "pqrl/dlp/montgomery.hpp"
 
 namespace pqrl::dlp {

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "pqrl/dlp/int128.hpp"
+#include "pqrl/core/int128.hpp"
 
 namespace pqrl::dlp::detail {
 
