@@ -55,6 +55,11 @@ if(PQRL_BUILD_EXAMPLES)
   endforeach()
 endif()
 
+# The module order of the README, checked on every #include line.
+add_test(NAME package.include_graph
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_include_graph.cmake)
+set_tests_properties(package.include_graph PROPERTIES LABELS package)
+
 # The installed package works for a downstream project: install into a scratch
 # prefix, then configure, build and run tests/package/consumer against it.
 if(NOT PQRL_SANITIZE)
