@@ -3,38 +3,28 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <type_traits>
 #include <unordered_map>
 #include <vector>
 
+#include "dlp/index_calculus.hpp"
 #include "dlp/int128.hpp"
 #include "dlp/montgomery.hpp"
+#include "dlp/work.hpp"
 
 namespace pqrl::dlp {
 
 namespace {
 
-// Thrown inside the solvers when the budget of group operations is spent;
-// caught by dlog_with_budget only.
-struct BudgetExhausted {};
-
-// Counts group operations against a limit (unlimited for dlog()).
-class OpCounter {
- public:
-  explicit OpCounter(std::uint64_t limit) : limit_(limit) {}
-  void spend(std::uint64_t ops) {
-    used_ += ops;
-    if (used_ > limit_) throw BudgetExhausted{};
-  }
-  // Operations left before the limit (the rho loop checks this inline).
-  std::uint64_t remaining() const { return limit_ - used_; }
-
- private:
-  std::uint64_t limit_;
-  std::uint64_t used_ = 0;
-};
+// Counts group operations against a limit (unlimited for dlog()); throws
+// detail::BudgetExhausted, caught by solve_dlog only.
+using OpCounter = detail::WorkMeter;
+using detail::BudgetExhausted;
 
 constexpr std::uint64_t hash_multiplier = 0x9E3779B97F4A7C15ULL;
 constexpr std::uint64_t bsgs_max_order_bits = 44;  // ⌈√n⌉ ≤ 2^22 table entries
@@ -176,7 +166,7 @@ std::uint64_t bsgs(const Arith& ar, const typename Arith::Elem& gamma,
     y = ar.mul(y, giant);
     ops.spend(1);
   }
-  throw std::logic_error("pqrl::dlp::dlog: baby-step giant-step found no log of an element of <g>");
+  throw std::logic_error("dlog: baby-step giant-step found no log of an element of <g>");
 }
 
 // ---------------------------------------------------------------------------
@@ -224,7 +214,7 @@ E rho(const Arith& ar, const typename Arith::Elem& gamma, const typename Arith::
       cur = ar.mul(cur, gamma);
       ops.spend(1);
     }
-    throw std::logic_error("pqrl::dlp::dlog: exhaustive search found no log of an element of <g>");
+    throw std::logic_error("dlog: exhaustive search found no log of an element of <g>");
   }
   constexpr int r = 32;     // multipliers (index: the top 5 bits of the hash)
   constexpr int walks = 8;  // interleaved walks
@@ -336,7 +326,7 @@ BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma,
   if (use_bsgs) {
     if (NTL::NumBits(q) > static_cast<long>(bsgs_max_order_bits)) {
       throw std::domain_error(
-          fmt::format("pqrl::dlp::dlog: baby-step giant-step on the prime order {} needs more than "
+          fmt::format("dlog: baby-step giant-step on the prime order {} needs more than "
                       "2^22 table entries "
                       "(order limit 2^44); use rho",
                       to_string(q)));
@@ -347,10 +337,14 @@ BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma,
   return rho(ar, gamma, h, q, rng, ops);
 }
 
+// Logs mod q of the parts that index calculus solved (prime q → log_g x mod q).
+using KnownParts = std::map<BigInt, BigInt, bool (*)(const BigInt&, const BigInt&)>;
+bool less_big(const BigInt& a, const BigInt& b) { return a < b; }
+
 template <class Arith>
 BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const typename Arith::Elem& x,
-                      const Factorization& order_factorization, DlogMethod part_method, Rng& rng,
-                      OpCounter& ops) {
+                      const Factorization& order_factorization, DlogMethod part_method,
+                      const KnownParts& known, Rng& rng, OpCounter& ops) {
   using Elem = typename Arith::Elem;
   const BigInt n = product(order_factorization);
   BigInt y(0);
@@ -358,18 +352,22 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
   for (const PrimePower& pp : order_factorization) {
     const BigInt& q = pp.prime;
     const BigInt qe = NTL::power(q, pp.exponent);
-    const Elem g_q = counted_pow(ar, g, n / qe, ops);  // order q^e
-    const Elem x_q = counted_pow(ar, x, n / qe, ops);
-    const Elem gamma = counted_pow(ar, g_q, qe / q, ops);  // order q
-    // Digits of log_{g_q} x_q in base q, lowest first.
     BigInt digits_value(0);
-    BigInt q_k(1);
-    for (long k = 0; k < pp.exponent; ++k) {
-      const Elem shifted = ar.mul(x_q, counted_pow(ar, g_q, (qe - digits_value) % qe, ops));
-      const Elem h_k = counted_pow(ar, shifted, qe / (q_k * q), ops);
-      const BigInt d = prime_order_log(ar, gamma, h_k, q, part_method, rng, ops);
-      digits_value += d * q_k;
-      q_k *= q;
+    if (auto it = known.find(q); it != known.end() && pp.exponent == 1) {
+      digits_value = it->second;
+    } else {
+      const Elem g_q = counted_pow(ar, g, n / qe, ops);  // order q^e
+      const Elem x_q = counted_pow(ar, x, n / qe, ops);
+      const Elem gamma = counted_pow(ar, g_q, qe / q, ops);  // order q
+      // Digits of log_{g_q} x_q in base q, lowest first.
+      BigInt q_k(1);
+      for (long k = 0; k < pp.exponent; ++k) {
+        const Elem shifted = ar.mul(x_q, counted_pow(ar, g_q, (qe - digits_value) % qe, ops));
+        const Elem h_k = counted_pow(ar, shifted, qe / (q_k * q), ops);
+        const BigInt d = prime_order_log(ar, gamma, h_k, q, part_method, rng, ops);
+        digits_value += d * q_k;
+        q_k *= q;
+      }
     }
     // CRT: y ≡ digits_value (mod q^e) and the previous y (mod `modulus`).
     const BigInt t = NTL::MulMod((digits_value - y) % qe, NTL::InvMod(modulus % qe, qe), qe);
@@ -382,7 +380,7 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
 template <class Arith>
 BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
              const Factorization& order_factorization, DlogMethod method, DlogMethod part_method,
-             std::uint64_t seed, OpCounter& ops) {
+             const KnownParts& known, std::uint64_t seed, OpCounter& ops) {
   Rng rng(seed);
   const auto ge = ar.from_big(g);
   const auto xe = ar.from_big(x);
@@ -391,7 +389,7 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
     case DlogMethod::bsgs:
       if (NTL::NumBits(n) > static_cast<long>(bsgs_max_order_bits)) {
         throw std::domain_error(
-            fmt::format("pqrl::dlp::dlog: baby-step giant-step on the order {} of g needs more "
+            fmt::format("dlog: baby-step giant-step on the order {} of g needs more "
                         "than 2^22 table entries "
                         "(order limit 2^44); use rho or pohlig-hellman",
                         to_string(n)));
@@ -402,31 +400,109 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
       return rho(ar, ge, xe, n, rng, ops);
     case DlogMethod::automatic:
     case DlogMethod::pohlig_hellman:
-      return pohlig_hellman(ar, ge, xe, order_factorization, part_method, rng, ops);
+    case DlogMethod::index_calculus:
+      return pohlig_hellman(ar, ge, xe, order_factorization, part_method, known, rng, ops);
   }
-  throw std::invalid_argument("pqrl::dlp::dlog: unknown method");
+  throw std::invalid_argument("dlog: unknown method");
 }
 
+// Expected work of a first index-calculus log (table included) for p of `bits`
+// bits, in group operations: the measured cost.work of the default parameters
+// (dlp/README.md, "Crossover"), interpolated geometrically between sizes.
+double index_calculus_expected_work(long bits) {
+  struct Point {
+    double bits, work;
+  };
+  static constexpr Point measured[] = {{32, 2.0e5}, {48, 1.0e6}, {64, 5.0e6}, {80, 3.0e7},
+                                       {96, 1.5e8}, {128, 3.0e9}, {160, 6.0e10}, {200, 2.0e12}};
+  const double b = std::clamp(static_cast<double>(bits), 32.0, 200.0);
+  std::size_t k = 0;
+  while (k + 2 < std::size(measured) && measured[k + 1].bits < b) ++k;
+  const double t = (b - measured[k].bits) / (measured[k + 1].bits - measured[k].bits);
+  return std::exp(std::log(measured[k].work) +
+                  t * (std::log(measured[k + 1].work) - std::log(measured[k].work)));
+}
+
+// Rho's expected work on a prime part q: about 1.3·√q steps (README, benchmarks).
+double rho_expected_work(const BigInt& q) { return 1.3 * std::exp2(0.5 * NTL::log(q) / std::log(2.0)); }
+
 BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
-                    DlogMethod part_method, std::uint64_t seed, OpCounter& ops) {
-  group.check_element(g, "pqrl::dlp::dlog", "g");
-  group.check_element(x, "pqrl::dlp::dlog", "x");
+                    DlogMethod part_method, const DlogOptions& options, OpCounter& ops,
+                    DlogMethod& used) {
+  group.check_element(g, "dlog", "g");
+  group.check_element(x, "dlog", "x");
   const Factorization order_factorization = group.element_order_factorization(g);
   const BigInt n = product(order_factorization);
   if (group.pow(x, n) != 1) {
     throw std::domain_error(
-        fmt::format("pqrl::dlp::dlog: x = {} is not a power of g = {} (order {}) mod p = {}",
+        fmt::format("dlog: x = {} is not a power of g = {} (order {}) mod p = {}",
                     to_string(x), to_string(g), to_string(n), to_string(group.p())));
+  }
+  used = method == DlogMethod::automatic || method == DlogMethod::index_calculus
+             ? DlogMethod::pohlig_hellman
+             : method;
+  KnownParts known(less_big);
+  const bool ph_like = method == DlogMethod::automatic || method == DlogMethod::pohlig_hellman ||
+                       method == DlogMethod::index_calculus;
+  const long p_bits = NTL::NumBits(group.p());
+  if (options.table != nullptr && ph_like) {
+    if (options.table->p() != group.p() || options.table->g() != g) {
+      throw std::invalid_argument(fmt::format(
+          "dlog: the precomputation is for p = {}, g = {}, not p = {}, g = {}",
+          to_string(options.table->p()), to_string(options.table->g()), to_string(group.p()),
+          to_string(g)));
+    }
+  } else if (method == DlogMethod::index_calculus && (p_bits <= 16 || p_bits > 200)) {
+    throw std::domain_error(fmt::format(
+        "dlog: index calculus needs 2^16 < p < 2^200; p = {} has {} bits (use auto)",
+        to_string(group.p()), p_bits));
+  }
+  std::optional<IndexCalculusTable> built;
+  const IndexCalculusTable* table = ph_like ? options.table : nullptr;
+  if (table == nullptr && ph_like && p_bits > 16 && p_bits <= 200) {
+    // Index calculus covers every prime part it is asked for in one table; auto asks
+    // when the largest exponent-1 part costs rho more than a whole index calculus.
+    long min_part_bits = 0;
+    if (method == DlogMethod::index_calculus) {
+      min_part_bits = 10;
+    } else if (method == DlogMethod::automatic) {
+      for (const PrimePower& pp : order_factorization) {
+        if (pp.exponent == 1 && rho_expected_work(pp.prime) > index_calculus_expected_work(p_bits)) {
+          min_part_bits = 24;
+        }
+      }
+    }
+    bool any_part = false;
+    for (const PrimePower& pp : order_factorization) {
+      any_part |= min_part_bits > 0 && pp.exponent == 1 && pp.prime > 2 &&
+                  NTL::NumBits(pp.prime) >= min_part_bits;
+    }
+    if (any_part) {
+      IndexCalculusOptions ic;
+      ic.threads = options.threads;
+      ic.seed = options.seed;
+      ic.min_part_bits = min_part_bits;
+      ic.progress = options.progress;
+      built = IndexCalculusTable::build(group, g, ic, &ops);
+      table = &*built;
+    }
+  }
+  if (table != nullptr) {
+    const std::vector<BigInt> logs = table->part_logs(x, derive_seed(options.seed, 1), &ops);
+    for (std::size_t k = 0; k < logs.size(); ++k) known.emplace(table->parts()[k], logs[k]);
+    used = DlogMethod::index_calculus;
   }
   BigInt y;
   const auto p_word = group.p_u64();
   if (p_word && *p_word > 2) {
-    y = solve(MontArith(*p_word), g, x, order_factorization, method, part_method, seed, ops);
+    y = solve(MontArith(*p_word), g, x, order_factorization, method, part_method, known,
+              options.seed, ops);
   } else {
-    y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, seed, ops);
+    y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, known,
+              options.seed, ops);
   }
   if (group.pow(g, y) != x) {
-    throw std::logic_error(fmt::format("pqrl::dlp::dlog: internal error, {}^{} != {} mod {}",
+    throw std::logic_error(fmt::format("dlog: internal error, {}^{} != {} mod {}",
                                        to_string(g), to_string(y), to_string(x),
                                        to_string(group.p())));
   }
@@ -445,44 +521,66 @@ std::string_view to_string(DlogMethod method) {
       return "rho";
     case DlogMethod::pohlig_hellman:
       return "pohlig-hellman";
+    case DlogMethod::index_calculus:
+      return "index-calculus";
   }
   return "unknown";
 }
 
 DlogMethod parse_dlog_method(std::string_view text) {
-  for (DlogMethod m :
-       {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho, DlogMethod::pohlig_hellman}) {
+  for (DlogMethod m : {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho,
+                       DlogMethod::pohlig_hellman, DlogMethod::index_calculus}) {
     if (text == to_string(m)) return m;
   }
   throw std::invalid_argument(fmt::format(
-      "pqrl::dlp::parse_dlog_method: method '{}' is not one of auto, bsgs, rho, pohlig-hellman",
+      "method '{}' is not one of auto, bsgs, rho, pohlig-hellman, index-calculus",
       std::string(text)));
+}
+
+DlogResult solve_dlog(const Group& group, const BigInt& g, const BigInt& x,
+                      const DlogOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  OpCounter meter(options.budget.value_or(std::numeric_limits<std::uint64_t>::max()));
+  DlogResult result;
+  try {
+    result.y = checked_dlog(group, g, x, options.method, DlogMethod::automatic, options, meter,
+                            result.method_used);
+  } catch (const BudgetExhausted&) {
+    result.y.reset();
+  }
+  result.work = meter.used();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
 }
 
 BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
             std::uint64_t seed) {
-  OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
-  return checked_dlog(group, g, x, method, DlogMethod::automatic, seed, unlimited);
+  DlogOptions options;
+  options.method = method;
+  options.seed = seed;
+  return *solve_dlog(group, g, x, options).y;
 }
 
 BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x,
                            DlogMethod part_method, std::uint64_t seed) {
-  if (part_method == DlogMethod::pohlig_hellman) {
-    throw std::invalid_argument(
-        "pqrl::dlp::dlog_pohlig_hellman: part method must be auto, bsgs or rho");
+  if (part_method == DlogMethod::pohlig_hellman || part_method == DlogMethod::index_calculus) {
+    throw std::invalid_argument("dlog_pohlig_hellman: part method must be auto, bsgs or rho");
   }
-  OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
-  return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, seed, unlimited);
+  OpCounter unlimited;
+  DlogOptions options;
+  options.seed = seed;
+  DlogMethod used{};
+  return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, options, unlimited,
+                      used);
 }
 
 std::optional<BigInt> dlog_with_budget(const Group& group, const BigInt& g, const BigInt& x,
                                        std::uint64_t max_group_operations, std::uint64_t seed) {
-  OpCounter budget(max_group_operations);
-  try {
-    return checked_dlog(group, g, x, DlogMethod::automatic, DlogMethod::automatic, seed, budget);
-  } catch (const BudgetExhausted&) {
-    return std::nullopt;
-  }
+  DlogOptions options;
+  options.seed = seed;
+  options.budget = max_group_operations;
+  return solve_dlog(group, g, x, options).y;
 }
 
 }  // namespace pqrl::dlp

@@ -13,8 +13,13 @@
 /// g or x outside [1, p−1], or x not a power of g.
 /// Randomness: rho draws its walks from Rng(seed); the answer does not depend on the
 /// seed (it is unique), only the work does.
+///
+/// Work is counted in one unit for every method, the group operation (one
+/// multiplication mod p; a k-bit exponentiation counts 2k); index calculus converts
+/// its sieve, linear algebra and descents at the measured rates of dlp/README.md.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string_view>
 
@@ -23,9 +28,14 @@
 
 namespace pqrl::dlp {
 
+class IndexCalculusTable;
+
 /// Which algorithm dlog() runs.
 enum class DlogMethod {
-  /// Pohlig–Hellman (the fastest of the three for every order).
+  /// Pohlig–Hellman, each prime part by the fastest of BSGS, rho and index
+  /// calculus (the crossover rule of dlp/README.md: index calculus for a part q
+  /// when p < 2^200 and rho's expected work on q exceeds index calculus's expected
+  /// work for p).
   automatic,
   /// Baby-step giant-step on the whole of <g>: ⌈√n⌉ table entries, so n ≤ 2^44
   /// (about 100 MB), else std::domain_error.
@@ -36,12 +46,53 @@ enum class DlogMethod {
   /// Pohlig–Hellman; each prime-order part by BSGS when its prime is below 2^36,
   /// else by rho.
   pohlig_hellman,
+  /// Pohlig–Hellman with every prime part q of at least 10 bits and exponent 1 by
+  /// index calculus (index_calculus.hpp), the rest as pohlig_hellman. Needs
+  /// 2^16 < p < 2^200, else std::domain_error.
+  index_calculus,
 };
 
-/// "auto", "bsgs", "rho" or "pohlig-hellman".
+/// "auto", "bsgs", "rho", "pohlig-hellman" or "index-calculus".
 std::string_view to_string(DlogMethod method);
 /// Inverse of to_string; throws std::invalid_argument naming the text otherwise.
 DlogMethod parse_dlog_method(std::string_view text);
+
+/// Everything a discrete-log call can be told.
+struct DlogOptions {
+  /// The algorithm (automatic: the crossover rule).
+  DlogMethod method = DlogMethod::automatic;
+  /// Seed of every random choice (rho's walks, index calculus's projections and
+  /// descents); the answer does not depend on it, only the work does.
+  std::uint64_t seed = 0;
+  /// Work allowed, in group operations; nullopt = unlimited.
+  std::optional<std::uint64_t> budget;
+  /// Worker threads for the index-calculus sieve (≥ 1); results do not depend on it.
+  int threads = 1;
+  /// A precomputation for (p, g) to reuse (not owned; may be null). When given, its
+  /// parts are solved by a descent only, whatever the method.
+  const IndexCalculusTable* table = nullptr;
+  /// Progress of long phases (phase name, fraction done); may be empty.
+  std::function<void(std::string_view phase, double fraction)> progress;
+};
+
+/// The outcome of solve_dlog.
+struct DlogResult {
+  /// The log, or nullopt when the budget ran out first.
+  std::optional<BigInt> y;
+  /// The method that did the work: "bsgs", "rho", "pohlig-hellman" (BSGS and rho
+  /// parts only) or "index-calculus" (at least one part by index calculus).
+  DlogMethod method_used = DlogMethod::pohlig_hellman;
+  /// Work done, in group operations (also when the budget ran out).
+  std::uint64_t work = 0;
+  /// Wall time in seconds (informative; never part of a decision).
+  double seconds = 0;
+};
+
+/// The discrete log with every option: as dlog(), but a spent budget returns
+/// y = nullopt (never an exception), and the work and the method are reported.
+/// Deterministic in (inputs, options other than threads and progress).
+DlogResult solve_dlog(const Group& group, const BigInt& g, const BigInt& x,
+                      const DlogOptions& options = {});
 
 /// y ∈ [0, ord(g) − 1] with g^y = x mod p (see the file comment). Throws
 /// std::domain_error for g or x outside [1, p−1], x ∉ <g>, or a BSGS table too large.
@@ -55,11 +106,12 @@ BigInt dlog(const Group& group, const BigInt& g, const BigInt& x,
 BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x,
                            DlogMethod part_method, std::uint64_t seed = 0);
 
-/// dlog() for a classical agent with a budget of work: Pohlig–Hellman as in
-/// `automatic`, returning nullopt as soon as more than max_group_operations group
-/// operations would be spent. A group operation is one modular multiplication; an
-/// exponentiation with a k-bit exponent counts 2k. Checking the inputs (the order of
-/// g, membership of x) is not counted. Deterministic in (inputs, budget, seed):
+/// dlog() for a classical agent with a budget of work: `automatic` (so index
+/// calculus where it is the fastest), returning nullopt as soon as more than
+/// max_group_operations group operations would be spent. A group operation is one
+/// modular multiplication; an exponentiation with a k-bit exponent counts 2k; index
+/// calculus converts at the rates of dlp/README.md. Checking the inputs (the order
+/// of g, membership of x) is not counted. Deterministic in (inputs, budget, seed):
 /// never wall-clock. Same exceptions as dlog().
 std::optional<BigInt> dlog_with_budget(const Group& group, const BigInt& g, const BigInt& x,
                                        std::uint64_t max_group_operations, std::uint64_t seed = 0);

@@ -1,0 +1,619 @@
+#include "dlp/index_calculus.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "dlp/factorization.hpp"
+#include "dlp/int128.hpp"
+#include "dlp/montgomery.hpp"
+#include "dlp/sieve.hpp"
+#include "dlp/sparse_linear_algebra.hpp"
+
+namespace pqrl::dlp {
+
+namespace {
+
+using detail::WorkMeter;
+
+// Conversion of index-calculus work into group operations, measured on the
+// project VM (dlp/README.md, "Cost unit"): the time of one unit of each kind over
+// the time of one multiplication mod p, for p < 2^64 (Montgomery words) and above
+// (NTL integers). Rounded up; what matters is that the unit means similar time.
+struct Rates {
+  double cell;        // a sieve cell (one pass: initialise, add, scan)
+  double root;        // one factor-base root of one line
+  double survivor;    // trial division of one sieve survivor
+  double field_op;    // one operation mod q in the linear algebra
+  double trial;       // one descent candidate (half Euclid + trial division)
+};
+constexpr Rates word_rates{0.5, 4.0, 400.0, 2.0, 300.0};
+constexpr Rates big_rates{0.05, 0.2, 20.0, 1.0, 10.0};
+
+const Rates& rates_for(const BigInt& p) { return NTL::NumBits(p) <= 64 ? word_rates : big_rates; }
+
+std::uint64_t units(double count, double rate) {
+  return static_cast<std::uint64_t>(std::ceil(count * rate));
+}
+
+constexpr std::uint32_t chunks_per_wave = 8;
+constexpr std::uint64_t max_descent_trials = std::uint64_t{1} << 26;
+constexpr char file_magic[] = "pqrl-index-calculus";
+constexpr int file_version = 1;
+
+uint128 to_u128(const BigInt& x) {
+  const BigInt hi = x >> 64;
+  const BigInt lo = x - (hi << 64);
+  return (static_cast<uint128>(to_u64(hi)) << 64) | to_u64(lo);
+}
+
+std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+std::uint64_t fnv1a(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+// base^e mod p, on words when p < 2^64.
+BigInt power_mod(const BigInt& base, const BigInt& e, const BigInt& p) {
+  if (NTL::NumBits(p) <= 64 && NTL::IsOdd(p)) {
+    const detail::Montgomery m(to_u64(p));
+    return from_u64(m.from_mont(m.pow(m.to_mont(to_u64(base % p)), to_u64(e))));
+  }
+  return NTL::PowerMod(base % p, e, p);
+}
+
+void write_atomically(const std::filesystem::path& path, const std::string& contents) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw std::runtime_error(fmt::format("cannot create '{}': {}", tmp.string(), std::strerror(errno)));
+  }
+  const char* data = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::runtime_error(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(err)));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(
+        fmt::format("cannot write precomputation file '{}': {}", path.string(), std::strerror(err)));
+  }
+}
+
+}  // namespace
+
+IndexCalculusParams default_index_calculus_params(long p_bits) {
+  // (bits, B, C, large primes as a multiple of B): measured rule, dlp/README.md.
+  struct Row {
+    double bits, b, c, lp;
+  };
+  static constexpr Row rule[] = {
+      {16, 60, 300, 1},       {32, 300, 1200, 1},     {48, 900, 2500, 4},
+      {64, 2500, 5000, 16},   {80, 7000, 12000, 32},  {96, 20000, 30000, 64},
+      {112, 50000, 70000, 64}, {128, 120000, 150000, 64}, {160, 500000, 500000, 64},
+      {200, 2000000, 2000000, 64}};
+  const double bits = std::clamp(static_cast<double>(p_bits), 16.0, 200.0);
+  std::size_t k = 0;
+  while (k + 2 < std::size(rule) && rule[k + 1].bits < bits) ++k;
+  const Row& lo = rule[k];
+  const Row& hi = rule[k + 1];
+  const double t = std::clamp((bits - lo.bits) / (hi.bits - lo.bits), 0.0, 1.0);
+  auto geo = [t](double a, double b) { return std::exp(std::log(a) + t * (std::log(b) - std::log(a))); };
+  IndexCalculusParams params;
+  params.smoothness_bound = static_cast<std::uint32_t>(geo(lo.b, hi.b));
+  params.sieve_width = static_cast<std::uint32_t>(geo(lo.c, hi.c));
+  params.large_prime_bound =
+      static_cast<std::uint64_t>(params.smoothness_bound * geo(lo.lp, hi.lp));
+  return params;
+}
+
+// The parts of the build and the descent that need the table's private state.
+struct IndexCalculusBuilder {
+  // Splits v over the table's primes: appends (index, exponent·sign) to `out`.
+  static bool split(const IndexCalculusTable& t, uint128 v, int sign,
+                    std::vector<std::pair<std::uint32_t, std::int32_t>>& out,
+                    std::uint64_t trial_bound) {
+    for (std::uint32_t i = 0; i < t.primes_.size() && t.primes_[i] <= trial_bound; ++i) {
+      const std::uint64_t l = t.primes_[i];
+      if (v < l) break;
+      if (v % l != 0) continue;
+      std::int32_t e = 0;
+      do {
+        v /= l;
+        ++e;
+      } while (v % l == 0);
+      out.emplace_back(i, sign * e);
+    }
+    if (v == 1) return true;
+    auto known = [&](std::uint64_t prime) -> std::optional<std::uint32_t> {
+      auto it = t.index_of_.find(prime);
+      if (it == t.index_of_.end()) return std::nullopt;
+      return it->second;
+    };
+    if (v <= t.max_prime_) {
+      const auto idx = known(static_cast<std::uint64_t>(v));
+      if (!idx) return false;
+      out.emplace_back(*idx, sign);
+      return true;
+    }
+    // Early abort: more than three known primes' worth of bits left is unlikely to split.
+    const double max_bits = std::log2(static_cast<double>(t.max_prime_));
+    const double v_bits = std::log2(static_cast<double>(v));
+    if (v_bits > 3 * max_bits || v_bits > 126) return false;
+    BigInt big = from_u64(static_cast<std::uint64_t>(v >> 64));
+    big <<= 64;
+    big += from_u64(static_cast<std::uint64_t>(v));
+    Factorization f;
+    try {
+      f = factor(big, FactorLimits{1U << 8, 1U << 14});
+    } catch (const std::domain_error&) {
+      return false;
+    }
+    for (const PrimePower& pp : f) {
+      if (NTL::NumBits(pp.prime) > 64) return false;
+      const auto idx = known(to_u64(pp.prime));
+      if (!idx) return false;
+      out.emplace_back(*idx, sign * static_cast<std::int32_t>(pp.exponent));
+    }
+    return true;
+  }
+
+  // Σ e·log over a split, per part.
+  static std::vector<BigInt> sum_logs(const IndexCalculusTable& t,
+                                      const std::vector<std::pair<std::uint32_t, std::int32_t>>& s) {
+    std::vector<BigInt> result(t.parts_.size(), BigInt(0));
+    for (std::size_t k = 0; k < t.parts_.size(); ++k) {
+      for (const auto& [i, e] : s) result[k] += t.logs_[k][i] * e;
+      result[k] %= t.parts_[k];
+    }
+    return result;
+  }
+
+  // Finds z = x·g^r ≡ ±a/b (mod p) with a, b splitting over the table; returns r and
+  // the logs of z per part. The walk r = r0, r0 + 1, … costs one multiplication a step.
+  static std::pair<BigInt, std::vector<BigInt>> descend(const IndexCalculusTable& t,
+                                                        const BigInt& x, const BigInt& base,
+                                                        std::uint64_t seed, WorkMeter* meter) {
+    const BigInt& p = t.p_;
+    Rng rng(seed);
+    const BigInt order = p - 1;
+    BigInt r = random_below(rng, order);
+    BigInt z = NTL::MulMod(x % p, NTL::PowerMod(base % p, r, p), p);
+    const BigInt root = NTL::SqrRoot(p);
+    const Rates& rate = rates_for(p);
+    if (meter) meter->spend(4 * static_cast<std::uint64_t>(NTL::NumBits(p)));
+    const std::uint64_t trial_bound = std::min<std::uint64_t>(t.params_.smoothness_bound, 4096);
+    std::vector<std::pair<std::uint32_t, std::int32_t>> s;
+    BigInt r0, r1, t0, t1, quotient, tmp;
+    for (std::uint64_t trial = 0; trial < max_descent_trials; ++trial) {
+      if (meter) meter->spend(units(1, rate.trial));
+      // Half extended Euclid on (p, z): r1 ≡ t1·z (mod p) with r1 < √p, |t1| ≲ √p.
+      r0 = p;
+      r1 = z;
+      t0 = 0;
+      t1 = 1;
+      while (r1 > root) {
+        NTL::DivRem(quotient, tmp, r0, r1);
+        r0 = r1;
+        r1 = tmp;
+        tmp = t0 - quotient * t1;
+        t0 = t1;
+        t1 = tmp;
+      }
+      s.clear();
+      if (!NTL::IsZero(r1) && split(t, to_u128(r1), 1, s, trial_bound) &&
+          split(t, to_u128(NTL::abs(t1)), -1, s, trial_bound)) {
+        return {r, sum_logs(t, s)};
+      }
+      z = NTL::MulMod(z, base % p, p);
+      r += 1;
+    }
+    throw std::runtime_error(fmt::format(
+        "index calculus: no smooth form of x = {} found in {} tries (p = {})", to_string(x),
+        max_descent_trials, to_string(p)));
+  }
+
+  static IndexCalculusTable build(const Group& group, const BigInt& g,
+                                  const IndexCalculusOptions& options, WorkMeter* meter);
+};
+
+void IndexCalculusTable::index_primes() {
+  index_of_.clear();
+  index_of_.reserve(primes_.size() * 2);
+  for (std::uint32_t i = 0; i < primes_.size(); ++i) index_of_.emplace(primes_[i], i);
+  max_prime_ = primes_.empty() ? 1 : primes_.back();
+}
+
+IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt& g,
+                                               const IndexCalculusOptions& options,
+                                               WorkMeter* meter) {
+  const auto started = std::chrono::steady_clock::now();
+  const BigInt& p = group.p();
+  group.check_element(g, "index calculus", "g");
+  const long bits = NTL::NumBits(p);
+  if (bits < 17 || bits > 200) {
+    throw std::domain_error(fmt::format(
+        "index calculus needs 2^16 < p < 2^200; p = {} has {} bits", to_string(p), bits));
+  }
+  if (options.threads < 1) {
+    throw std::invalid_argument(fmt::format("index calculus: threads = {} must be at least 1", options.threads));
+  }
+  IndexCalculusTable t;
+  t.p_ = p;
+  t.g_ = g;
+  for (const PrimePower& pp : group.element_order_factorization(g)) {
+    if (pp.exponent == 1 && NTL::NumBits(pp.prime) >= options.min_part_bits && pp.prime > 2) {
+      t.parts_.push_back(pp.prime);
+    }
+  }
+  if (t.parts_.empty()) {
+    throw std::domain_error(fmt::format(
+        "index calculus: the order of g = {} mod p = {} has no prime factor of at least {} bits "
+        "(exponent 1) to cover; use pohlig-hellman",
+        to_string(g), to_string(p), options.min_part_bits));
+  }
+  IndexCalculusParams params = default_index_calculus_params(bits);
+  if (options.params.smoothness_bound != 0) params.smoothness_bound = options.params.smoothness_bound;
+  if (options.params.sieve_width != 0) params.sieve_width = options.params.sieve_width;
+  if (options.params.large_prime_bound != 0) params.large_prime_bound = options.params.large_prime_bound;
+  if (params.smoothness_bound < 30 || params.smoothness_bound > (1U << 28) ||
+      params.sieve_width < 16 || params.sieve_width > (1U << 26)) {
+    throw std::invalid_argument(fmt::format(
+        "index calculus: smoothness bound {} or sieve width {} out of range [30, 2^28], [16, 2^26]",
+        params.smoothness_bound, params.sieve_width));
+  }
+  const std::uint64_t b = params.smoothness_bound;
+  params.large_prime_bound = std::clamp<std::uint64_t>(params.large_prime_bound, b, b * b);
+  t.params_ = params;
+  const Rates& rate = rates_for(p);
+
+  detail::SieveParams sp;
+  sp.smoothness_bound = params.smoothness_bound;
+  sp.width = params.sieve_width;
+  sp.large_prime_bound = params.large_prime_bound;
+  sp.lines_per_chunk = 16;
+  const detail::LinearSieve sieve(p, sp);
+  const auto& fb = sieve.factor_base();
+  const std::uint32_t nfb = static_cast<std::uint32_t>(fb.size());
+  const std::uint32_t width = params.sieve_width;
+  std::vector<std::uint32_t> fb_index(params.smoothness_bound + 1, 0);
+  for (std::uint32_t i = 0; i < nfb; ++i) fb_index[fb[i]] = i;
+
+  // Columns: factor base [0, nfb), H + c at nfb + c, large primes after, numbered in
+  // order of first appearance (chunk order, so deterministic).
+  std::vector<detail::SparseRow> rows;
+  std::unordered_map<std::uint64_t, std::uint32_t> large_column;
+  std::vector<std::uint64_t> large_primes;
+  auto add_relation = [&](const detail::SieveRelation& rel) {
+    detail::SparseRow row;
+    for (const auto& [prime, e] : rel.factors) {
+      if (prime < params.smoothness_bound) {
+        row.emplace_back(fb_index[prime], e);
+      }
+    }
+    if (rel.c1 == rel.c2) {
+      row.emplace_back(nfb + rel.c1, -2);
+    } else {
+      row.emplace_back(nfb + rel.c1, -1);
+      row.emplace_back(nfb + rel.c2, -1);
+    }
+    if (!rel.factors.empty() && rel.factors.back().first >= params.smoothness_bound) {
+      const auto& last = rel.factors.back();
+      auto [it, inserted] = large_column.try_emplace(
+          last.first, nfb + width + static_cast<std::uint32_t>(large_primes.size()));
+      if (inserted) large_primes.push_back(last.first);
+      row.emplace_back(it->second, last.second);
+    }
+    rows.push_back(std::move(row));
+  };
+
+  const std::uint32_t total_chunks = sieve.chunk_count();
+  std::uint32_t next_chunk = 0;
+  std::uint64_t checked_rows = 0;
+  double margin = 0.05;
+  auto enough = [&]() {
+    if (rows.size() < nfb / 2 || rows.size() < checked_rows + checked_rows / 20 + 16) return false;
+    checked_rows = rows.size();
+    const auto [r, c] = detail::rows_and_columns_after_pruning(
+        rows, nfb + width + static_cast<std::uint32_t>(large_primes.size()));
+    return r >= c + 32 + static_cast<std::uint64_t>(margin * static_cast<double>(c)) && c > nfb / 2;
+  };
+  auto sieve_wave = [&]() {
+    const std::uint32_t first = next_chunk;
+    const std::uint32_t count = std::min(chunks_per_wave, total_chunks - first);
+    std::vector<std::vector<detail::SieveRelation>> found(count);
+    std::vector<detail::SieveWork> work(count);
+    std::atomic<std::uint32_t> cursor{0};
+    auto worker = [&]() {
+      for (std::uint32_t k = cursor++; k < count; k = cursor++) {
+        found[k] = sieve.sieve_chunk(first + k, work[k]);
+      }
+    };
+    const int n_threads = std::min<int>(options.threads, static_cast<int>(count));
+    std::vector<std::thread> pool;
+    for (int i = 1; i < n_threads; ++i) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+    // Charged and merged in chunk order: identical for any number of threads.
+    for (std::uint32_t k = 0; k < count; ++k) {
+      if (meter) {
+        meter->spend(units(static_cast<double>(work[k].cells), rate.cell) +
+                     units(static_cast<double>(work[k].roots), rate.root) +
+                     units(static_cast<double>(work[k].survivors), rate.survivor));
+      }
+      for (const auto& rel : found[k]) add_relation(rel);
+    }
+    next_chunk += count;
+  };
+
+  std::vector<std::vector<std::optional<BigInt>>> solutions;
+  detail::LinearAlgebraStats la;
+  for (int attempt = 0;; ++attempt) {
+    while (next_chunk < total_chunks && !enough()) {
+      sieve_wave();
+      if (options.progress) {
+        options.progress("sieve", std::min(1.0, static_cast<double>(rows.size()) /
+                                                    (1.2 * (nfb + 0.5 * width))));
+      }
+    }
+    if (options.progress) options.progress("linear algebra", 0.0);
+    const std::uint32_t columns = nfb + width + static_cast<std::uint32_t>(large_primes.size());
+    solutions.clear();
+    try {
+      for (std::size_t k = 0; k < t.parts_.size(); ++k) {
+        const BigInt& q = t.parts_[k];
+        const BigInt cofactor = (p - 1) / q;
+        std::uint32_t reference = 0;
+        while (reference < nfb && power_mod(BigInt(fb[reference]), cofactor, p) == 1) ++reference;
+        la = {};
+        solutions.push_back(detail::solve_relations_mod(rows, columns, reference, q,
+                                                        derive_seed(options.seed, k), la));
+        if (meter) meter->spend(units(static_cast<double>(la.field_operations), rate.field_op));
+        // Check every solved prime's log: ℓ^((p−1)/q) = γ^x with γ = reference^((p−1)/q).
+        const BigInt gamma = power_mod(BigInt(fb[reference]), cofactor, p);
+        auto& x = solutions.back();
+        auto check = [&](std::uint64_t prime, std::optional<BigInt>& value) {
+          if (!value) return;
+          if (meter) meter->spend(2 * static_cast<std::uint64_t>(NTL::NumBits(q) + NTL::NumBits(cofactor)));
+          if (power_mod(from_u64(prime), cofactor, p) != power_mod(gamma, *value, p)) value.reset();
+        };
+        for (std::uint32_t i = 0; i < nfb; ++i) check(fb[i], x[i]);
+        for (std::size_t i = 0; i < large_primes.size(); ++i) check(large_primes[i], x[nfb + width + i]);
+        std::uint64_t known = 0;
+        for (std::uint32_t i = 0; i < nfb; ++i) known += x[i].has_value();
+        if (known < nfb / 2) throw std::runtime_error("too few logs solved");
+      }
+      break;
+    } catch (const std::runtime_error&) {
+      if (next_chunk >= total_chunks || attempt >= 6) {
+        throw std::runtime_error(fmt::format(
+            "index calculus: the sieve (B = {}, C = {}) found too few relations for p = {}; "
+            "raise the sieve width",
+            params.smoothness_bound, width, to_string(p)));
+      }
+      margin = margin * 2 + 0.05;
+      checked_rows = 0;
+    }
+  }
+
+  // The table: primes known in every part, ascending, with logs relative to each
+  // part's reference prime; then normalised by the log of g.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> known;  // (prime, column)
+  auto known_everywhere = [&](std::uint32_t col) {
+    return std::all_of(solutions.begin(), solutions.end(),
+                       [&](const auto& x) { return x[col].has_value(); });
+  };
+  for (std::uint32_t i = 0; i < nfb; ++i) {
+    if (known_everywhere(i)) known.emplace_back(fb[i], i);
+  }
+  for (std::size_t i = 0; i < large_primes.size(); ++i) {
+    const auto col = static_cast<std::uint32_t>(nfb + width + i);
+    if (known_everywhere(col)) known.emplace_back(large_primes[i], col);
+  }
+  std::sort(known.begin(), known.end());
+  t.logs_.assign(t.parts_.size(), {});
+  for (const auto& [prime, col] : known) {
+    t.primes_.push_back(prime);
+    for (std::size_t k = 0; k < t.parts_.size(); ++k) t.logs_[k].push_back(*solutions[k][col]);
+  }
+  t.index_primes();
+  solutions.clear();
+
+  if (options.progress) options.progress("descent", 0.0);
+  // log(g): a descent of g^s gives s·log g.
+  const auto [s, logs_of_power] = descend(t, BigInt(1), g, derive_seed(options.seed, 1000), meter);
+  for (std::size_t k = 0; k < t.parts_.size(); ++k) {
+    const BigInt& q = t.parts_[k];
+    if (NTL::IsZero(s % q)) throw std::logic_error("index calculus: descent exponent divisible by q");
+    const BigInt log_g = NTL::MulMod(logs_of_power[k], NTL::InvMod(s % q, q), q);
+    if (NTL::IsZero(log_g)) {
+      throw std::logic_error(
+          fmt::format("index calculus: internal error, log of g = {} vanishes mod q = {}",
+                      to_string(g), to_string(q)));
+    }
+    const BigInt inv = NTL::InvMod(log_g, q);
+    for (BigInt& v : t.logs_[k]) v = NTL::MulMod(v, inv, q);
+  }
+  t.cost_.work = meter ? meter->used() : 0;
+  t.cost_.factor_base = nfb;
+  t.cost_.relations = rows.size();
+  t.cost_.chunks = next_chunk;
+  t.cost_.columns = la.columns_after_pruning;
+  t.cost_.reduced_columns = la.reduced_columns;
+  t.cost_.known_logs = t.primes_.size();
+  t.cost_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (options.progress) options.progress("descent", 1.0);
+  return t;
+}
+
+IndexCalculusTable IndexCalculusTable::build(const Group& group, const BigInt& g,
+                                             const IndexCalculusOptions& options,
+                                             detail::WorkMeter* meter) {
+  WorkMeter local;
+  return IndexCalculusBuilder::build(group, g, options, meter ? meter : &local);
+}
+
+std::vector<BigInt> IndexCalculusTable::part_logs(const BigInt& x, std::uint64_t seed,
+                                                  detail::WorkMeter* meter) const {
+  if (x < 1 || x >= p_) {
+    throw std::domain_error(fmt::format("index calculus: x = {} outside [1, p-1] (p = {})",
+                                        to_string(x), to_string(p_)));
+  }
+  auto [r, logs] = IndexCalculusBuilder::descend(*this, x, g_, seed, meter);
+  // z = x·g^r, so log x = log z − r.
+  for (std::size_t k = 0; k < parts_.size(); ++k) {
+    logs[k] = NTL::SubMod(logs[k], r % parts_[k], parts_[k]);
+  }
+  return logs;
+}
+
+void IndexCalculusTable::save(const std::filesystem::path& path) const {
+  std::ostringstream out;
+  out << file_magic << ' ' << file_version << '\n';
+  out << "p " << p_ << '\n' << "g " << g_ << '\n';
+  out << "params " << params_.smoothness_bound << ' ' << params_.sieve_width << ' '
+      << params_.large_prime_bound << '\n';
+  out << "cost " << cost_.work << ' ' << cost_.factor_base << ' ' << cost_.relations << ' '
+      << cost_.chunks << ' ' << cost_.columns << ' ' << cost_.reduced_columns << ' '
+      << cost_.known_logs << ' ' << fmt::format("{:.6f}", cost_.seconds) << '\n';
+  out << "parts " << parts_.size() << '\n';
+  for (const BigInt& q : parts_) out << q << '\n';
+  out << "primes " << primes_.size() << '\n';
+  for (std::size_t i = 0; i < primes_.size(); ++i) {
+    out << primes_[i];
+    for (std::size_t k = 0; k < parts_.size(); ++k) out << ' ' << logs_[k][i];
+    out << '\n';
+  }
+  std::string body = out.str();
+  body += "checksum " + hex64(fnv1a(body)) + "\n";
+  write_atomically(path, body);
+}
+
+IndexCalculusTable IndexCalculusTable::load(const std::filesystem::path& path, const Group& group,
+                                            const BigInt& g) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(fmt::format("cannot open precomputation file '{}'", name));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  auto corrupt = [&](const std::string& why) {
+    return std::invalid_argument(
+        fmt::format("precomputation file '{}' is corrupt or not a pqrl table ({})", name, why));
+  };
+  const auto checksum_at = text.rfind("checksum ");
+  if (text.rfind(file_magic, 0) != 0) throw corrupt("no pqrl-index-calculus header");
+  {
+    std::istringstream head(text);
+    std::string magic;
+    int version = 0;
+    head >> magic >> version;
+    if (version != file_version) {
+      throw std::invalid_argument(fmt::format(
+          "precomputation file '{}' has format version {}, this pqrl reads version {}", name,
+          version, file_version));
+    }
+  }
+  if (checksum_at == std::string::npos) throw corrupt("no checksum");
+  const std::string body = text.substr(0, checksum_at);
+  std::string stored = text.substr(checksum_at + 9);
+  while (!stored.empty() && (stored.back() == '\n' || stored.back() == '\r')) stored.pop_back();
+  if (stored != hex64(fnv1a(body))) throw corrupt("checksum mismatch");
+
+  std::istringstream s(body);
+  std::string word;
+  int version = 0;
+  IndexCalculusTable t;
+  auto expect = [&](const char* key) {
+    if (!(s >> word) || word != key) throw corrupt(fmt::format("expected '{}'", key));
+  };
+  s >> word >> version;
+  expect("p");
+  if (!(s >> t.p_)) throw corrupt("bad p");
+  expect("g");
+  if (!(s >> t.g_)) throw corrupt("bad g");
+  if (t.p_ != group.p()) {
+    throw std::invalid_argument(fmt::format(
+        "precomputation file '{}' is for p = {}, not p = {}", name, to_string(t.p_), to_string(group.p())));
+  }
+  if (t.g_ != g) {
+    throw std::invalid_argument(fmt::format("precomputation file '{}' is for g = {}, not g = {}",
+                                            name, to_string(t.g_), to_string(g)));
+  }
+  expect("params");
+  if (!(s >> t.params_.smoothness_bound >> t.params_.sieve_width >> t.params_.large_prime_bound)) {
+    throw corrupt("bad params");
+  }
+  expect("cost");
+  if (!(s >> t.cost_.work >> t.cost_.factor_base >> t.cost_.relations >> t.cost_.chunks >>
+        t.cost_.columns >> t.cost_.reduced_columns >> t.cost_.known_logs >> t.cost_.seconds)) {
+    throw corrupt("bad cost");
+  }
+  std::size_t n_parts = 0;
+  expect("parts");
+  if (!(s >> n_parts) || n_parts == 0 || n_parts > 64) throw corrupt("bad part count");
+  t.parts_.resize(n_parts);
+  for (BigInt& q : t.parts_) {
+    if (!(s >> q) || q < 3 || !NTL::IsZero((t.p_ - 1) % q)) throw corrupt("bad part");
+  }
+  std::size_t n_primes = 0;
+  expect("primes");
+  if (!(s >> n_primes) || n_primes == 0 || n_primes > (std::size_t{1} << 28)) throw corrupt("bad prime count");
+  t.primes_.resize(n_primes);
+  t.logs_.assign(n_parts, std::vector<BigInt>(n_primes));
+  for (std::size_t i = 0; i < n_primes; ++i) {
+    if (!(s >> t.primes_[i]) || (i > 0 && t.primes_[i] <= t.primes_[i - 1])) throw corrupt("bad prime");
+    for (std::size_t k = 0; k < n_parts; ++k) {
+      if (!(s >> t.logs_[k][i]) || t.logs_[k][i] < 0 || t.logs_[k][i] >= t.parts_[k]) {
+        throw corrupt("bad log");
+      }
+    }
+  }
+  if (s >> word) throw corrupt("trailing data");
+  // A checksum catches accidents; a sample of logs checked against g catches a
+  // consistent file with wrong numbers (every log is verified again on use).
+  Rng rng(fnv1a(body));
+  for (int k = 0; k < 16; ++k) {
+    const std::size_t i = uniform_below(rng, n_primes);
+    for (std::size_t part = 0; part < n_parts; ++part) {
+      const BigInt cofactor = (t.p_ - 1) / t.parts_[part];
+      const BigInt lhs = power_mod(from_u64(t.primes_[i]), cofactor, t.p_);
+      const BigInt rhs = power_mod(power_mod(g, cofactor, t.p_), t.logs_[part][i], t.p_);
+      if (lhs != rhs) throw corrupt(fmt::format("the log of {} is wrong", t.primes_[i]));
+    }
+  }
+  t.index_primes();
+  return t;
+}
+
+}  // namespace pqrl::dlp

@@ -1,0 +1,548 @@
+#include "dlp/sparse_linear_algebra.hpp"
+
+#include <NTL/ZZ_pX.h>
+#include <NTL/vec_ZZ_p.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+#include "dlp/int128.hpp"
+#include "dlp/montgomery.hpp"
+#include "dlp/random.hpp"
+
+namespace pqrl::dlp::detail {
+
+namespace {
+
+__extension__ typedef __int128 sint128;
+
+// ---------------------------------------------------------------------------
+// Arithmetic mod q: machine words in Montgomery form for q < 2^64, NTL integers
+// above. Rows have small integer coefficients, so a row times a vector is
+// accumulated exactly and reduced once.
+
+class WordField {
+ public:
+  using E = std::uint64_t;
+  explicit WordField(const BigInt& q) : q_(to_u64(q)), m_(q_) {}
+  E zero() const { return 0; }
+  E one() const { return m_.one(); }
+  E add(E a, E b) const {
+    const E s = a + b;
+    return (s < a || s >= q_) ? s - q_ : s;
+  }
+  E sub(E a, E b) const { return a >= b ? a - b : a + (q_ - b); }
+  E neg(E a) const { return a == 0 ? 0 : q_ - a; }
+  E mul(E a, E b) const { return m_.mul(a, b); }
+  E inv(E a) const { return m_.pow(a, q_ - 2); }
+  bool is_zero(E a) const { return a == 0; }
+  E from_int(std::int64_t c) const {
+    if (c >= 0) return m_.to_mont(static_cast<E>(c) % q_);
+    const E r = static_cast<E>(-(c + 1)) % q_;  // −c − 1, safe for INT64_MIN
+    return m_.to_mont(q_ - 1 - r);
+  }
+  E from_big(const BigInt& v) const { return m_.to_mont(to_u64(v % from_u64(q_))); }
+  BigInt to_big(E a) const { return from_u64(m_.from_mont(a)); }
+  E random(Rng& rng) const { return uniform_below(rng, q_); }
+  // Σ c·x[col] over a row: exact in 128 bits (|c| < 2^24, x < 2^64, < 2^38 terms).
+  E row_dot(const std::uint32_t* cols, const std::int32_t* coefs, std::size_t n,
+            const std::vector<E>& x) const {
+    sint128 acc = 0;
+    for (std::size_t k = 0; k < n; ++k) acc += static_cast<sint128>(coefs[k]) * x[cols[k]];
+    sint128 r = acc % static_cast<sint128>(q_);
+    if (r < 0) r += q_;
+    return static_cast<E>(r);
+  }
+
+ private:
+  std::uint64_t q_;
+  Montgomery m_;
+};
+
+class BigField {
+ public:
+  using E = BigInt;
+  explicit BigField(const BigInt& q) : q_(q) {}
+  E zero() const { return BigInt(0); }
+  E one() const { return BigInt(1); }
+  E add(const E& a, const E& b) const { return NTL::AddMod(a, b, q_); }
+  E sub(const E& a, const E& b) const { return NTL::SubMod(a, b, q_); }
+  E neg(const E& a) const { return NTL::NegateMod(a, q_); }
+  E mul(const E& a, const E& b) const { return NTL::MulMod(a, b, q_); }
+  E inv(const E& a) const { return NTL::InvMod(a, q_); }
+  bool is_zero(const E& a) const { return NTL::IsZero(a); }
+  E from_int(std::int64_t c) const {
+    BigInt r(c);
+    r %= q_;
+    return r;
+  }
+  E from_big(const BigInt& v) const { return v % q_; }
+  BigInt to_big(const E& a) const { return a; }
+  E random(Rng& rng) const { return random_below(rng, q_); }
+  E row_dot(const std::uint32_t* cols, const std::int32_t* coefs, std::size_t n,
+            const std::vector<E>& x) const {
+    BigInt acc(0);
+    BigInt t;
+    for (std::size_t k = 0; k < n; ++k) {
+      NTL::mul(t, x[cols[k]], static_cast<long>(coefs[k]));
+      acc += t;
+    }
+    acc %= q_;
+    return acc;
+  }
+
+ private:
+  BigInt q_;
+};
+
+// Compressed sparse rows.
+struct Csr {
+  std::uint32_t rows = 0;
+  std::uint32_t cols = 0;
+  std::vector<std::uint64_t> start{0};
+  std::vector<std::uint32_t> col;
+  std::vector<std::int32_t> coef;
+
+  Csr transpose() const {
+    Csr t;
+    t.rows = cols;
+    t.cols = rows;
+    std::vector<std::uint64_t> count(cols + 1, 0);
+    for (const std::uint32_t c : col) ++count[c + 1];
+    for (std::uint32_t c = 0; c < cols; ++c) count[c + 1] += count[c];
+    t.start = count;
+    t.col.resize(col.size());
+    t.coef.resize(coef.size());
+    std::vector<std::uint64_t> pos(count.begin(), count.end() - 1);
+    for (std::uint32_t r = 0; r < rows; ++r) {
+      for (std::uint64_t k = start[r]; k < start[r + 1]; ++k) {
+        const std::uint64_t at = pos[col[k]]++;
+        t.col[at] = r;
+        t.coef[at] = coef[k];
+      }
+    }
+    return t;
+  }
+};
+
+template <class F>
+std::vector<typename F::E> multiply(const F& f, const Csr& a, const std::vector<typename F::E>& x,
+                                    std::uint64_t& ops) {
+  std::vector<typename F::E> y(a.rows);
+  for (std::uint32_t r = 0; r < a.rows; ++r) {
+    const std::uint64_t s = a.start[r];
+    y[r] = f.row_dot(&a.col[s], &a.coef[s], a.start[r + 1] - s, x);
+  }
+  ops += a.col.size();
+  return y;
+}
+
+// Dense Gaussian elimination: a solution of A·x = b (A given as CSR, M × n), with
+// free variables left empty.
+template <class F>
+std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
+                                                      const std::vector<typename F::E>& b,
+                                                      std::uint64_t& ops) {
+  using E = typename F::E;
+  const std::uint32_t m = a.rows;
+  const std::uint32_t n = a.cols;
+  std::vector<std::vector<E>> rows(m, std::vector<E>(n + 1, f.zero()));
+  for (std::uint32_t r = 0; r < m; ++r) {
+    for (std::uint64_t k = a.start[r]; k < a.start[r + 1]; ++k) {
+      rows[r][a.col[k]] = f.from_int(a.coef[k]);
+    }
+    rows[r][n] = b[r];
+  }
+  std::vector<std::int64_t> pivot_row_of(n, -1);
+  std::uint32_t next = 0;
+  for (std::uint32_t c = 0; c < n && next < m; ++c) {
+    std::uint32_t piv = next;
+    while (piv < m && f.is_zero(rows[piv][c])) ++piv;
+    if (piv == m) continue;
+    std::swap(rows[piv], rows[next]);
+    const E inv = f.inv(rows[next][c]);
+    for (std::uint32_t k = c; k <= n; ++k) rows[next][k] = f.mul(rows[next][k], inv);
+    for (std::uint32_t r = 0; r < m; ++r) {
+      if (r == next || f.is_zero(rows[r][c])) continue;
+      const E factor = rows[r][c];
+      for (std::uint32_t k = c; k <= n; ++k) {
+        if (!f.is_zero(rows[next][k])) rows[r][k] = f.sub(rows[r][k], f.mul(factor, rows[next][k]));
+      }
+      ops += n + 1 - c;
+    }
+    pivot_row_of[c] = next;
+    ++next;
+  }
+  // Rows below the rank must be 0 = 0, else the system is inconsistent.
+  for (std::uint32_t r = next; r < m; ++r) {
+    if (!f.is_zero(rows[r][n])) throw std::runtime_error("inconsistent relations");
+  }
+  std::vector<std::optional<E>> x(n);
+  for (std::uint32_t c = 0; c < n; ++c) {
+    if (pivot_row_of[c] < 0) continue;
+    // Reduced row echelon form: x_c = rhs − Σ (free columns)·x_free; a pivot whose
+    // row touches a free column depends on it and is left undetermined.
+    const auto& row = rows[pivot_row_of[c]];
+    bool depends_on_free = false;
+    for (std::uint32_t k = c + 1; k < n && !depends_on_free; ++k) {
+      depends_on_free = pivot_row_of[k] < 0 && !f.is_zero(row[k]);
+    }
+    if (!depends_on_free) x[c] = row[n];
+  }
+  return x;
+}
+
+// Wiedemann on the symmetric B = AᵀA: the minimal polynomial f of the sequence
+// u·Bⁱ·(Aᵀb) gives x = −f(0)⁻¹ Σ f_i B^{i−1} Aᵀb. Retried with new projections when
+// the projected polynomial is not the right one (checked by A·x = b).
+template <class F>
+std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr& a,
+                                                          const std::vector<typename F::E>& b,
+                                                          const BigInt& q, std::uint64_t seed,
+                                                          std::uint64_t& ops) {
+  using E = typename F::E;
+  const Csr at = a.transpose();
+  const std::uint32_t n = a.cols;
+  const std::vector<E> rhs = multiply(f, at, b, ops);
+  auto apply_b = [&](const std::vector<E>& v) { return multiply(f, at, multiply(f, a, v, ops), ops); };
+  Rng rng(seed);
+  NTL::ZZ_pPush push(q);
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    // A projection on 16 random coordinates with random weights: cheap per step
+    // and as good as a dense one with probability about 1 − n/q.
+    std::vector<std::pair<std::uint32_t, E>> u;
+    for (int k = 0; k < 16; ++k) u.emplace_back(static_cast<std::uint32_t>(uniform_below(rng, n)), f.random(rng));
+    const long terms = 2 * static_cast<long>(n) + 2;
+    NTL::vec_ZZ_p seq;
+    seq.SetLength(terms);
+    std::vector<E> v = rhs;
+    for (long i = 0; i < terms; ++i) {
+      E s = f.zero();
+      for (const auto& [coord, w] : u) s = f.add(s, f.mul(w, v[coord]));
+      NTL::conv(seq[i], f.to_big(s));
+      if (i + 1 < terms) v = apply_b(v);
+    }
+    NTL::ZZ_pX minpoly;
+    NTL::MinPolySeq(minpoly, seq, static_cast<long>(n) + 1);
+    ops += static_cast<std::uint64_t>(terms) * 64;  // half-gcd: a few multiplications per term
+    const long degree = NTL::deg(minpoly);
+    if (degree < 1 || NTL::IsZero(NTL::coeff(minpoly, 0))) continue;
+    // Horner: acc = f_d·r, acc = B·acc + f_i·r for i = d−1 … 1.
+    std::vector<E> coeffs(degree + 1);
+    for (long i = 0; i <= degree; ++i) coeffs[i] = f.from_big(NTL::rep(NTL::coeff(minpoly, i)));
+    std::vector<E> acc(n);
+    for (std::uint32_t k = 0; k < n; ++k) acc[k] = f.mul(coeffs[degree], rhs[k]);
+    for (long i = degree - 1; i >= 1; --i) {
+      acc = apply_b(acc);
+      for (std::uint32_t k = 0; k < n; ++k) acc[k] = f.add(acc[k], f.mul(coeffs[i], rhs[k]));
+      ops += n;
+    }
+    const E scale = f.neg(f.inv(coeffs[0]));
+    for (std::uint32_t k = 0; k < n; ++k) acc[k] = f.mul(acc[k], scale);
+    const std::vector<E> check = multiply(f, a, acc, ops);
+    bool ok = true;
+    for (std::uint32_t r = 0; r < a.rows && ok; ++r) ok = check[r] == b[r];
+    if (ok) return acc;
+  }
+  return std::nullopt;
+}
+
+// Structured Gaussian elimination state.
+class Eliminator {
+ public:
+  Eliminator(const std::vector<SparseRow>& rows, std::uint32_t columns, std::uint32_t reference)
+      : rows_(rows), active_(rows.size(), true), weight_(columns, 0), col_rows_(columns),
+        dead_(columns, false), eliminated_(columns, false), reference_(reference) {
+    for (std::uint32_t r = 0; r < rows_.size(); ++r) {
+      for (const auto& [c, e] : rows_[r]) {
+        ++weight_[c];
+        col_rows_[c].push_back(r);
+      }
+      nonzeros_ += rows_[r].size();
+    }
+    active_rows_ = rows_.size();
+    for (std::uint32_t c = 0; c < columns; ++c) active_cols_ += weight_[c] > 0;
+  }
+
+  void prune_singletons() {
+    std::vector<std::uint32_t> queue;
+    for (std::uint32_t c = 0; c < weight_.size(); ++c) {
+      if (weight_[c] == 1) queue.push_back(c);
+    }
+    while (!queue.empty()) {
+      const std::uint32_t c = queue.back();
+      queue.pop_back();
+      if (weight_[c] != 1) continue;
+      for (const std::uint32_t r : col_rows_[c]) {
+        if (active_[r] && contains(r, c)) {
+          remove_row(r, &queue);
+          break;
+        }
+      }
+    }
+    for (std::uint32_t c = 0; c < weight_.size(); ++c) {
+      if (weight_[c] == 0 && !eliminated_[c]) dead_[c] = true;
+    }
+  }
+
+  // Drops the heaviest rows until the excess (rows − columns) is `keep`.
+  void trim_excess(std::uint64_t keep) {
+    for (int round = 0; round < 8 && active_rows_ > active_cols_ + keep; ++round) {
+      std::vector<std::pair<std::size_t, std::uint32_t>> by_weight;
+      for (std::uint32_t r = 0; r < rows_.size(); ++r) {
+        if (active_[r]) by_weight.emplace_back(rows_[r].size(), r);
+      }
+      std::sort(by_weight.begin(), by_weight.end(), std::greater<>());
+      const std::uint64_t drop = active_rows_ - active_cols_ - keep;
+      for (std::uint64_t k = 0; k < drop && k < by_weight.size(); ++k) remove_row(by_weight[k].second, nullptr);
+      prune_singletons();
+    }
+  }
+
+  // Merges columns of weight ≤ max_weight through a ±1 pivot, lightest first,
+  // while the rows stay below max_row_weight on average.
+  void merge(std::uint32_t max_weight, double max_average_row_weight, std::uint64_t& ops) {
+    using Item = std::pair<std::uint32_t, std::uint32_t>;  // (weight, column)
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    for (std::uint32_t c = 0; c < weight_.size(); ++c) {
+      if (weight_[c] >= 1 && c != reference_) heap.emplace(weight_[c], c);
+    }
+    std::vector<bool> skipped(weight_.size(), false);
+    while (!heap.empty()) {
+      const auto [w, c] = heap.top();
+      heap.pop();
+      if (eliminated_[c] || dead_[c] || skipped[c] || weight_[c] == 0) continue;
+      if (weight_[c] != w) {
+        heap.emplace(weight_[c], c);
+        continue;
+      }
+      if (w > max_weight) break;
+      if (static_cast<double>(nonzeros_) > max_average_row_weight * static_cast<double>(active_rows_)) break;
+      // The pivot: the lightest active row with coefficient ±1 in column c.
+      std::vector<std::uint32_t> holders;
+      std::int64_t pivot = -1;
+      for (const std::uint32_t r : col_rows_[c]) {
+        if (!active_[r] || !contains(r, c)) continue;
+        if (std::find(holders.begin(), holders.end(), r) != holders.end()) continue;
+        holders.push_back(r);
+        const std::int32_t e = coefficient(r, c);
+        if ((e == 1 || e == -1) && (pivot < 0 || rows_[r].size() < rows_[pivot].size())) pivot = r;
+      }
+      if (pivot < 0) {
+        skipped[c] = true;
+        continue;
+      }
+      const SparseRow& prow = rows_[pivot];
+      const std::int32_t ep = coefficient(static_cast<std::uint32_t>(pivot), c);
+      std::vector<std::pair<std::uint32_t, SparseRow>> updated;
+      bool too_big = false;
+      for (const std::uint32_t r : holders) {
+        if (r == pivot) continue;
+        const std::int64_t factor = static_cast<std::int64_t>(coefficient(r, c)) * ep;
+        SparseRow merged;
+        merged.reserve(rows_[r].size() + prow.size());
+        auto a = rows_[r].begin();
+        auto b = prow.begin();
+        while (a != rows_[r].end() || b != prow.end()) {
+          std::int64_t value;
+          std::uint32_t col;
+          if (b == prow.end() || (a != rows_[r].end() && a->first < b->first)) {
+            col = a->first;
+            value = a->second;
+            ++a;
+          } else if (a == rows_[r].end() || b->first < a->first) {
+            col = b->first;
+            value = -factor * b->second;
+            ++b;
+          } else {
+            col = a->first;
+            value = a->second - factor * b->second;
+            ++a;
+            ++b;
+          }
+          if (value == 0) continue;
+          if (value > (1 << 23) || value < -(1 << 23)) too_big = true;
+          merged.emplace_back(col, static_cast<std::int32_t>(value));
+        }
+        ops += merged.size();
+        updated.emplace_back(r, std::move(merged));
+      }
+      if (too_big) {
+        skipped[c] = true;
+        continue;
+      }
+      for (auto& [r, merged] : updated) replace_row(r, std::move(merged));
+      steps_.emplace_back(c, prow);
+      remove_row(static_cast<std::uint32_t>(pivot), nullptr);
+      eliminated_[c] = true;
+    }
+  }
+
+  std::uint64_t active_rows() const { return active_rows_; }
+  std::uint64_t active_columns() const { return active_cols_; }
+  std::uint64_t nonzeros() const { return nonzeros_; }
+
+  // The remaining system: active rows over active columns, the reference moved to
+  // the right side. Column map: compact index → original column.
+  void reduced(Csr& a, std::vector<std::int64_t>& rhs_coef, std::vector<std::uint32_t>& col_of) const {
+    std::vector<std::int64_t> index(weight_.size(), -1);
+    col_of.clear();
+    for (std::uint32_t c = 0; c < weight_.size(); ++c) {
+      if (weight_[c] > 0 && c != reference_) {
+        index[c] = static_cast<std::int64_t>(col_of.size());
+        col_of.push_back(c);
+      }
+    }
+    a = Csr{};
+    a.cols = static_cast<std::uint32_t>(col_of.size());
+    rhs_coef.clear();
+    for (std::uint32_t r = 0; r < rows_.size(); ++r) {
+      if (!active_[r]) continue;
+      std::int64_t ref = 0;
+      for (const auto& [c, e] : rows_[r]) {
+        if (c == reference_) {
+          ref = e;
+        } else {
+          a.col.push_back(static_cast<std::uint32_t>(index[c]));
+          a.coef.push_back(e);
+        }
+      }
+      a.start.push_back(a.col.size());
+      rhs_coef.push_back(-ref);
+      ++a.rows;
+    }
+  }
+
+  // Back-substitution of merged columns, last merge first.
+  template <class F>
+  void back_substitute(const F& f, std::vector<std::optional<typename F::E>>& x) const {
+    for (auto it = steps_.rbegin(); it != steps_.rend(); ++it) {
+      const auto& [c, row] = *it;
+      typename F::E sum = f.zero();
+      std::int32_t ec = 0;
+      bool known = true;
+      for (const auto& [col, e] : row) {
+        if (col == c) {
+          ec = e;
+          continue;
+        }
+        if (!x[col]) {
+          known = false;
+          break;
+        }
+        sum = f.add(sum, f.mul(f.from_int(e), *x[col]));
+      }
+      // ec·x_c + sum = 0 with ec = ±1.
+      if (known) x[c] = ec == 1 ? f.neg(sum) : sum;
+    }
+  }
+
+ private:
+  bool contains(std::uint32_t r, std::uint32_t c) const {
+    const auto& row = rows_[r];
+    auto it = std::lower_bound(row.begin(), row.end(), std::make_pair(c, std::int32_t{-(1 << 30)}));
+    return it != row.end() && it->first == c;
+  }
+  std::int32_t coefficient(std::uint32_t r, std::uint32_t c) const {
+    const auto& row = rows_[r];
+    auto it = std::lower_bound(row.begin(), row.end(), std::make_pair(c, std::int32_t{-(1 << 30)}));
+    return it != row.end() && it->first == c ? it->second : 0;
+  }
+  void remove_row(std::uint32_t r, std::vector<std::uint32_t>* queue) {
+    if (!active_[r]) return;
+    active_[r] = false;
+    --active_rows_;
+    nonzeros_ -= rows_[r].size();
+    for (const auto& [c, e] : rows_[r]) {
+      if (--weight_[c] == 0) --active_cols_;
+      if (queue && weight_[c] == 1) queue->push_back(c);
+    }
+  }
+  void replace_row(std::uint32_t r, SparseRow merged) {
+    nonzeros_ = nonzeros_ - rows_[r].size() + merged.size();
+    for (const auto& [c, e] : rows_[r]) {
+      if (--weight_[c] == 0) --active_cols_;
+    }
+    for (const auto& [c, e] : merged) {
+      if (weight_[c]++ == 0) ++active_cols_;
+      col_rows_[c].push_back(r);
+    }
+    rows_[r] = std::move(merged);
+  }
+
+  std::vector<SparseRow> rows_;
+  std::vector<bool> active_;
+  std::vector<std::uint32_t> weight_;
+  std::vector<std::vector<std::uint32_t>> col_rows_;
+  std::vector<bool> dead_;
+  std::vector<bool> eliminated_;
+  std::uint32_t reference_;
+  std::uint64_t active_rows_ = 0;
+  std::uint64_t active_cols_ = 0;
+  std::uint64_t nonzeros_ = 0;
+  std::vector<std::pair<std::uint32_t, SparseRow>> steps_;
+};
+
+constexpr std::uint32_t dense_limit = 700;  // columns; above, Wiedemann
+
+template <class F>
+std::vector<std::optional<BigInt>> solve_with(const F& f, Eliminator& elim, std::uint32_t columns,
+                                              std::uint32_t reference, const BigInt& q,
+                                              std::uint64_t seed, LinearAlgebraStats& stats) {
+  using E = typename F::E;
+  Csr a;
+  std::vector<std::int64_t> rhs_coef;
+  std::vector<std::uint32_t> col_of;
+  elim.reduced(a, rhs_coef, col_of);
+  stats.reduced_columns = a.cols;
+  stats.reduced_nonzeros = a.col.size();
+  std::vector<E> b(a.rows);
+  for (std::uint32_t r = 0; r < a.rows; ++r) b[r] = f.from_int(rhs_coef[r]);
+  std::vector<std::optional<E>> x(columns);
+  x[reference] = f.one();
+  if (a.cols <= dense_limit) {
+    stats.wiedemann = false;
+    const auto sol = dense_solve(f, a, b, stats.field_operations);
+    for (std::uint32_t k = 0; k < a.cols; ++k) x[col_of[k]] = sol[k];
+  } else {
+    stats.wiedemann = true;
+    const auto sol = wiedemann_solve(f, a, b, q, seed, stats.field_operations);
+    if (!sol) throw std::runtime_error("Wiedemann found no solution");
+    for (std::uint32_t k = 0; k < a.cols; ++k) x[col_of[k]] = (*sol)[k];
+  }
+  elim.back_substitute(f, x);
+  std::vector<std::optional<BigInt>> result(columns);
+  for (std::uint32_t c = 0; c < columns; ++c) {
+    if (x[c]) result[c] = f.to_big(*x[c]);
+  }
+  return result;
+}
+
+}  // namespace
+
+std::pair<std::uint64_t, std::uint64_t> rows_and_columns_after_pruning(
+    const std::vector<SparseRow>& rows, std::uint32_t columns) {
+  Eliminator elim(rows, columns, 0);
+  elim.prune_singletons();
+  return {elim.active_rows(), elim.active_columns()};
+}
+
+std::vector<std::optional<BigInt>> solve_relations_mod(const std::vector<SparseRow>& rows,
+                                                       std::uint32_t columns,
+                                                       std::uint32_t reference, const BigInt& q,
+                                                       std::uint64_t seed,
+                                                       LinearAlgebraStats& stats) {
+  Eliminator elim(rows, columns, reference);
+  elim.prune_singletons();
+  stats.rows_after_pruning = elim.active_rows();
+  stats.columns_after_pruning = elim.active_columns();
+  elim.trim_excess(std::max<std::uint64_t>(64, elim.active_columns() / 20));
+  elim.merge(64, 40.0, stats.field_operations);
+  if (NTL::NumBits(q) <= 64) return solve_with(WordField(q), elim, columns, reference, q, seed, stats);
+  return solve_with(BigField(q), elim, columns, reference, q, seed, stats);
+}
+
+}  // namespace pqrl::dlp::detail
