@@ -10,6 +10,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -139,19 +141,34 @@ IndexCalculusParams default_index_calculus_params(long p_bits) {
 // The parts of the build and the descent that need the table's private state.
 struct IndexCalculusBuilder {
   // Splits v over the table's primes: appends (index, exponent·sign) to `out`.
-  static bool split(const IndexCalculusTable& t, uint128 v, int sign,
+  // Trial division by the known primes up to `trial_bound` on words, then the
+  // cofactor must be a known prime or (rarely worth trying) two of them.
+  static bool split(const IndexCalculusTable& t, uint128 v128, int sign,
                     std::vector<std::pair<std::uint32_t, std::int32_t>>& out,
                     std::uint64_t trial_bound) {
-    for (std::uint32_t i = 0; i < t.primes_.size() && t.primes_[i] <= trial_bound; ++i) {
-      const std::uint64_t l = t.primes_[i];
-      if (v < l) break;
-      if (v % l != 0) continue;
-      std::int32_t e = 0;
-      do {
-        v /= l;
-        ++e;
-      } while (v % l == 0);
-      out.emplace_back(i, sign * e);
+    std::uint32_t i = 0;
+    auto divide = [&]<class W>(W& v) {
+      for (; i < t.primes_.size() && t.primes_[i] <= trial_bound; ++i) {
+        const std::uint64_t l = t.primes_[i];
+        if (v < l) break;
+        if (v % l != 0) continue;
+        std::int32_t e = 0;
+        do {
+          v /= l;
+          ++e;
+        } while (v % l == 0);
+        out.emplace_back(i, sign * e);
+        if constexpr (sizeof(v) > 8) {
+          if (v >> 64 == 0) return;  // fits a word now: continue on the fast path
+        }
+      }
+    };
+    if (v128 >> 64 != 0) divide(v128);
+    uint128 v = v128;
+    if (v >> 64 == 0) {
+      std::uint64_t w = static_cast<std::uint64_t>(v);
+      divide(w);
+      v = w;
     }
     if (v == 1) return true;
     auto known = [&](std::uint64_t prime) -> std::optional<std::uint32_t> {
@@ -165,16 +182,18 @@ struct IndexCalculusBuilder {
       out.emplace_back(*idx, sign);
       return true;
     }
-    // Early abort: more than three known primes' worth of bits left is unlikely to split.
-    const double max_bits = std::log2(static_cast<double>(t.max_prime_));
-    const double v_bits = std::log2(static_cast<double>(v));
-    if (v_bits > 3 * max_bits || v_bits > 126) return false;
+    // No prime factor up to trial_bound is left (unknown small primes aside), so a
+    // cofactor below trial_bound² is a prime above every known one: give up. Only
+    // a product of two known primes is worth factoring.
+    const uint128 bound = static_cast<uint128>(trial_bound) * trial_bound;
+    const uint128 max2 = static_cast<uint128>(t.max_prime_) * t.max_prime_;
+    if (v < bound || v > max2) return false;
     BigInt big = from_u64(static_cast<std::uint64_t>(v >> 64));
     big <<= 64;
     big += from_u64(static_cast<std::uint64_t>(v));
     Factorization f;
     try {
-      f = factor(big, FactorLimits{1U << 8, 1U << 14});
+      f = factor(big, FactorLimits{1U << 4, 1U << 12});
     } catch (const std::domain_error&) {
       return false;
     }
@@ -385,6 +404,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
                                                     (1.2 * (nfb + 0.5 * width))));
       }
     }
+    if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "sieve done %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     if (options.progress) options.progress("linear algebra", 0.0);
     const std::uint32_t columns = nfb + width + static_cast<std::uint32_t>(large_primes.size());
     solutions.clear();
@@ -396,8 +416,9 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         while (reference < nfb && power_mod(BigInt(fb[reference]), cofactor, p) == 1) ++reference;
         la = {};
         solutions.push_back(detail::solve_relations_mod(rows, columns, reference, q,
-                                                        derive_seed(options.seed, k), la));
+                                                        derive_seed(options.seed, k), options.threads, la));
         if (meter) meter->spend(units(static_cast<double>(la.field_operations), rate.field_op));
+        if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "la done %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
         // Check every solved prime's log: ℓ^((p−1)/q) = γ^x with γ = reference^((p−1)/q).
         const BigInt gamma = power_mod(BigInt(fb[reference]), cofactor, p);
         auto& x = solutions.back();
@@ -448,6 +469,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   t.index_primes();
   solutions.clear();
 
+  if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "verify done %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   if (options.progress) options.progress("descent", 0.0);
   // log(g): a descent of g^s gives s·log g.
   const auto [s, logs_of_power] = descend(t, BigInt(1), g, derive_seed(options.seed, 1000), meter);

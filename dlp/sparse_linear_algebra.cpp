@@ -4,10 +4,12 @@
 #include <NTL/vec_ZZ_p.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <queue>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "dlp/int128.hpp"
 #include "dlp/montgomery.hpp"
@@ -60,6 +62,117 @@ class WordField {
  private:
   std::uint64_t q_;
   Montgomery m_;
+};
+
+// Montgomery arithmetic mod q < 2^127 with R = 2^128 on pairs of 64-bit limbs:
+// the 65–127-bit q of 72–128-bit primes, about ten times faster than NTL integers.
+class DoubleWordField {
+ public:
+  using E = uint128;
+  explicit DoubleWordField(const BigInt& q) : q_(to128(q)) {
+    uint128 inv = q_;  // correct to 3 bits for odd q; each Newton step doubles that
+    for (int i = 0; i < 7; ++i) inv *= 2 - q_ * inv;
+    neg_inv_ = -inv;
+    const BigInt r = NTL::power2_ZZ(128) % q;
+    r2_ = to128(NTL::MulMod(r, r, q));
+    one_ = to128(r);
+  }
+  E zero() const { return 0; }
+  E one() const { return one_; }
+  E add(E a, E b) const {
+    const E s = a + b;
+    return s >= q_ ? s - q_ : s;
+  }
+  E sub(E a, E b) const { return a >= b ? a - b : a + (q_ - b); }
+  E neg(E a) const { return a == 0 ? 0 : q_ - a; }
+  E mul(E a, E b) const {
+    uint128 hi, lo;
+    mul_full(a, b, hi, lo);
+    return redc(hi, lo);
+  }
+  E inv(E a) const {
+    // a^(q−2) by square-and-multiply.
+    E result = one_;
+    E base = a;
+    uint128 e = q_ - 2;
+    while (e != 0) {
+      if (e & 1) result = mul(result, base);
+      base = mul(base, base);
+      e >>= 1;
+    }
+    return result;
+  }
+  bool is_zero(E a) const { return a == 0; }
+  E from_int(std::int64_t c) const {
+    const uint128 magnitude = c >= 0 ? static_cast<uint128>(c) : static_cast<uint128>(-(c + 1)) + 1;
+    const E m = mul(magnitude % q_, r2_);
+    return c >= 0 ? m : neg(m);
+  }
+  E from_big(const BigInt& v) const { return mul(to128(v % from128(q_)), r2_); }
+  BigInt to_big(E a) const { return from128(mul(a, 1)); }
+  E random(Rng& rng) const { return to128(random_below(rng, from128(q_))); }
+  E row_dot(const std::uint32_t* cols, const std::int32_t* coefs, std::size_t n,
+            const std::vector<E>& x) const {
+    // Σ c·x exactly in 192 bits, positive and negative terms apart, then
+    // REDC(·)·R² = the sum mod q (valid while the sum is below q·R).
+    uint128 pos_lo = 0, neg_lo = 0;
+    std::uint64_t pos_hi = 0, neg_hi = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int32_t c = coefs[k];
+      const std::uint64_t m = c >= 0 ? static_cast<std::uint64_t>(c) : static_cast<std::uint64_t>(-static_cast<std::int64_t>(c));
+      const uint128 v = x[cols[k]];
+      const uint128 p0 = static_cast<uint128>(m) * static_cast<std::uint64_t>(v);
+      const uint128 p1 = static_cast<uint128>(m) * static_cast<std::uint64_t>(v >> 64);
+      uint128& lo = c >= 0 ? pos_lo : neg_lo;
+      std::uint64_t& hi = c >= 0 ? pos_hi : neg_hi;
+      lo += p0;
+      hi += lo < p0;
+      const uint128 shifted = p1 << 64;
+      lo += shifted;
+      hi += (lo < shifted) + static_cast<std::uint64_t>(p1 >> 64);
+    }
+    const E pos = mul(redc(pos_hi, pos_lo), r2_);
+    const E neg_part = mul(redc(neg_hi, neg_lo), r2_);
+    return sub(pos, neg_part);
+  }
+
+ private:
+  static uint128 to128(const BigInt& x) {
+    const BigInt hi = x >> 64;
+    return (static_cast<uint128>(to_u64(hi)) << 64) | to_u64(x - (hi << 64));
+  }
+  static BigInt from128(uint128 v) {
+    BigInt r = from_u64(static_cast<std::uint64_t>(v >> 64));
+    r <<= 64;
+    r += from_u64(static_cast<std::uint64_t>(v));
+    return r;
+  }
+  static void mul_full(uint128 a, uint128 b, uint128& hi, uint128& lo) {
+    const auto a0 = static_cast<std::uint64_t>(a), a1 = static_cast<std::uint64_t>(a >> 64);
+    const auto b0 = static_cast<std::uint64_t>(b), b1 = static_cast<std::uint64_t>(b >> 64);
+    const uint128 p00 = static_cast<uint128>(a0) * b0;
+    const uint128 p01 = static_cast<uint128>(a0) * b1;
+    const uint128 p10 = static_cast<uint128>(a1) * b0;
+    const uint128 p11 = static_cast<uint128>(a1) * b1;
+    const uint128 mid = (p00 >> 64) + static_cast<std::uint64_t>(p01) + static_cast<std::uint64_t>(p10);
+    lo = (mid << 64) | static_cast<std::uint64_t>(p00);
+    hi = p11 + (p01 >> 64) + (p10 >> 64) + (mid >> 64);
+  }
+  // (hi·2^128 + lo)·R^{-1} mod q for hi·2^128 + lo < q·R.
+  E redc(uint128 hi, uint128 lo) const {
+    const uint128 m = lo * neg_inv_;
+    uint128 mq_hi, mq_lo;
+    mul_full(m, q_, mq_hi, mq_lo);
+    const uint128 carry = lo != 0 ? 1 : 0;  // lo + mq_lo ≡ 0 (mod 2^128)
+    uint128 u = hi + mq_hi + carry;
+    if (u >= q_) u -= q_;
+    return u;
+  }
+
+  uint128 q_;
+  uint128 neg_inv_ = 0;
+  uint128 r2_ = 0;
+  uint128 one_ = 0;
 };
 
 class BigField {
@@ -128,24 +241,46 @@ struct Csr {
   }
 };
 
+// Runs body(begin, end) over [0, n) split in `threads` contiguous ranges. Each
+// index is computed by one thread only, so results never depend on the split.
+template <class Body>
+void parallel_ranges(std::uint32_t n, int threads, const Body& body) {
+  if (threads <= 1 || n < 64) {
+    body(0U, n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::uint32_t step = (n + threads - 1) / threads;
+  for (int t = 1; t < threads; ++t) {
+    const std::uint32_t lo = std::min(n, step * t);
+    const std::uint32_t hi = std::min(n, lo + step);
+    pool.emplace_back([&body, lo, hi] { body(lo, hi); });
+  }
+  body(0U, std::min(n, step));
+  for (auto& th : pool) th.join();
+}
+
 template <class F>
 std::vector<typename F::E> multiply(const F& f, const Csr& a, const std::vector<typename F::E>& x,
-                                    std::uint64_t& ops) {
+                                    std::uint64_t& ops, int threads) {
   std::vector<typename F::E> y(a.rows);
-  for (std::uint32_t r = 0; r < a.rows; ++r) {
-    const std::uint64_t s = a.start[r];
-    y[r] = f.row_dot(&a.col[s], &a.coef[s], a.start[r + 1] - s, x);
-  }
-  ops += a.col.size();
+  parallel_ranges(a.rows, threads, [&](std::uint32_t lo, std::uint32_t hi) {
+    for (std::uint32_t r = lo; r < hi; ++r) {
+      const std::uint64_t s = a.start[r];
+      y[r] = f.row_dot(&a.col[s], &a.coef[s], a.start[r + 1] - s, x);
+    }
+  });
+  ops += a.col.size() + 4 * static_cast<std::uint64_t>(a.rows);
   return y;
 }
 
 // Dense Gaussian elimination: a solution of A·x = b (A given as CSR, M × n), with
-// free variables left empty.
+// free variables left empty. Forward elimination (rows below the pivot only, in
+// parallel), then back-substitution.
 template <class F>
 std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
                                                       const std::vector<typename F::E>& b,
-                                                      std::uint64_t& ops) {
+                                                      std::uint64_t& ops, int threads) {
   using E = typename F::E;
   const std::uint32_t m = a.rows;
   const std::uint32_t n = a.cols;
@@ -165,14 +300,23 @@ std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
     std::swap(rows[piv], rows[next]);
     const E inv = f.inv(rows[next][c]);
     for (std::uint32_t k = c; k <= n; ++k) rows[next][k] = f.mul(rows[next][k], inv);
-    for (std::uint32_t r = 0; r < m; ++r) {
-      if (r == next || f.is_zero(rows[r][c])) continue;
-      const E factor = rows[r][c];
-      for (std::uint32_t k = c; k <= n; ++k) {
-        if (!f.is_zero(rows[next][k])) rows[r][k] = f.sub(rows[r][k], f.mul(factor, rows[next][k]));
-      }
-      ops += n + 1 - c;
+    const std::vector<E>& prow = rows[next];
+    // Nonzero positions of the pivot row, so sparse leftovers cost less.
+    std::vector<std::uint32_t> nz;
+    for (std::uint32_t k = c + 1; k <= n; ++k) {
+      if (!f.is_zero(prow[k])) nz.push_back(k);
     }
+    const std::uint32_t below = m - next - 1;
+    parallel_ranges(below, threads, [&](std::uint32_t lo, std::uint32_t hi) {
+      for (std::uint32_t i = lo; i < hi; ++i) {
+        std::vector<E>& row = rows[next + 1 + i];
+        if (f.is_zero(row[c])) continue;
+        const E factor = row[c];
+        row[c] = f.zero();
+        for (const std::uint32_t k : nz) row[k] = f.sub(row[k], f.mul(factor, prow[k]));
+      }
+    });
+    ops += static_cast<std::uint64_t>(below) * nz.size();
     pivot_row_of[c] = next;
     ++next;
   }
@@ -180,17 +324,24 @@ std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
   for (std::uint32_t r = next; r < m; ++r) {
     if (!f.is_zero(rows[r][n])) throw std::runtime_error("inconsistent relations");
   }
+  // Back-substitution, last pivot first; a pivot whose row needs a free column (or
+  // an undetermined one) is left undetermined.
   std::vector<std::optional<E>> x(n);
-  for (std::uint32_t c = 0; c < n; ++c) {
+  for (std::uint32_t c = n; c-- > 0;) {
     if (pivot_row_of[c] < 0) continue;
-    // Reduced row echelon form: x_c = rhs − Σ (free columns)·x_free; a pivot whose
-    // row touches a free column depends on it and is left undetermined.
     const auto& row = rows[pivot_row_of[c]];
-    bool depends_on_free = false;
-    for (std::uint32_t k = c + 1; k < n && !depends_on_free; ++k) {
-      depends_on_free = pivot_row_of[k] < 0 && !f.is_zero(row[k]);
+    E value = row[n];
+    bool known = true;
+    for (std::uint32_t k = c + 1; k < n && known; ++k) {
+      if (f.is_zero(row[k])) continue;
+      if (!x[k]) {
+        known = false;
+      } else {
+        value = f.sub(value, f.mul(row[k], *x[k]));
+      }
     }
-    if (!depends_on_free) x[c] = row[n];
+    ops += n - c;
+    if (known) x[c] = value;
   }
   return x;
 }
@@ -202,12 +353,14 @@ template <class F>
 std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr& a,
                                                           const std::vector<typename F::E>& b,
                                                           const BigInt& q, std::uint64_t seed,
-                                                          std::uint64_t& ops) {
+                                                          std::uint64_t& ops, int threads) {
   using E = typename F::E;
   const Csr at = a.transpose();
   const std::uint32_t n = a.cols;
-  const std::vector<E> rhs = multiply(f, at, b, ops);
-  auto apply_b = [&](const std::vector<E>& v) { return multiply(f, at, multiply(f, a, v, ops), ops); };
+  const std::vector<E> rhs = multiply(f, at, b, ops, threads);
+  auto apply_b = [&](const std::vector<E>& v) {
+    return multiply(f, at, multiply(f, a, v, ops, threads), ops, threads);
+  };
   Rng rng(seed);
   NTL::ZZ_pPush push(q);
   for (int attempt = 0; attempt < 4; ++attempt) {
@@ -242,7 +395,7 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
     }
     const E scale = f.neg(f.inv(coeffs[0]));
     for (std::uint32_t k = 0; k < n; ++k) acc[k] = f.mul(acc[k], scale);
-    const std::vector<E> check = multiply(f, a, acc, ops);
+    const std::vector<E> check = multiply(f, a, acc, ops, threads);
     bool ok = true;
     for (std::uint32_t r = 0; r < a.rows && ok; ++r) ok = check[r] == b[r];
     if (ok) return acc;
@@ -324,13 +477,17 @@ class Eliminator {
       // The pivot: the lightest active row with coefficient ±1 in column c.
       std::vector<std::uint32_t> holders;
       std::int64_t pivot = -1;
+      ++stamp_now_;
+      std::vector<std::uint32_t> fresh;
       for (const std::uint32_t r : col_rows_[c]) {
-        if (!active_[r] || !contains(r, c)) continue;
-        if (std::find(holders.begin(), holders.end(), r) != holders.end()) continue;
+        if (!active_[r] || stamp_[r] == stamp_now_ || !contains(r, c)) continue;
+        stamp_[r] = stamp_now_;
+        fresh.push_back(r);
         holders.push_back(r);
         const std::int32_t e = coefficient(r, c);
         if ((e == 1 || e == -1) && (pivot < 0 || rows_[r].size() < rows_[pivot].size())) pivot = r;
       }
+      col_rows_[c] = fresh;  // drop stale entries
       if (pivot < 0) {
         skipped[c] = true;
         continue;
@@ -484,14 +641,19 @@ class Eliminator {
   std::uint64_t active_cols_ = 0;
   std::uint64_t nonzeros_ = 0;
   std::vector<std::pair<std::uint32_t, SparseRow>> steps_;
+  std::vector<std::uint32_t> stamp_ = std::vector<std::uint32_t>(rows_.size(), 0);
+  std::uint32_t stamp_now_ = 0;
 };
 
-constexpr std::uint32_t dense_limit = 700;  // columns; above, Wiedemann
+constexpr double merge_density = 60.0;            // average row weight to stop merging at
+constexpr std::uint64_t dense_after_merge = 800;  // at most this many columns: merge fully
+constexpr std::uint32_t dense_limit = 1000;       // columns; above, Wiedemann
 
 template <class F>
 std::vector<std::optional<BigInt>> solve_with(const F& f, Eliminator& elim, std::uint32_t columns,
                                               std::uint32_t reference, const BigInt& q,
-                                              std::uint64_t seed, LinearAlgebraStats& stats) {
+                                              std::uint64_t seed, int threads,
+                                              LinearAlgebraStats& stats) {
   using E = typename F::E;
   Csr a;
   std::vector<std::int64_t> rhs_coef;
@@ -505,11 +667,11 @@ std::vector<std::optional<BigInt>> solve_with(const F& f, Eliminator& elim, std:
   x[reference] = f.one();
   if (a.cols <= dense_limit) {
     stats.wiedemann = false;
-    const auto sol = dense_solve(f, a, b, stats.field_operations);
+    const auto sol = dense_solve(f, a, b, stats.field_operations, threads);
     for (std::uint32_t k = 0; k < a.cols; ++k) x[col_of[k]] = sol[k];
   } else {
     stats.wiedemann = true;
-    const auto sol = wiedemann_solve(f, a, b, q, seed, stats.field_operations);
+    const auto sol = wiedemann_solve(f, a, b, q, seed, stats.field_operations, threads);
     if (!sol) throw std::runtime_error("Wiedemann found no solution");
     for (std::uint32_t k = 0; k < a.cols; ++k) x[col_of[k]] = (*sol)[k];
   }
@@ -533,16 +695,25 @@ std::pair<std::uint64_t, std::uint64_t> rows_and_columns_after_pruning(
 std::vector<std::optional<BigInt>> solve_relations_mod(const std::vector<SparseRow>& rows,
                                                        std::uint32_t columns,
                                                        std::uint32_t reference, const BigInt& q,
-                                                       std::uint64_t seed,
+                                                       std::uint64_t seed, int threads,
                                                        LinearAlgebraStats& stats) {
   Eliminator elim(rows, columns, reference);
   elim.prune_singletons();
   stats.rows_after_pruning = elim.active_rows();
   stats.columns_after_pruning = elim.active_columns();
-  elim.trim_excess(std::max<std::uint64_t>(64, elim.active_columns() / 20));
-  elim.merge(64, 40.0, stats.field_operations);
-  if (NTL::NumBits(q) <= 64) return solve_with(WordField(q), elim, columns, reference, q, seed, stats);
-  return solve_with(BigField(q), elim, columns, reference, q, seed, stats);
+  elim.trim_excess(48);
+  // Merging to an average row weight of 60 keeps Wiedemann's products cheap; when
+  // that leaves few columns, merging on to full density and dense elimination is
+  // faster still (measured, dlp/README.md "Linear algebra").
+  elim.merge(1000, merge_density, stats.field_operations);
+  if (elim.active_columns() <= dense_after_merge) {
+    elim.merge(1000, 1000.0, stats.field_operations);
+  }
+  if (NTL::NumBits(q) <= 64) return solve_with(WordField(q), elim, columns, reference, q, seed, threads, stats);
+  if (NTL::NumBits(q) <= 127) {
+    return solve_with(DoubleWordField(q), elim, columns, reference, q, seed, threads, stats);
+  }
+  return solve_with(BigField(q), elim, columns, reference, q, seed, threads, stats);
 }
 
 }  // namespace pqrl::dlp::detail

@@ -1,0 +1,85 @@
+// Index calculus against PARI/GP's znlog (Debian's pari-gp, installed by
+// scripts/setup.sh): random safe primes of 40–64 bits, many targets each. PARI is
+// an independent implementation, so agreement on every target is strong evidence.
+// Skipped, with a message, where gp is not installed.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dlp/dlog.hpp"
+#include "dlp/index_calculus.hpp"
+#include "dlp/primes.hpp"
+
+namespace {
+
+using pqrl::dlp::BigInt;
+
+bool have_gp() { return std::system("command -v gp > /dev/null 2>&1") == 0; }
+
+// Runs a GP script and returns its standard output, one value per line.
+std::vector<std::string> run_gp(const std::string& script) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("pqrl_ic_pari_" + std::to_string(::getpid()) + ".gp");
+  std::ofstream(path) << script << "\nquit\n";
+  const std::string command = "gp -q -f --default parisize=64000000 < " + path.string();
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::vector<std::string> lines;
+  if (pipe == nullptr) return lines;
+  std::string line;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) {
+    line += buffer;
+    if (!line.empty() && line.back() == '\n') {
+      line.pop_back();
+      if (!line.empty()) lines.push_back(line);
+      line.clear();
+    }
+  }
+  ::pclose(pipe);
+  std::filesystem::remove(path);
+  return lines;
+}
+
+TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To64Bits) {
+  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
+  pqrl::Rng rng(2015);
+  for (const long bits : {40L, 48L, 56L, 64L}) {
+    for (int prime = 0; prime < 2; ++prime) {
+      const auto safe = pqrl::dlp::random_safe_prime(bits, rng);
+      const pqrl::dlp::Group group(safe.p, safe.p_minus_1);
+      const BigInt g = group.random_generator(rng);
+      pqrl::dlp::IndexCalculusOptions options;
+      options.min_part_bits = 10;
+      options.seed = static_cast<std::uint64_t>(bits + prime);
+      const auto table = pqrl::dlp::IndexCalculusTable::build(group, g, options);
+      pqrl::dlp::DlogOptions with_table;
+      with_table.table = &table;
+      std::ostringstream script;
+      script << "p = " << group.p() << "; g = Mod(" << g << ", p);\n";
+      std::vector<BigInt> ours;
+      constexpr int targets = 25;
+      for (int i = 0; i < targets; ++i) {
+        // Uniform targets, not planted logs: the truth comes from PARI alone.
+        const BigInt x = pqrl::dlp::random_below(rng, group.p() - 1) + 1;
+        with_table.seed = static_cast<std::uint64_t>(i);
+        const auto result = pqrl::dlp::solve_dlog(group, g, x, with_table);
+        ASSERT_TRUE(result.y.has_value());
+        ours.push_back(*result.y);
+        script << "print(znlog(Mod(" << x << ", p), g));\n";
+      }
+      const std::vector<std::string> pari = run_gp(script.str());
+      ASSERT_EQ(pari.size(), ours.size()) << "gp output for p = " << group.p();
+      for (int i = 0; i < targets; ++i) {
+        EXPECT_EQ(pqrl::dlp::to_string(ours[i]), pari[i]) << "p = " << group.p() << ", target " << i;
+      }
+    }
+  }
+}
+
+}  // namespace
