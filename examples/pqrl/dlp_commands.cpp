@@ -1,17 +1,24 @@
 // dlp command group: isprime, prime, generator, dlog, label. A thin layer over
 // dlp/: parse decimal integers of any size, call the library, print the value
 // (or one JSON object with --json; big integers as decimal strings).
+#include <fmt/format.h>
+
+#include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "dlp/bigint.hpp"
 #include "dlp/concept.hpp"
 #include "dlp/dlog.hpp"
 #include "dlp/factorization.hpp"
 #include "dlp/group.hpp"
+#include "dlp/index_calculus.hpp"
 #include "dlp/primality.hpp"
 #include "dlp/primes.hpp"
 #include "examples/pqrl/cli.hpp"
@@ -138,36 +145,146 @@ void add_generator(CLI::App& app) {
   });
 }
 
+// Progress on stderr for long runs: nothing during the first second, then at most
+// one line a second with the phase, its fraction and an ETA from its own rate.
+class ProgressPrinter {
+ public:
+  void operator()(std::string_view phase, double fraction) {
+    const auto now = std::chrono::steady_clock::now();
+    if (phase != phase_) {
+      phase_ = std::string(phase);
+      phase_start_ = now;
+    }
+    if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    const double in_phase = std::chrono::duration<double>(now - phase_start_).count();
+    std::string eta = "ETA unknown";
+    if (fraction > 0.01 && fraction < 1) {
+      eta = fmt::format("ETA {:.0f} s", in_phase * (1 - fraction) / fraction);
+    }
+    std::cerr << fmt::format("pqrl dlog: {} {:.0f}%, {}, {:.1f} s elapsed\n", phase_,
+                             100 * fraction, eta,
+                             std::chrono::duration<double>(now - start_).count());
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+  std::chrono::steady_clock::time_point phase_start_ = start_;
+  std::string phase_;
+};
+
 void add_dlog(CLI::App& app) {
-  auto* cmd = app.add_subcommand("dlog", "Print y in [0, p-2] with g^y = x mod p");
+  auto* cmd = app.add_subcommand(
+      "dlog",
+      "Print y in [0, p-2] with g^y = x mod p; or build (--precompute) and reuse (--table) an "
+      "index-calculus precomputation. Exit 3 when --budget runs out.");
   struct Options {
     std::string p, g, x;
     std::string method = "auto";
     std::uint64_t seed = 0;
+    std::optional<std::uint64_t> budget;
+    int threads = 1;
+    std::string precompute, table;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--p", o->p, "the prime p (decimal)")->required();
   cmd->add_option("--g", o->g, "the base g in [1, p-1]")->required();
-  cmd->add_option("--x", o->x, "the element x in [1, p-1]")->required();
-  cmd->add_option("--method", o->method, "auto, bsgs, rho or pohlig-hellman (default auto)");
+  auto* x_option = cmd->add_option("--x", o->x, "the element x in [1, p-1]");
+  cmd->add_option("--method", o->method,
+                  "auto, bsgs, rho, pohlig-hellman or index-calculus (default auto: index "
+                  "calculus where it is faster than rho)");
   cmd->add_option("--seed", o->seed,
-                  "seed of rho's random walks (the answer does not depend on it)");
-  cmd->add_flag("--json", o->json, "print {p, g, x, y, method}");
+                  "seed of the random choices (rho's walks, index calculus's descents); the "
+                  "answer does not depend on it");
+  cmd->add_option("--budget", o->budget,
+                  "work allowed, in group operations (index calculus converted at measured "
+                  "rates); when it runs out: exit 3");
+  cmd->add_option("--threads", o->threads, "worker threads for index calculus (default 1)")
+      ->check(CLI::Range(1, 256));
+  auto* precompute = cmd->add_option(
+      "--precompute", o->precompute,
+      "build the index-calculus table for (p, g) and save it to FILE (no --x needed)");
+  auto* table = cmd->add_option("--table", o->table,
+                                "reuse the table in FILE (built by --precompute for this p, g)");
+  precompute->excludes(table);
+  precompute->excludes(x_option);
+  cmd->add_flag("--json", o->json,
+                "print {p, g, x, y, method, method_used, work, seconds, outcome} (with "
+                "--precompute: {p, g, file, work, seconds, factor_base, relations, known_logs})");
   cmd->callback([o] {
     const dlp::DlogMethod method = dlp::parse_dlog_method(o->method);
     const dlp::Group group(dlp::parse_bigint(o->p, "--p"));
     const dlp::BigInt g = dlp::parse_bigint(o->g, "--g");
+    ProgressPrinter printer;
+    auto progress = [&printer](std::string_view phase, double fraction) { printer(phase, fraction); };
+    if (!o->precompute.empty()) {
+      dlp::IndexCalculusOptions options;
+      options.threads = o->threads;
+      options.seed = o->seed;
+      options.progress = progress;
+      dlp::detail::WorkMeter meter(o->budget.value_or(std::numeric_limits<std::uint64_t>::max()));
+      std::optional<dlp::IndexCalculusTable> built;
+      try {
+        built = dlp::IndexCalculusTable::build(group, g, options, &meter);
+      } catch (const dlp::detail::BudgetExhausted&) {
+        if (o->json) {
+          print_json({{"p", dlp::to_string(group.p())}, {"g", dlp::to_string(g)},
+                      {"file", nullptr}, {"work", meter.used()}, {"outcome", "budget_exhausted"}});
+        }
+        std::cerr << "pqrl dlog: budget of " << *o->budget
+                  << " group operations exhausted while precomputing\n";
+        std::exit(3);
+      }
+      built->save(o->precompute);
+      const auto& cost = built->cost();
+      if (o->json) {
+        print_json({{"p", dlp::to_string(group.p())},
+                    {"g", dlp::to_string(g)},
+                    {"file", o->precompute},
+                    {"work", cost.work},
+                    {"seconds", cost.seconds},
+                    {"factor_base", cost.factor_base},
+                    {"relations", cost.relations},
+                    {"known_logs", cost.known_logs},
+                    {"outcome", "solved"}});
+      } else {
+        std::cout << o->precompute << '\n';
+      }
+      return;
+    }
+    if (o->x.empty()) throw UsageError("dlog: --x is required (or --precompute FILE)");
     const dlp::BigInt x = dlp::parse_bigint(o->x, "--x");
-    const dlp::BigInt y = dlp::dlog(group, g, x, method, o->seed);
+    std::optional<dlp::IndexCalculusTable> loaded;
+    dlp::DlogOptions options;
+    options.method = method;
+    options.seed = o->seed;
+    options.budget = o->budget;
+    options.threads = o->threads;
+    options.progress = progress;
+    if (!o->table.empty()) {
+      loaded = dlp::IndexCalculusTable::load(o->table, group, g);
+      options.table = &*loaded;
+    }
+    const dlp::DlogResult result = dlp::solve_dlog(group, g, x, options);
     if (o->json) {
       print_json({{"p", dlp::to_string(group.p())},
                   {"g", dlp::to_string(g)},
                   {"x", dlp::to_string(x)},
-                  {"y", dlp::to_string(y)},
-                  {"method", std::string(dlp::to_string(method))}});
-    } else {
-      std::cout << y << '\n';
+                  {"y", result.y ? nlohmann::json(dlp::to_string(*result.y)) : nlohmann::json(nullptr)},
+                  {"method", std::string(dlp::to_string(method))},
+                  {"method_used", std::string(dlp::to_string(result.method_used))},
+                  {"work", result.work},
+                  {"seconds", result.seconds},
+                  {"outcome", result.y ? "solved" : "budget_exhausted"}});
+    } else if (result.y) {
+      std::cout << *result.y << '\n';
+    }
+    if (!result.y) {
+      std::cerr << "pqrl dlog: budget of " << *o->budget << " group operations exhausted after "
+                << result.work << "\n";
+      std::exit(3);
     }
   });
 }

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
 #include <utility>
 
@@ -123,7 +124,7 @@ TEST(DlpCommands, DlogReturnsTheLogWithEveryMethod) {
   const BigInt y = parse_bigint("123456789");
   const BigInt x = group.pow(BigInt(5), y);
   const std::string base = "dlog --p 1000000007 --g 5 --x " + pqrl::dlp::to_string(x);
-  for (const char* method : {"auto", "bsgs", "rho", "pohlig-hellman"}) {
+  for (const char* method : {"auto", "bsgs", "rho", "pohlig-hellman", "index-calculus"}) {
     EXPECT_EQ(value_of(run_pqrl(base + " --method " + method)), "123456789") << method;
   }
   const auto j = nlohmann::json::parse(run_pqrl(base + " --json").out);
@@ -151,6 +152,64 @@ TEST(DlpCommands, LabelIsTheConceptOfLiuEtAl) {
   EXPECT_EQ(value_of(run_pqrl("label --p 1019 --g 2 --s 700 --x 1")), "+1");  // log 0
   expect_bad_input("label --p 1019 --g 4 --s 0 --x 3", "g = 4 does not generate");
   expect_bad_input("label --p 1019 --g 2 --s 1018 --x 3", "s = 1018 outside [0, p-2]");
+}
+
+TEST(DlpCommands, DlogByIndexCalculusReportsMethodWorkAndTime) {
+  // A 48-bit safe prime: index calculus answers, --json reports what ran.
+  const BigInt p = parse_bigint(value_of(run_pqrl("prime --bits 48 --safe --seed 5")));
+  const pqrl::dlp::Group group(p, {{BigInt(2), 1}, {(p - 1) / 2, 1}});
+  const BigInt g = group.smallest_generator();
+  const BigInt y = (p - 1) / 3;
+  const BigInt x = group.pow(g, y);
+  const std::string base = "dlog --p " + pqrl::dlp::to_string(p) + " --g " +
+                           pqrl::dlp::to_string(g);
+  const std::string solve = base + " --x " + pqrl::dlp::to_string(x);
+  EXPECT_EQ(value_of(run_pqrl(solve + " --method index-calculus")), pqrl::dlp::to_string(y));
+  const auto j = nlohmann::json::parse(run_pqrl(solve + " --method index-calculus --json --threads 2").out);
+  EXPECT_EQ(j.at("y"), pqrl::dlp::to_string(y));
+  EXPECT_EQ(j.at("method"), "index-calculus");
+  EXPECT_EQ(j.at("method_used"), "index-calculus");
+  EXPECT_EQ(j.at("outcome"), "solved");
+  EXPECT_GT(j.at("work").get<std::uint64_t>(), 0U);
+  EXPECT_GE(j.at("seconds").get<double>(), 0.0);
+  const auto rho = nlohmann::json::parse(run_pqrl(solve + " --method rho --json").out);
+  EXPECT_EQ(rho.at("method_used"), "rho");
+  EXPECT_EQ(rho.at("y"), pqrl::dlp::to_string(y));
+
+  // A budget that runs out: exit 3, y null in JSON, one line on stderr.
+  const auto spent = run_pqrl(solve + " --method index-calculus --budget 1000 --json");
+  EXPECT_EQ(spent.exit_code, 3) << spent.err;
+  const auto sj = nlohmann::json::parse(spent.out);
+  EXPECT_TRUE(sj.at("y").is_null());
+  EXPECT_EQ(sj.at("outcome"), "budget_exhausted");
+  EXPECT_THAT(spent.err, HasSubstr("budget of 1000 group operations exhausted"));
+  const auto enough = run_pqrl(solve + " --method index-calculus --budget " +
+                               std::to_string(j.at("work").get<std::uint64_t>()));
+  EXPECT_EQ(enough.exit_code, 0) << enough.err;
+
+  // Precompute once, reuse for other targets; a table for another g is refused.
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("pqrl_cli_ic_" + std::to_string(::getpid()) + ".table");
+  const auto pre = nlohmann::json::parse(run_pqrl(base + " --precompute " + file.string() + " --json").out);
+  EXPECT_EQ(pre.at("file"), file.string());
+  EXPECT_GT(pre.at("known_logs").get<long>(), 10);
+  for (const long e : {1L, 12345L, 987654321L}) {
+    const BigInt xe = group.pow(g, BigInt(e));
+    const auto r = nlohmann::json::parse(
+        run_pqrl(base + " --x " + pqrl::dlp::to_string(xe) + " --table " + file.string() + " --json").out);
+    EXPECT_EQ(r.at("y"), std::to_string(e));
+    EXPECT_EQ(r.at("method_used"), "index-calculus");
+  }
+  BigInt other_g = g + 1;
+  while (!group.is_generator(other_g)) other_g += 1;
+  expect_bad_input("dlog --p " + pqrl::dlp::to_string(p) + " --g " + pqrl::dlp::to_string(other_g) +
+                       " --x 2 --table " + file.string(),
+                   "is for g = " + pqrl::dlp::to_string(g));
+  expect_bad_input(base + " --x 2 --table /nonexistent/pqrl.table", "cannot open precomputation file");
+  expect_bad_input(base, "--x is required");
+  expect_bad_input(base + " --x 5 --precompute " + file.string(), "--precompute");
+  expect_bad_input("dlog --p 65521 --g 17 --x 3 --method index-calculus", "index calculus needs");
+  std::filesystem::remove(file);
 }
 
 }  // namespace
