@@ -346,24 +346,40 @@ std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
   return x;
 }
 
-// Wiedemann on the symmetric B = AᵀA: the minimal polynomial f of the sequence
-// u·Bⁱ·(Aᵀb) gives x = −f(0)⁻¹ Σ f_i B^{i−1} Aᵀb. Retried with new projections when
-// the projected polynomial is not the right one (checked by A·x = b).
+// Wiedemann: for a square nonsingular B the minimal polynomial f of the sequence
+// u·Bⁱ·r gives x = −f(0)⁻¹ Σ f_i B^{i−1} r with B·x = r. First B = the first n rows
+// of A (one product a step; fails when those rows are singular), then the
+// symmetric B = AᵀA with r = Aᵀb (two products a step, nonsingular whenever A
+// has full column rank, up to probability ~n/q). Every candidate is checked
+// against all of A·x = b; new projections on failure.
 template <class F>
 std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr& a,
                                                           const std::vector<typename F::E>& b,
                                                           const BigInt& q, std::uint64_t seed,
                                                           std::uint64_t& ops, int threads) {
   using E = typename F::E;
-  const Csr at = a.transpose();
   const std::uint32_t n = a.cols;
-  const std::vector<E> rhs = multiply(f, at, b, ops, threads);
+  Csr square = a;
+  square.rows = n;
+  square.start.resize(n + 1);
+  square.col.resize(square.start[n]);
+  square.coef.resize(square.start[n]);
+  Csr at;
+  std::vector<E> rhs;
+  bool symmetric = false;
   auto apply_b = [&](const std::vector<E>& v) {
+    if (!symmetric) return multiply(f, square, v, ops, threads);
     return multiply(f, at, multiply(f, a, v, ops, threads), ops, threads);
   };
   Rng rng(seed);
   NTL::ZZ_pPush push(q);
-  for (int attempt = 0; attempt < 4; ++attempt) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    if (attempt == 0) rhs.assign(b.begin(), b.begin() + n);
+    if (attempt == 2) {
+      symmetric = true;
+      at = a.transpose();
+      rhs = multiply(f, at, b, ops, threads);
+    }
     // A projection on 16 random coordinates with random weights: cheap per step
     // and as good as a dense one with probability about 1 − n/q.
     std::vector<std::pair<std::uint32_t, E>> u;
@@ -398,6 +414,7 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
     const std::vector<E> check = multiply(f, a, acc, ops, threads);
     bool ok = true;
     for (std::uint32_t r = 0; r < a.rows && ok; ++r) ok = check[r] == b[r];
+    if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "wiedemann attempt %d (%s): %s\n", attempt, symmetric ? "AtA" : "square", ok ? "ok" : "failed");
     if (ok) return acc;
   }
   return std::nullopt;

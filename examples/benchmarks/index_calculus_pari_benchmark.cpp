@@ -1,0 +1,171 @@
+// Timed example: index calculus against PARI/GP's znlog, side by side in one run on
+// the same safe primes, generators and targets. For each size it prints the median
+// over the primes of: our first log (precomputation included), each further log
+// with the same precomputation, our peak memory; PARI's first log and a second log
+// (PARI keeps its own precomputation between znlog calls on one p). Every answer of
+// ours is checked against PARI's.
+//
+//   build/examples/bench_index_calculus_pari [--bits 64,80,96] [--primes 3]
+//        [--threads 1] [--further 10] [--no-pari]
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dlp/dlog.hpp"
+#include "dlp/index_calculus.hpp"
+#include "dlp/primes.hpp"
+
+namespace {
+
+using pqrl::dlp::BigInt;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Peak resident memory since the last reset, in MB (Linux: VmHWM, reset through
+// /proc/self/clear_refs).
+void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+double peak_memory_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
+  }
+  return 0;
+}
+
+struct PariResult {
+  bool ok = false;
+  double first_ms = 0, second_ms = 0;
+  std::string first_log, second_log;
+};
+
+// Runs gp on one prime: times znlog of x1 (its precomputation included), then x2.
+PariResult pari_znlog(const BigInt& p, const BigInt& g, const BigInt& x1, const BigInt& x2) {
+  const std::string path = fmt::format("/tmp/pqrl_ic_pari_{}.gp", ::getpid());
+  std::ofstream(path) << "p = " << p << "; g = Mod(" << g << ", p);\n"
+                      << "t = getabstime(); y = znlog(Mod(" << x1 << ", p), g); "
+                      << "print(getabstime() - t); print(y);\n"
+                      << "t = getabstime(); y = znlog(Mod(" << x2 << ", p), g); "
+                      << "print(getabstime() - t); print(y);\nquit\n";
+  const std::string command =
+      "gp -q -f --default parisize=64000000 --default parisizemax=2000000000 < " + path;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  PariResult r;
+  if (pipe == nullptr) return r;
+  std::vector<std::string> lines;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) {
+    std::string line(buffer);
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    if (!line.empty()) lines.push_back(line);
+  }
+  ::pclose(pipe);
+  std::remove(path.c_str());
+  if (lines.size() != 4) return r;
+  r.ok = true;
+  r.first_ms = std::atof(lines[0].c_str());
+  r.first_log = lines[1];
+  r.second_ms = std::atof(lines[2].c_str());
+  r.second_log = lines[3];
+  return r;
+}
+
+std::vector<long> parse_list(const std::string& text) {
+  std::vector<long> out;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) out.push_back(std::atol(item.c_str()));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long> sizes{64, 80, 96};
+  int primes = 3, threads = 1, further = 10;
+  bool pari = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--bits" && i + 1 < argc) sizes = parse_list(argv[++i]);
+    else if (a == "--primes" && i + 1 < argc) primes = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (a == "--further" && i + 1 < argc) further = std::atoi(argv[++i]);
+    else if (a == "--no-pari") pari = false;
+    else {
+      std::fprintf(stderr, "usage: %s [--bits 64,80,96] [--primes 3] [--threads 1] [--further 10] [--no-pari]\n", argv[0]);
+      return 2;
+    }
+  }
+  std::printf("| bits | primes | threads | ours: first log (s) | ours: further log (ms) | ours: peak MB | ours: work (group ops) | PARI: first log (s) | PARI: second log (ms) | answers equal |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const long bits : sizes) {
+    std::vector<double> first, next, memory, work, pari_first, pari_second;
+    int equal = 0, compared = 0;
+    for (int k = 0; k < primes; ++k) {
+      pqrl::Rng rng(pqrl::derive_seed(static_cast<std::uint64_t>(bits), static_cast<std::uint64_t>(k)));
+      const auto safe = pqrl::dlp::random_safe_prime(bits, rng);
+      const pqrl::dlp::Group group(safe.p, safe.p_minus_1);
+      const BigInt g = group.smallest_generator();
+      const BigInt x1 = pqrl::dlp::random_below(rng, group.p() - 1) + 1;
+      const BigInt x2 = pqrl::dlp::random_below(rng, group.p() - 1) + 1;
+      // First log: the precomputation and one descent, as one would call it cold.
+      reset_peak_memory();
+      const auto started = std::chrono::steady_clock::now();
+      pqrl::dlp::IndexCalculusOptions options;
+      options.threads = threads;
+      options.seed = static_cast<std::uint64_t>(k);
+      const auto table = pqrl::dlp::IndexCalculusTable::build(group, g, options);
+      pqrl::dlp::DlogOptions use;
+      use.table = &table;
+      const auto r1 = pqrl::dlp::solve_dlog(group, g, x1, use);
+      first.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+      memory.push_back(peak_memory_mb());
+      work.push_back(static_cast<double>(table.cost().work + r1.work));
+      // Further logs with the same precomputation.
+      std::vector<double> each;
+      BigInt y2;
+      for (int i = 0; i < std::max(1, further); ++i) {
+        const BigInt x = i == 0 ? x2 : pqrl::dlp::random_below(rng, group.p() - 1) + 1;
+        use.seed = static_cast<std::uint64_t>(i);
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto r = pqrl::dlp::solve_dlog(group, g, x, use);
+        each.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        if (i == 0) y2 = *r.y;
+      }
+      next.push_back(median(each));
+      if (pari) {
+        const PariResult pr = pari_znlog(group.p(), g, x1, x2);
+        if (pr.ok) {
+          pari_first.push_back(pr.first_ms / 1e3);
+          pari_second.push_back(pr.second_ms);
+          compared += 2;
+          equal += (pr.first_log == pqrl::dlp::to_string(*r1.y)) + (pr.second_log == pqrl::dlp::to_string(y2));
+        }
+      }
+      std::fprintf(stderr, "%ld bits, prime %d: first %.3f s, further %.2f ms, %.0f MB%s\n", bits, k,
+                   first.back(), next.back(), memory.back(),
+                   pari_first.size() == first.size()
+                       ? fmt::format(", PARI first {:.3f} s second {:.1f} ms", pari_first.back(), pari_second.back()).c_str()
+                       : "");
+    }
+    std::printf("| %ld | %d | %d | %.3f | %.2f | %.0f | %.3g | %s | %s | %s |\n", bits, primes, threads,
+                median(first), median(next), median(memory), median(work),
+                pari_first.empty() ? "-" : fmt::format("{:.3f}", median(pari_first)).c_str(),
+                pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second)).c_str(),
+                compared == 0 ? "-" : fmt::format("{}/{}", equal, compared).c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
