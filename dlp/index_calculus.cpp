@@ -42,8 +42,8 @@ struct Rates {
   double field_op;    // one operation mod q in the linear algebra
   double trial;       // one descent candidate (half Euclid + trial division)
 };
-constexpr Rates word_rates{0.5, 4.0, 400.0, 2.0, 300.0};
-constexpr Rates big_rates{0.05, 0.2, 20.0, 1.0, 10.0};
+constexpr Rates word_rates{2.0, 16.0, 1600.0, 8.0, 1200.0};
+constexpr Rates big_rates{0.05, 0.2, 20.0, 0.1, 50.0};
 
 const Rates& rates_for(const BigInt& p) { return NTL::NumBits(p) <= 64 ? word_rates : big_rates; }
 
@@ -356,6 +356,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   };
 
   const std::uint32_t total_chunks = sieve.chunk_count();
+  detail::SieveWork total_work;
   std::uint32_t next_chunk = 0;
   std::uint64_t checked_rows = 0;
   double margin = 0.05;
@@ -384,6 +385,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
     for (auto& th : pool) th.join();
     // Charged and merged in chunk order: identical for any number of threads.
     for (std::uint32_t k = 0; k < count; ++k) {
+      total_work += work[k];
       if (meter) {
         meter->spend(units(static_cast<double>(work[k].cells), rate.cell) +
                      units(static_cast<double>(work[k].roots), rate.root) +
@@ -404,7 +406,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
                                                     (1.2 * (nfb + 0.5 * width))));
       }
     }
-    if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "sieve done %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "sieve done %.3f s cells %.3g roots %.3g survivors %.3g\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), (double)total_work.cells, (double)total_work.roots, (double)total_work.survivors);
     if (options.progress) options.progress("linear algebra", 0.0);
     const std::uint32_t columns = nfb + width + static_cast<std::uint32_t>(large_primes.size());
     solutions.clear();
@@ -418,10 +420,41 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         solutions.push_back(detail::solve_relations_mod(rows, columns, reference, q,
                                                         derive_seed(options.seed, k), options.threads, la));
         if (meter) meter->spend(units(static_cast<double>(la.field_operations), rate.field_op));
-        if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "la done %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+        if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "la done %.3f s field ops %.3g\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), (double)la.field_operations);
+        auto& x = solutions.back();
+        // Relations with a single unknown column give its log at once: this is how
+        // most large primes (singletons, pruned before the linear algebra) get logs,
+        // which widens the set the descents can split over. Wrong inputs give wrong
+        // outputs, which the check below drops.
+        for (int pass = 0; pass < 3; ++pass) {
+          bool changed = false;
+          BigInt sum;
+          for (const detail::SparseRow& row : rows) {
+            std::int64_t unknown = -1;
+            std::int32_t unknown_coef = 0;
+            int unknowns = 0;
+            for (const auto& [c, e] : row) {
+              if (!x[c]) {
+                ++unknowns;
+                unknown = c;
+                unknown_coef = e;
+              }
+            }
+            if (unknowns != 1 || NTL::IsZero(BigInt(unknown_coef) % q)) continue;
+            sum = 0;
+            for (const auto& [c, e] : row) {
+              if (c != unknown) sum += *x[c] * e;
+            }
+            // unknown_coef·x_u + sum ≡ 0.
+            x[unknown] = NTL::MulMod(NTL::NegateMod(sum % q, q),
+                                     NTL::InvMod(BigInt(unknown_coef) % q, q), q);
+            if (meter) meter->spend(units(static_cast<double>(row.size()), rate.field_op));
+            changed = true;
+          }
+          if (!changed) break;
+        }
         // Check every solved prime's log: ℓ^((p−1)/q) = γ^x with γ = reference^((p−1)/q).
         const BigInt gamma = power_mod(BigInt(fb[reference]), cofactor, p);
-        auto& x = solutions.back();
         auto check = [&](std::uint64_t prime, std::optional<BigInt>& value) {
           if (!value) return;
           if (meter) meter->spend(2 * static_cast<std::uint64_t>(NTL::NumBits(q) + NTL::NumBits(cofactor)));
