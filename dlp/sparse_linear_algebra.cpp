@@ -113,27 +113,41 @@ class DoubleWordField {
   E random(Rng& rng) const { return to128(random_below(rng, from128(q_))); }
   E row_dot(const std::uint32_t* cols, const std::int32_t* coefs, std::size_t n,
             const std::vector<E>& x) const {
-    // Σ c·x exactly in 192 bits, positive and negative terms apart, then
-    // REDC(·)·R² = the sum mod q (valid while the sum is below q·R).
-    uint128 pos_lo = 0, neg_lo = 0;
-    std::uint64_t pos_hi = 0, neg_hi = 0;
+    // Σ c·x exactly as a 192-bit two's-complement sum (branch-free: a negative
+    // term is added as its complement plus one), then REDC(|sum|)·R² = |sum| mod q
+    // (valid while |sum| < q·R) and the sign applied.
+    std::uint64_t a0 = 0, a1 = 0, a2 = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      const std::int32_t c = coefs[k];
-      const std::uint64_t m = c >= 0 ? static_cast<std::uint64_t>(c) : static_cast<std::uint64_t>(-static_cast<std::int64_t>(c));
+      const std::int64_t c = coefs[k];
+      const std::uint64_t mask = static_cast<std::uint64_t>(c >> 63);
+      const std::uint64_t m = (static_cast<std::uint64_t>(c) ^ mask) - mask;  // |c|
       const uint128 v = x[cols[k]];
       const uint128 p0 = static_cast<uint128>(m) * static_cast<std::uint64_t>(v);
       const uint128 p1 = static_cast<uint128>(m) * static_cast<std::uint64_t>(v >> 64);
-      uint128& lo = c >= 0 ? pos_lo : neg_lo;
-      std::uint64_t& hi = c >= 0 ? pos_hi : neg_hi;
-      lo += p0;
-      hi += lo < p0;
-      const uint128 shifted = p1 << 64;
-      lo += shifted;
-      hi += (lo < shifted) + static_cast<std::uint64_t>(p1 >> 64);
+      const uint128 mid = (p0 >> 64) + static_cast<std::uint64_t>(p1);
+      const std::uint64_t w0 = static_cast<std::uint64_t>(p0) ^ mask;
+      const std::uint64_t w1 = static_cast<std::uint64_t>(mid) ^ mask;
+      const std::uint64_t w2 =
+          (static_cast<std::uint64_t>(mid >> 64) + static_cast<std::uint64_t>(p1 >> 64)) ^ mask;
+      uint128 sum = static_cast<uint128>(a0) + w0 + (mask & 1);
+      a0 = static_cast<std::uint64_t>(sum);
+      sum = static_cast<uint128>(a1) + w1 + static_cast<std::uint64_t>(sum >> 64);
+      a1 = static_cast<std::uint64_t>(sum);
+      a2 += w2 + static_cast<std::uint64_t>(sum >> 64);
     }
-    const E pos = mul(redc(pos_hi, pos_lo), r2_);
-    const E neg_part = mul(redc(neg_hi, neg_lo), r2_);
-    return sub(pos, neg_part);
+    const bool negative = (a2 >> 63) != 0;
+    if (negative) {  // two's-complement negation of the 192-bit value
+      a0 = ~a0;
+      a1 = ~a1;
+      a2 = ~a2;
+      uint128 sum = static_cast<uint128>(a0) + 1;
+      a0 = static_cast<std::uint64_t>(sum);
+      sum = static_cast<uint128>(a1) + static_cast<std::uint64_t>(sum >> 64);
+      a1 = static_cast<std::uint64_t>(sum);
+      a2 += static_cast<std::uint64_t>(sum >> 64);
+    }
+    const E magnitude = mul(redc(a2, (static_cast<uint128>(a1) << 64) | a0), r2_);
+    return negative ? neg(magnitude) : magnitude;
   }
 
  private:
