@@ -406,25 +406,30 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
   throw std::invalid_argument("dlog: unknown method");
 }
 
-// Expected work of a first index-calculus log (table included) for p of `bits`
-// bits, in group operations: the measured cost.work of the default parameters
-// (dlp/README.md, "Crossover"), interpolated geometrically between sizes.
-double index_calculus_expected_work(long bits) {
+// The crossover rule of `automatic` (dlp/README.md, "Crossover"): expected CPU
+// seconds on one core of the project VM. Index calculus: measured medians of a
+// first log (precomputation included) on safe primes, interpolated geometrically
+// in bits(p). Rho: 1.5·√q steps (the measured median work over √q) at 1.8 ns a step
+// on the Montgomery path (p < 2^64) and about 60 ns on NTL integers.
+double index_calculus_expected_seconds(long bits) {
   struct Point {
-    double bits, work;
+    double bits, seconds;
   };
-  static constexpr Point measured[] = {{32, 2.0e5}, {48, 1.0e6}, {64, 5.0e6}, {80, 3.0e7},
-                                       {96, 1.5e8}, {128, 3.0e9}, {160, 6.0e10}, {200, 2.0e12}};
+  static constexpr Point measured[] = {{32, 0.005}, {40, 0.010}, {44, 0.017}, {48, 0.027},
+                                       {56, 0.038}, {64, 0.080}, {80, 0.40},  {96, 2.0},
+                                       {112, 15.0}, {128, 50.0}, {160, 1500.0}, {200, 1.0e5}};
   const double b = std::clamp(static_cast<double>(bits), 32.0, 200.0);
   std::size_t k = 0;
   while (k + 2 < std::size(measured) && measured[k + 1].bits < b) ++k;
   const double t = (b - measured[k].bits) / (measured[k + 1].bits - measured[k].bits);
-  return std::exp(std::log(measured[k].work) +
-                  t * (std::log(measured[k + 1].work) - std::log(measured[k].work)));
+  return std::exp(std::log(measured[k].seconds) +
+                  t * (std::log(measured[k + 1].seconds) - std::log(measured[k].seconds)));
 }
 
-// Rho's expected work on a prime part q: about 1.3·√q steps (README, benchmarks).
-double rho_expected_work(const BigInt& q) { return 1.3 * std::exp2(0.5 * NTL::log(q) / std::log(2.0)); }
+double rho_expected_seconds(const BigInt& q, long p_bits) {
+  const double step = p_bits <= 64 ? 1.8e-9 : 6.0e-8;
+  return 1.5 * std::exp2(0.5 * NTL::log(q) / std::log(2.0)) * step;
+}
 
 BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
                     DlogMethod part_method, const DlogOptions& options, OpCounter& ops,
@@ -467,7 +472,8 @@ BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMe
       min_part_bits = 10;
     } else if (method == DlogMethod::automatic) {
       for (const PrimePower& pp : order_factorization) {
-        if (pp.exponent == 1 && rho_expected_work(pp.prime) > index_calculus_expected_work(p_bits)) {
+        if (pp.exponent == 1 && pp.prime > 2 &&
+            rho_expected_seconds(pp.prime, p_bits) > index_calculus_expected_seconds(p_bits)) {
           min_part_bits = 24;
         }
       }

@@ -33,9 +33,10 @@ class IndexCalculusTable;
 /// Which algorithm dlog() runs.
 enum class DlogMethod {
   /// Pohlig–Hellman, each prime part by the fastest of BSGS, rho and index
-  /// calculus (the crossover rule of dlp/README.md: index calculus for a part q
-  /// when p < 2^200 and rho's expected work on q exceeds index calculus's expected
-  /// work for p).
+  /// calculus (the crossover rule of dlp/README.md: index calculus, covering every
+  /// exponent-1 part of 24 bits or more, when 2^16 < p < 2^200 and rho's expected
+  /// time on some part exceeds index calculus's measured time for p; on safe primes
+  /// that is from about 46 bits).
   automatic,
   /// Baby-step giant-step on the whole of <g>: ⌈√n⌉ table entries, so n ≤ 2^44
   /// (about 100 MB), else std::domain_error.

@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -82,6 +81,38 @@ BigInt power_mod(const BigInt& base, const BigInt& e, const BigInt& p) {
   return NTL::PowerMod(base % p, e, p);
 }
 
+// γ^e mod p for many exponents e < 2^bits with one base: a table of
+// γ^(d·256^i), so each power costs bits/8 multiplications instead of ~2·bits.
+class FixedBasePower {
+ public:
+  FixedBasePower(const BigInt& gamma, const BigInt& p, long bits) : p_(p) {
+    const long windows = (bits + 7) / 8;
+    table_.assign(static_cast<std::size_t>(windows), std::vector<BigInt>(256));
+    BigInt base = gamma % p;
+    for (long i = 0; i < windows; ++i) {
+      table_[i][0] = 1;
+      for (int d = 1; d < 256; ++d) table_[i][d] = NTL::MulMod(table_[i][d - 1], base, p);
+      base = NTL::MulMod(table_[i][255], base, p);  // γ^(256^(i+1))
+    }
+  }
+  BigInt operator()(const BigInt& e) const {
+    BigInt result(1);
+    const long windows = static_cast<long>(table_.size());
+    for (long i = 0; i < windows; ++i) {
+      long digit = 0;
+      for (int b = 7; b >= 0; --b) digit = 2 * digit + NTL::bit(e, 8 * i + b);
+      if (digit != 0) result = NTL::MulMod(result, table_[i][digit], p_);
+    }
+    return result;
+  }
+  /// Multiplications per power.
+  std::uint64_t cost() const { return table_.size(); }
+
+ private:
+  BigInt p_;
+  std::vector<std::vector<BigInt>> table_;
+};
+
 void write_atomically(const std::filesystem::path& path, const std::string& contents) {
   std::filesystem::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
@@ -121,8 +152,8 @@ IndexCalculusParams default_index_calculus_params(long p_bits) {
   static constexpr Row rule[] = {
       {16, 60, 300, 1},        {32, 300, 1200, 1},       {48, 700, 2500, 4},
       {64, 1200, 4500, 16},    {80, 2000, 16000, 64},    {96, 6000, 40000, 64},
-      {112, 10000, 100000, 64}, {128, 15000, 200000, 100}, {160, 50000, 800000, 100},
-      {200, 200000, 4000000, 100}};
+      {112, 10000, 100000, 300}, {128, 15000, 200000, 1000}, {160, 50000, 800000, 1000},
+      {200, 200000, 4000000, 1000}};
   const double bits = std::clamp(static_cast<double>(p_bits), 16.0, 200.0);
   std::size_t k = 0;
   while (k + 2 < std::size(rule) && rule[k + 1].bits < bits) ++k;
@@ -356,7 +387,6 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   };
 
   const std::uint32_t total_chunks = sieve.chunk_count();
-  detail::SieveWork total_work;
   std::uint32_t next_chunk = 0;
   std::uint64_t checked_rows = 0;
   double margin = 0.05;
@@ -385,7 +415,6 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
     for (auto& th : pool) th.join();
     // Charged and merged in chunk order: identical for any number of threads.
     for (std::uint32_t k = 0; k < count; ++k) {
-      total_work += work[k];
       if (meter) {
         meter->spend(units(static_cast<double>(work[k].cells), rate.cell) +
                      units(static_cast<double>(work[k].roots), rate.root) +
@@ -406,7 +435,6 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
                                                     (1.2 * (nfb + 0.5 * width))));
       }
     }
-    if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "sieve done %.3f s cells %.3g roots %.3g survivors %.3g\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), (double)total_work.cells, (double)total_work.roots, (double)total_work.survivors);
     if (options.progress) options.progress("linear algebra", 0.0);
     const std::uint32_t columns = nfb + width + static_cast<std::uint32_t>(large_primes.size());
     solutions.clear();
@@ -420,7 +448,6 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         solutions.push_back(detail::solve_relations_mod(rows, columns, reference, q,
                                                         derive_seed(options.seed, k), options.threads, la));
         if (meter) meter->spend(units(static_cast<double>(la.field_operations), rate.field_op));
-        if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "la done %.3f s field ops %.3g\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), (double)la.field_operations);
         auto& x = solutions.back();
         // Relations with a single unknown column give its log at once: this is how
         // most large primes (singletons, pruned before the linear algebra) get logs,
@@ -455,10 +482,18 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         }
         // Check every solved prime's log: ℓ^((p−1)/q) = γ^x with γ = reference^((p−1)/q).
         const BigInt gamma = power_mod(BigInt(fb[reference]), cofactor, p);
+        std::optional<FixedBasePower> gamma_power;
+        if (bits > 64) gamma_power.emplace(gamma, p, NTL::NumBits(q));
+        if (meter && gamma_power) meter->spend(256 * gamma_power->cost());
         auto check = [&](std::uint64_t prime, std::optional<BigInt>& value) {
           if (!value) return;
-          if (meter) meter->spend(2 * static_cast<std::uint64_t>(NTL::NumBits(q) + NTL::NumBits(cofactor)));
-          if (power_mod(from_u64(prime), cofactor, p) != power_mod(gamma, *value, p)) value.reset();
+          if (meter) {
+            meter->spend(2 * static_cast<std::uint64_t>(NTL::NumBits(cofactor)) +
+                         (gamma_power ? gamma_power->cost()
+                                      : 2 * static_cast<std::uint64_t>(NTL::NumBits(q))));
+          }
+          const BigInt rhs = gamma_power ? (*gamma_power)(*value) : power_mod(gamma, *value, p);
+          if (power_mod(from_u64(prime), cofactor, p) != rhs) value.reset();
         };
         for (std::uint32_t i = 0; i < nfb; ++i) check(fb[i], x[i]);
         for (std::size_t i = 0; i < large_primes.size(); ++i) check(large_primes[i], x[nfb + width + i]);
@@ -502,7 +537,6 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   t.index_primes();
   solutions.clear();
 
-  if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "verify done %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   if (options.progress) options.progress("descent", 0.0);
   // log(g): a descent of g^s gives s·log g.
   const auto [s, logs_of_power] = descend(t, BigInt(1), g, derive_seed(options.seed, 1000), meter);

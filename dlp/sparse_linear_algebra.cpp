@@ -4,7 +4,6 @@
 #include <NTL/vec_ZZ_p.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cstdlib>
 #include <queue>
 #include <stdexcept>
@@ -428,7 +427,6 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
     const std::vector<E> check = multiply(f, a, acc, ops, threads);
     bool ok = true;
     for (std::uint32_t r = 0; r < a.rows && ok; ++r) ok = check[r] == b[r];
-    if (std::getenv("PQRL_IC_DEBUG")) std::fprintf(stderr, "wiedemann attempt %d (%s): %s\n", attempt, symmetric ? "AtA" : "square", ok ? "ok" : "failed");
     if (ok) return acc;
   }
   return std::nullopt;
