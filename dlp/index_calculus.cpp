@@ -35,11 +35,11 @@ using detail::WorkMeter;
 // the time of one multiplication mod p, for p < 2^64 (Montgomery words) and above
 // (NTL integers). Rounded up; what matters is that the unit means similar time.
 struct Rates {
-  double cell;        // a sieve cell (one pass: initialise, add, scan)
-  double root;        // one factor-base root of one line
-  double survivor;    // trial division of one sieve survivor
-  double field_op;    // one operation mod q in the linear algebra
-  double trial;       // one descent candidate (half Euclid + trial division)
+  double cell;      // a sieve cell (one pass: initialise, add, scan)
+  double root;      // one factor-base root of one line
+  double survivor;  // trial division of one sieve survivor
+  double field_op;  // one operation mod q in the linear algebra
+  double trial;     // one descent candidate (half Euclid + trial division)
 };
 constexpr Rates word_rates{2.0, 16.0, 1600.0, 8.0, 1200.0};
 constexpr Rates big_rates{0.05, 0.2, 20.0, 0.1, 50.0};
@@ -118,7 +118,8 @@ void write_atomically(const std::filesystem::path& path, const std::string& cont
   tmp += ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw std::runtime_error(fmt::format("cannot create '{}': {}", tmp.string(), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("cannot create '{}': {}", tmp.string(), std::strerror(errno)));
   }
   const char* data = contents.data();
   std::size_t left = contents.size();
@@ -129,7 +130,8 @@ void write_atomically(const std::filesystem::path& path, const std::string& cont
       const int err = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw std::runtime_error(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(err)));
+      throw std::runtime_error(
+          fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(err)));
     }
     data += n;
     left -= static_cast<std::size_t>(n);
@@ -137,8 +139,8 @@ void write_atomically(const std::filesystem::path& path, const std::string& cont
   if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
-    throw std::runtime_error(
-        fmt::format("cannot write precomputation file '{}': {}", path.string(), std::strerror(err)));
+    throw std::runtime_error(fmt::format("cannot write precomputation file '{}': {}", path.string(),
+                                         std::strerror(err)));
   }
 }
 
@@ -149,18 +151,20 @@ IndexCalculusParams default_index_calculus_params(long p_bits) {
   struct Row {
     double bits, b, c, lp;
   };
-  static constexpr Row rule[] = {
-      {16, 60, 300, 1},        {32, 300, 1200, 1},       {48, 700, 2500, 4},
-      {64, 1200, 4500, 16},    {80, 2000, 16000, 64},    {96, 6000, 40000, 64},
-      {112, 10000, 100000, 300}, {128, 15000, 200000, 1000}, {160, 50000, 800000, 1000},
-      {200, 200000, 4000000, 1000}};
+  static constexpr Row rule[] = {{16, 60, 300, 1},           {32, 300, 1200, 1},
+                                 {48, 700, 2500, 4},         {64, 1200, 4500, 16},
+                                 {80, 2000, 16000, 64},      {96, 6000, 40000, 64},
+                                 {112, 10000, 100000, 300},  {128, 15000, 200000, 1000},
+                                 {160, 50000, 800000, 1000}, {200, 200000, 4000000, 1000}};
   const double bits = std::clamp(static_cast<double>(p_bits), 16.0, 200.0);
   std::size_t k = 0;
   while (k + 2 < std::size(rule) && rule[k + 1].bits < bits) ++k;
   const Row& lo = rule[k];
   const Row& hi = rule[k + 1];
   const double t = std::clamp((bits - lo.bits) / (hi.bits - lo.bits), 0.0, 1.0);
-  auto geo = [t](double a, double b) { return std::exp(std::log(a) + t * (std::log(b) - std::log(a))); };
+  auto geo = [t](double a, double b) {
+    return std::exp(std::log(a) + t * (std::log(b) - std::log(a)));
+  };
   IndexCalculusParams params;
   params.smoothness_bound = static_cast<std::uint32_t>(geo(lo.b, hi.b));
   params.sieve_width = static_cast<std::uint32_t>(geo(lo.c, hi.c));
@@ -238,8 +242,8 @@ struct IndexCalculusBuilder {
   }
 
   // Σ e·log over a split, per part.
-  static std::vector<BigInt> sum_logs(const IndexCalculusTable& t,
-                                      const std::vector<std::pair<std::uint32_t, std::int32_t>>& s) {
+  static std::vector<BigInt> sum_logs(
+      const IndexCalculusTable& t, const std::vector<std::pair<std::uint32_t, std::int32_t>>& s) {
     std::vector<BigInt> result(t.parts_.size(), BigInt(0));
     for (std::size_t k = 0; k < t.parts_.size(); ++k) {
       for (const auto& [i, e] : s) result[k] += t.logs_[k][i] * e;
@@ -287,9 +291,9 @@ struct IndexCalculusBuilder {
       z = NTL::MulMod(z, base % p, p);
       r += 1;
     }
-    throw std::runtime_error(fmt::format(
-        "index calculus: no smooth form of x = {} found in {} tries (p = {})", to_string(x),
-        max_descent_trials, to_string(p)));
+    throw std::runtime_error(
+        fmt::format("index calculus: no smooth form of x = {} found in {} tries (p = {})",
+                    to_string(x), max_descent_trials, to_string(p)));
   }
 
   static IndexCalculusTable build(const Group& group, const BigInt& g,
@@ -311,11 +315,12 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   group.check_element(g, "index calculus", "g");
   const long bits = NTL::NumBits(p);
   if (bits < 17 || bits > 200) {
-    throw std::domain_error(fmt::format(
-        "index calculus needs 2^16 < p < 2^200; p = {} has {} bits", to_string(p), bits));
+    throw std::domain_error(fmt::format("index calculus needs 2^16 < p < 2^200; p = {} has {} bits",
+                                        to_string(p), bits));
   }
   if (options.threads < 1) {
-    throw std::invalid_argument(fmt::format("index calculus: threads = {} must be at least 1", options.threads));
+    throw std::invalid_argument(
+        fmt::format("index calculus: threads = {} must be at least 1", options.threads));
   }
   IndexCalculusTable t;
   t.p_ = p;
@@ -332,9 +337,11 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         to_string(g), to_string(p), options.min_part_bits));
   }
   IndexCalculusParams params = default_index_calculus_params(bits);
-  if (options.params.smoothness_bound != 0) params.smoothness_bound = options.params.smoothness_bound;
+  if (options.params.smoothness_bound != 0)
+    params.smoothness_bound = options.params.smoothness_bound;
   if (options.params.sieve_width != 0) params.sieve_width = options.params.sieve_width;
-  if (options.params.large_prime_bound != 0) params.large_prime_bound = options.params.large_prime_bound;
+  if (options.params.large_prime_bound != 0)
+    params.large_prime_bound = options.params.large_prime_bound;
   if (params.smoothness_bound < 30 || params.smoothness_bound > (1U << 28) ||
       params.sieve_width < 16 || params.sieve_width > (1U << 26)) {
     throw std::invalid_argument(fmt::format(
@@ -431,8 +438,8 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
     while (next_chunk < total_chunks && !enough()) {
       sieve_wave();
       if (options.progress) {
-        options.progress("sieve", std::min(1.0, static_cast<double>(rows.size()) /
-                                                    (1.2 * (nfb + 0.5 * width))));
+        options.progress(
+            "sieve", std::min(1.0, static_cast<double>(rows.size()) / (1.2 * (nfb + 0.5 * width))));
       }
     }
     if (options.progress) options.progress("linear algebra", 0.0);
@@ -445,8 +452,13 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         std::uint32_t reference = 0;
         while (reference < nfb && power_mod(BigInt(fb[reference]), cofactor, p) == 1) ++reference;
         la = {};
-        solutions.push_back(detail::solve_relations_mod(rows, columns, reference, q,
-                                                        derive_seed(options.seed, k), options.threads, la));
+        solutions.push_back(detail::solve_relations_mod(
+            rows, columns, reference, q, derive_seed(options.seed, k), options.threads, la,
+            [&](double fraction) {
+              if (options.progress) {
+                options.progress("linear algebra", (k + fraction) / t.parts_.size());
+              }
+            }));
         if (meter) meter->spend(units(static_cast<double>(la.field_operations), rate.field_op));
         auto& x = solutions.back();
         // Relations with a single unknown column give its log at once: this is how
@@ -496,7 +508,8 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
           if (power_mod(from_u64(prime), cofactor, p) != rhs) value.reset();
         };
         for (std::uint32_t i = 0; i < nfb; ++i) check(fb[i], x[i]);
-        for (std::size_t i = 0; i < large_primes.size(); ++i) check(large_primes[i], x[nfb + width + i]);
+        for (std::size_t i = 0; i < large_primes.size(); ++i)
+          check(large_primes[i], x[nfb + width + i]);
         std::uint64_t known = 0;
         for (std::uint32_t i = 0; i < nfb; ++i) known += x[i].has_value();
         if (known < nfb / 2) throw std::runtime_error("too few logs solved");
@@ -542,7 +555,8 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   const auto [s, logs_of_power] = descend(t, BigInt(1), g, derive_seed(options.seed, 1000), meter);
   for (std::size_t k = 0; k < t.parts_.size(); ++k) {
     const BigInt& q = t.parts_[k];
-    if (NTL::IsZero(s % q)) throw std::logic_error("index calculus: descent exponent divisible by q");
+    if (NTL::IsZero(s % q))
+      throw std::logic_error("index calculus: descent exponent divisible by q");
     const BigInt log_g = NTL::MulMod(logs_of_power[k], NTL::InvMod(s % q, q), q);
     if (NTL::IsZero(log_g)) {
       throw std::logic_error(
@@ -628,9 +642,9 @@ IndexCalculusTable IndexCalculusTable::load(const std::filesystem::path& path, c
     int version = 0;
     head >> magic >> version;
     if (version != file_version) {
-      throw std::invalid_argument(fmt::format(
-          "precomputation file '{}' has format version {}, this pqrl reads version {}", name,
-          version, file_version));
+      throw std::invalid_argument(
+          fmt::format("precomputation file '{}' has format version {}, this pqrl reads version {}",
+                      name, version, file_version));
     }
   }
   if (checksum_at == std::string::npos) throw corrupt("no checksum");
@@ -652,8 +666,8 @@ IndexCalculusTable IndexCalculusTable::load(const std::filesystem::path& path, c
   expect("g");
   if (!(s >> t.g_)) throw corrupt("bad g");
   if (t.p_ != group.p()) {
-    throw std::invalid_argument(fmt::format(
-        "precomputation file '{}' is for p = {}, not p = {}", name, to_string(t.p_), to_string(group.p())));
+    throw std::invalid_argument(fmt::format("precomputation file '{}' is for p = {}, not p = {}",
+                                            name, to_string(t.p_), to_string(group.p())));
   }
   if (t.g_ != g) {
     throw std::invalid_argument(fmt::format("precomputation file '{}' is for g = {}, not g = {}",
@@ -677,11 +691,13 @@ IndexCalculusTable IndexCalculusTable::load(const std::filesystem::path& path, c
   }
   std::size_t n_primes = 0;
   expect("primes");
-  if (!(s >> n_primes) || n_primes == 0 || n_primes > (std::size_t{1} << 28)) throw corrupt("bad prime count");
+  if (!(s >> n_primes) || n_primes == 0 || n_primes > (std::size_t{1} << 28))
+    throw corrupt("bad prime count");
   t.primes_.resize(n_primes);
   t.logs_.assign(n_parts, std::vector<BigInt>(n_primes));
   for (std::size_t i = 0; i < n_primes; ++i) {
-    if (!(s >> t.primes_[i]) || (i > 0 && t.primes_[i] <= t.primes_[i - 1])) throw corrupt("bad prime");
+    if (!(s >> t.primes_[i]) || (i > 0 && t.primes_[i] <= t.primes_[i - 1]))
+      throw corrupt("bad prime");
     for (std::size_t k = 0; k < n_parts; ++k) {
       if (!(s >> t.logs_[k][i]) || t.logs_[k][i] < 0 || t.logs_[k][i] >= t.parts_[k]) {
         throw corrupt("bad log");

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-
 namespace pqrl::dlp::detail {
 
 namespace {
@@ -116,8 +115,7 @@ std::vector<SieveRelation> LinearSieve::sieve_chunk(std::uint32_t chunk, SieveWo
       const std::uint64_t inv_k = k == 0 ? inv : inv * prefix[k - 1] % l;
       inv = inv * v % l;
       roots[static_cast<std::size_t>(k) * np + i] =
-          zero ? no_root
-               : static_cast<std::uint32_t>((p_mod_[i] * inv_k % l + l - h) % l);
+          zero ? no_root : static_cast<std::uint32_t>((p_mod_[i] * inv_k % l + l - h) % l);
     }
   }
   work.roots += static_cast<std::uint64_t>(lines) * np;

@@ -167,7 +167,8 @@ class DoubleWordField {
     const uint128 p01 = static_cast<uint128>(a0) * b1;
     const uint128 p10 = static_cast<uint128>(a1) * b0;
     const uint128 p11 = static_cast<uint128>(a1) * b1;
-    const uint128 mid = (p00 >> 64) + static_cast<std::uint64_t>(p01) + static_cast<std::uint64_t>(p10);
+    const uint128 mid =
+        (p00 >> 64) + static_cast<std::uint64_t>(p01) + static_cast<std::uint64_t>(p10);
     lo = (mid << 64) | static_cast<std::uint64_t>(p00);
     hi = p11 + (p01 >> 64) + (p10 >> 64) + (mid >> 64);
   }
@@ -293,7 +294,8 @@ std::vector<typename F::E> multiply(const F& f, const Csr& a, const std::vector<
 template <class F>
 std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
                                                       const std::vector<typename F::E>& b,
-                                                      std::uint64_t& ops, int threads) {
+                                                      std::uint64_t& ops, int threads,
+                                                      const std::function<void(double)>& progress) {
   using E = typename F::E;
   const std::uint32_t m = a.rows;
   const std::uint32_t n = a.cols;
@@ -332,6 +334,7 @@ std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
     ops += static_cast<std::uint64_t>(below) * nz.size();
     pivot_row_of[c] = next;
     ++next;
+    if (progress && c % 64 == 0) progress(static_cast<double>(c) / n);
   }
   // Rows below the rank must be 0 = 0, else the system is inconsistent.
   for (std::uint32_t r = next; r < m; ++r) {
@@ -366,10 +369,10 @@ std::vector<std::optional<typename F::E>> dense_solve(const F& f, const Csr& a,
 // has full column rank, up to probability ~n/q). Every candidate is checked
 // against all of A·x = b; new projections on failure.
 template <class F>
-std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr& a,
-                                                          const std::vector<typename F::E>& b,
-                                                          const BigInt& q, std::uint64_t seed,
-                                                          std::uint64_t& ops, int threads) {
+std::optional<std::vector<typename F::E>> wiedemann_solve(
+    const F& f, const Csr& a, const std::vector<typename F::E>& b, const BigInt& q,
+    std::uint64_t seed, std::uint64_t& ops, int threads,
+    const std::function<void(double)>& progress) {
   using E = typename F::E;
   const std::uint32_t n = a.cols;
   Csr square = a;
@@ -396,7 +399,8 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
     // A projection on 16 random coordinates with random weights: cheap per step
     // and as good as a dense one with probability about 1 − n/q.
     std::vector<std::pair<std::uint32_t, E>> u;
-    for (int k = 0; k < 16; ++k) u.emplace_back(static_cast<std::uint32_t>(uniform_below(rng, n)), f.random(rng));
+    for (int k = 0; k < 16; ++k)
+      u.emplace_back(static_cast<std::uint32_t>(uniform_below(rng, n)), f.random(rng));
     const long terms = 2 * static_cast<long>(n) + 2;
     NTL::vec_ZZ_p seq;
     seq.SetLength(terms);
@@ -405,6 +409,8 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
       E s = f.zero();
       for (const auto& [coord, w] : u) s = f.add(s, f.mul(w, v[coord]));
       NTL::conv(seq[i], f.to_big(s));
+      // About 3n products per attempt: 2n for the sequence, n for the solution.
+      if (progress && i % 64 == 0) progress(std::min(0.99, static_cast<double>(i) / (1.5 * terms)));
       if (i + 1 < terms) v = apply_b(v);
     }
     NTL::ZZ_pX minpoly;
@@ -421,6 +427,9 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
       acc = apply_b(acc);
       for (std::uint32_t k = 0; k < n; ++k) acc[k] = f.add(acc[k], f.mul(coeffs[i], rhs[k]));
       ops += n;
+      if (progress && i % 64 == 0) {
+        progress(std::min(0.99, (terms + static_cast<double>(degree - i)) / (1.5 * terms)));
+      }
     }
     const E scale = f.neg(f.inv(coeffs[0]));
     for (std::uint32_t k = 0; k < n; ++k) acc[k] = f.mul(acc[k], scale);
@@ -436,8 +445,13 @@ std::optional<std::vector<typename F::E>> wiedemann_solve(const F& f, const Csr&
 class Eliminator {
  public:
   Eliminator(const std::vector<SparseRow>& rows, std::uint32_t columns, std::uint32_t reference)
-      : rows_(rows), active_(rows.size(), true), weight_(columns, 0), col_rows_(columns),
-        dead_(columns, false), eliminated_(columns, false), reference_(reference) {
+      : rows_(rows),
+        active_(rows.size(), true),
+        weight_(columns, 0),
+        col_rows_(columns),
+        dead_(columns, false),
+        eliminated_(columns, false),
+        reference_(reference) {
     for (std::uint32_t r = 0; r < rows_.size(); ++r) {
       for (const auto& [c, e] : rows_[r]) {
         ++weight_[c];
@@ -479,7 +493,8 @@ class Eliminator {
       }
       std::sort(by_weight.begin(), by_weight.end(), std::greater<>());
       const std::uint64_t drop = active_rows_ - active_cols_ - keep;
-      for (std::uint64_t k = 0; k < drop && k < by_weight.size(); ++k) remove_row(by_weight[k].second, nullptr);
+      for (std::uint64_t k = 0; k < drop && k < by_weight.size(); ++k)
+        remove_row(by_weight[k].second, nullptr);
       prune_singletons();
     }
   }
@@ -502,7 +517,9 @@ class Eliminator {
         continue;
       }
       if (w > max_weight) break;
-      if (static_cast<double>(nonzeros_) > max_average_row_weight * static_cast<double>(active_rows_)) break;
+      if (static_cast<double>(nonzeros_) >
+          max_average_row_weight * static_cast<double>(active_rows_))
+        break;
       // The pivot: the lightest active row with coefficient ±1 in column c.
       std::vector<std::uint32_t> holders;
       std::int64_t pivot = -1;
@@ -573,7 +590,8 @@ class Eliminator {
 
   // The remaining system: active rows over active columns, the reference moved to
   // the right side. Column map: compact index → original column.
-  void reduced(Csr& a, std::vector<std::int64_t>& rhs_coef, std::vector<std::uint32_t>& col_of) const {
+  void reduced(Csr& a, std::vector<std::int64_t>& rhs_coef,
+               std::vector<std::uint32_t>& col_of) const {
     std::vector<std::int64_t> index(weight_.size(), -1);
     col_of.clear();
     for (std::uint32_t c = 0; c < weight_.size(); ++c) {
@@ -682,7 +700,8 @@ template <class F>
 std::vector<std::optional<BigInt>> solve_with(const F& f, Eliminator& elim, std::uint32_t columns,
                                               std::uint32_t reference, const BigInt& q,
                                               std::uint64_t seed, int threads,
-                                              LinearAlgebraStats& stats) {
+                                              LinearAlgebraStats& stats,
+                                              const std::function<void(double)>& progress) {
   using E = typename F::E;
   Csr a;
   std::vector<std::int64_t> rhs_coef;
@@ -696,11 +715,11 @@ std::vector<std::optional<BigInt>> solve_with(const F& f, Eliminator& elim, std:
   x[reference] = f.one();
   if (a.cols <= dense_limit) {
     stats.wiedemann = false;
-    const auto sol = dense_solve(f, a, b, stats.field_operations, threads);
+    const auto sol = dense_solve(f, a, b, stats.field_operations, threads, progress);
     for (std::uint32_t k = 0; k < a.cols; ++k) x[col_of[k]] = sol[k];
   } else {
     stats.wiedemann = true;
-    const auto sol = wiedemann_solve(f, a, b, q, seed, stats.field_operations, threads);
+    const auto sol = wiedemann_solve(f, a, b, q, seed, stats.field_operations, threads, progress);
     if (!sol) throw std::runtime_error("Wiedemann found no solution");
     for (std::uint32_t k = 0; k < a.cols; ++k) x[col_of[k]] = (*sol)[k];
   }
@@ -721,11 +740,10 @@ std::pair<std::uint64_t, std::uint64_t> rows_and_columns_after_pruning(
   return {elim.active_rows(), elim.active_columns()};
 }
 
-std::vector<std::optional<BigInt>> solve_relations_mod(const std::vector<SparseRow>& rows,
-                                                       std::uint32_t columns,
-                                                       std::uint32_t reference, const BigInt& q,
-                                                       std::uint64_t seed, int threads,
-                                                       LinearAlgebraStats& stats) {
+std::vector<std::optional<BigInt>> solve_relations_mod(
+    const std::vector<SparseRow>& rows, std::uint32_t columns, std::uint32_t reference,
+    const BigInt& q, std::uint64_t seed, int threads, LinearAlgebraStats& stats,
+    const std::function<void(double)>& progress) {
   Eliminator elim(rows, columns, reference);
   elim.prune_singletons();
   stats.rows_after_pruning = elim.active_rows();
@@ -738,11 +756,13 @@ std::vector<std::optional<BigInt>> solve_relations_mod(const std::vector<SparseR
   if (elim.active_columns() <= dense_after_merge) {
     elim.merge(1000, 1000.0, stats.field_operations);
   }
-  if (NTL::NumBits(q) <= 64) return solve_with(WordField(q), elim, columns, reference, q, seed, threads, stats);
+  if (NTL::NumBits(q) <= 64)
+    return solve_with(WordField(q), elim, columns, reference, q, seed, threads, stats, progress);
   if (NTL::NumBits(q) <= 127) {
-    return solve_with(DoubleWordField(q), elim, columns, reference, q, seed, threads, stats);
+    return solve_with(DoubleWordField(q), elim, columns, reference, q, seed, threads, stats,
+                      progress);
   }
-  return solve_with(BigField(q), elim, columns, reference, q, seed, threads, stats);
+  return solve_with(BigField(q), elim, columns, reference, q, seed, threads, stats, progress);
 }
 
 }  // namespace pqrl::dlp::detail

@@ -10,6 +10,7 @@
 /// empty rather than guessed.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -46,12 +47,12 @@ std::pair<std::uint64_t, std::uint64_t> rows_and_columns_after_pruning(
 /// Solves every row ≡ 0 (mod q) with x_reference = 1 and returns x for each column
 /// it determines (nullopt elsewhere). q prime ≥ 3. `seed` drives Wiedemann's random
 /// projections only; `threads` (≥ 1) share the products and eliminations, the
-/// result does not depend on it. Throws std::runtime_error when the reduced system has no
-/// solution with x_reference = 1 (too few relations).
-std::vector<std::optional<BigInt>> solve_relations_mod(const std::vector<SparseRow>& rows,
-                                                       std::uint32_t columns,
-                                                       std::uint32_t reference, const BigInt& q,
-                                                       std::uint64_t seed, int threads,
-                                                       LinearAlgebraStats& stats);
+/// result does not depend on it. `progress` (may be empty) is called from the
+/// calling thread with the fraction done of the final solve. Throws std::runtime_error when the
+/// reduced system has no solution with x_reference = 1 (too few relations).
+std::vector<std::optional<BigInt>> solve_relations_mod(
+    const std::vector<SparseRow>& rows, std::uint32_t columns, std::uint32_t reference,
+    const BigInt& q, std::uint64_t seed, int threads, LinearAlgebraStats& stats,
+    const std::function<void(double)>& progress = {});
 
 }  // namespace pqrl::dlp::detail

@@ -98,23 +98,34 @@ int main(int argc, char** argv) {
   bool pari = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--bits" && i + 1 < argc) sizes = parse_list(argv[++i]);
-    else if (a == "--primes" && i + 1 < argc) primes = std::atoi(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (a == "--further" && i + 1 < argc) further = std::atoi(argv[++i]);
-    else if (a == "--no-pari") pari = false;
+    if (a == "--bits" && i + 1 < argc)
+      sizes = parse_list(argv[++i]);
+    else if (a == "--primes" && i + 1 < argc)
+      primes = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (a == "--further" && i + 1 < argc)
+      further = std::atoi(argv[++i]);
+    else if (a == "--no-pari")
+      pari = false;
     else {
-      std::fprintf(stderr, "usage: %s [--bits 64,80,96] [--primes 3] [--threads 1] [--further 10] [--no-pari]\n", argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--bits 64,80,96] [--primes 3] [--threads 1] [--further 10] [--no-pari]\n",
+          argv[0]);
       return 2;
     }
   }
-  std::printf("| bits | primes | threads | ours: first log (s) | ours: further log (ms) | ours: peak MB | ours: work (group ops) | PARI: first log (s) | PARI: second log (ms) | answers equal |\n");
+  std::printf(
+      "| bits | primes | threads | ours: first log (s) | ours: further log (ms) | ours: peak MB | "
+      "ours: work (group ops) | PARI: first log (s) | PARI: second log (ms) | answers equal |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const long bits : sizes) {
     std::vector<double> first, next, memory, work, pari_first, pari_second;
     int equal = 0, compared = 0;
     for (int k = 0; k < primes; ++k) {
-      pqrl::Rng rng(pqrl::derive_seed(static_cast<std::uint64_t>(bits), static_cast<std::uint64_t>(k)));
+      pqrl::Rng rng(
+          pqrl::derive_seed(static_cast<std::uint64_t>(bits), static_cast<std::uint64_t>(k)));
       const auto safe = pqrl::dlp::random_safe_prime(bits, rng);
       const pqrl::dlp::Group group(safe.p, safe.p_minus_1);
       const BigInt g = group.smallest_generator();
@@ -130,7 +141,8 @@ int main(int argc, char** argv) {
       pqrl::dlp::DlogOptions use;
       use.table = &table;
       const auto r1 = pqrl::dlp::solve_dlog(group, g, x1, use);
-      first.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+      first.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
       memory.push_back(peak_memory_mb());
       work.push_back(static_cast<double>(table.cost().work + r1.work));
       // Further logs with the same precomputation.
@@ -141,7 +153,8 @@ int main(int argc, char** argv) {
         use.seed = static_cast<std::uint64_t>(i);
         const auto t0 = std::chrono::steady_clock::now();
         const auto r = pqrl::dlp::solve_dlog(group, g, x, use);
-        each.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        each.push_back(
+            1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         if (i == 0) y2 = *r.y;
       }
       next.push_back(median(each));
@@ -151,17 +164,20 @@ int main(int argc, char** argv) {
           pari_first.push_back(pr.first_ms / 1e3);
           pari_second.push_back(pr.second_ms);
           compared += 2;
-          equal += (pr.first_log == pqrl::dlp::to_string(*r1.y)) + (pr.second_log == pqrl::dlp::to_string(y2));
+          equal += (pr.first_log == pqrl::dlp::to_string(*r1.y)) +
+                   (pr.second_log == pqrl::dlp::to_string(y2));
         }
       }
-      std::fprintf(stderr, "%ld bits, prime %d: first %.3f s, further %.2f ms, %.0f MB%s\n", bits, k,
-                   first.back(), next.back(), memory.back(),
+      std::fprintf(stderr, "%ld bits, prime %d: first %.3f s, further %.2f ms, %.0f MB%s\n", bits,
+                   k, first.back(), next.back(), memory.back(),
                    pari_first.size() == first.size()
-                       ? fmt::format(", PARI first {:.3f} s second {:.1f} ms", pari_first.back(), pari_second.back()).c_str()
+                       ? fmt::format(", PARI first {:.3f} s second {:.1f} ms", pari_first.back(),
+                                     pari_second.back())
+                             .c_str()
                        : "");
     }
-    std::printf("| %ld | %d | %d | %.3f | %.2f | %.0f | %.3g | %s | %s | %s |\n", bits, primes, threads,
-                median(first), median(next), median(memory), median(work),
+    std::printf("| %ld | %d | %d | %.3f | %.2f | %.0f | %.3g | %s | %s | %s |\n", bits, primes,
+                threads, median(first), median(next), median(memory), median(work),
                 pari_first.empty() ? "-" : fmt::format("{:.3f}", median(pari_first)).c_str(),
                 pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second)).c_str(),
                 compared == 0 ? "-" : fmt::format("{}/{}", equal, compared).c_str());

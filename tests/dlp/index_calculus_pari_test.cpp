@@ -76,7 +76,8 @@ TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To64Bits) {
       const std::vector<std::string> pari = run_gp(script.str());
       ASSERT_EQ(pari.size(), ours.size()) << "gp output for p = " << group.p();
       for (int i = 0; i < targets; ++i) {
-        EXPECT_EQ(pqrl::dlp::to_string(ours[i]), pari[i]) << "p = " << group.p() << ", target " << i;
+        EXPECT_EQ(pqrl::dlp::to_string(ours[i]), pari[i])
+            << "p = " << group.p() << ", target " << i;
       }
     }
   }

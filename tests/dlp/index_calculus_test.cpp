@@ -58,7 +58,8 @@ TEST(IndexCalculus, EveryLogMatchesEnumerationOnSmallPrimes) {
     }
     pqrl::Rng rng(p);
     for (int i = 0; i < 40; ++i) {
-      const std::uint64_t target = i < 3 ? std::uint64_t{1} + i * (p - 2) / 2 : 1 + pqrl::uniform_below(rng, p - 1);
+      const std::uint64_t target =
+          i < 3 ? std::uint64_t{1} + i * (p - 2) / 2 : 1 + pqrl::uniform_below(rng, p - 1);
       ASSERT_EQ(ic_dlog(group, from_u64(g), from_u64(target), i), from_u64(log_of[target]))
           << "p = " << p << ", x = " << target;
       // Base g² has order (p−1)/2; x = target² is in its subgroup.
@@ -176,10 +177,10 @@ TEST(IndexCalculus, CorruptOrMismatchedFilesAreRefused) {
   // Another generator of the same p.
   BigInt other_g = g + 1;
   while (!group.is_generator(other_g)) other_g += 1;
-  EXPECT_THAT([&] { IndexCalculusTable::load(path, group, other_g); },
-              ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("is for g = " + pqrl::dlp::to_string(g) + ", not g = " +
-                            pqrl::dlp::to_string(other_g))));
+  EXPECT_THAT(
+      [&] { IndexCalculusTable::load(path, group, other_g); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr(
+          "is for g = " + pqrl::dlp::to_string(g) + ", not g = " + pqrl::dlp::to_string(other_g))));
   // Another p.
   const auto other = pqrl::dlp::random_safe_prime(44, rng);
   const Group other_group(other.p, other.p_minus_1);
@@ -199,8 +200,11 @@ TEST(IndexCalculus, CorruptOrMismatchedFilesAreRefused) {
   EXPECT_THAT([&] { IndexCalculusTable::load(write("flipped.txt", flipped), group, g); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("checksum mismatch")));
   // Truncated, another version, not a table at all, missing.
-  EXPECT_THAT([&] { IndexCalculusTable::load(write("cut.txt", text.substr(0, text.size() / 2)), group, g); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("corrupt")));
+  EXPECT_THAT(
+      [&] {
+        IndexCalculusTable::load(write("cut.txt", text.substr(0, text.size() / 2)), group, g);
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("corrupt")));
   std::string v2 = text;
   v2.replace(v2.find(" 1\n"), 3, " 2\n");
   EXPECT_THAT([&] { IndexCalculusTable::load(write("v2.txt", v2), group, g); },
@@ -259,8 +263,8 @@ TEST(IndexCalculus, AutomaticPicksIndexCalculusOnlyWhereItIsFaster) {
   EXPECT_EQ(result.method_used, DlogMethod::index_calculus);
   const auto small = pqrl::dlp::random_safe_prime(32, rng);
   const Group small_group(small.p, small.p_minus_1);
-  const auto small_result = pqrl::dlp::solve_dlog(small_group, BigInt(small_group.smallest_generator()),
-                                                  BigInt(2));
+  const auto small_result =
+      pqrl::dlp::solve_dlog(small_group, BigInt(small_group.smallest_generator()), BigInt(2));
   EXPECT_EQ(small_result.method_used, DlogMethod::pohlig_hellman);
 }
 
@@ -272,8 +276,9 @@ TEST(IndexCalculus, RefusesWhatItCannotDo) {
   pqrl::Rng rng(1);
   const auto smooth = pqrl::dlp::random_smooth_prime(60, 1000, rng);
   const Group group(smooth.p, smooth.p_minus_1);
-  EXPECT_THAT([&] { IndexCalculusTable::build(group, group.smallest_generator()); },
-              ThrowsMessage<std::domain_error>(HasSubstr("has no prime factor of at least 24 bits")));
+  EXPECT_THAT(
+      [&] { IndexCalculusTable::build(group, group.smallest_generator()); },
+      ThrowsMessage<std::domain_error>(HasSubstr("has no prime factor of at least 24 bits")));
   EXPECT_THAT([&] { pqrl::dlp::parse_dlog_method("index"); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("'index' is not one of")));
   EXPECT_EQ(pqrl::dlp::parse_dlog_method("index-calculus"), DlogMethod::index_calculus);
