@@ -6,6 +6,7 @@ packages=(
   libgmp-dev libntl-dev libeigen3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  pari-gp
   python3 python3-matplotlib python3-numpy
 )
 missing=()
