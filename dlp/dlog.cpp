@@ -3,38 +3,28 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <type_traits>
 #include <unordered_map>
 #include <vector>
 
 #include "pqrl/core/int128.hpp"
+#include "pqrl/dlp/index_calculus.hpp"
 #include "pqrl/dlp/montgomery.hpp"
+#include "pqrl/dlp/work.hpp"
 
 namespace pqrl::dlp {
 
 namespace {
 
-// Thrown inside the solvers when the budget of group operations is spent;
-// caught by dlog_with_budget only.
-struct BudgetExhausted {};
-
-// Counts group operations against a limit (unlimited for dlog()).
-class OpCounter {
- public:
-  explicit OpCounter(std::uint64_t limit) : limit_(limit) {}
-  void spend(std::uint64_t ops) {
-    used_ += ops;
-    if (used_ > limit_) throw BudgetExhausted{};
-  }
-  // Operations left before the limit (the rho loop checks this inline).
-  std::uint64_t remaining() const { return limit_ - used_; }
-
- private:
-  std::uint64_t limit_;
-  std::uint64_t used_ = 0;
-};
+// Counts group operations against a limit (unlimited for dlog()); throws
+// detail::BudgetExhausted, caught by solve_dlog only.
+using OpCounter = detail::WorkMeter;
+using detail::BudgetExhausted;
 
 constexpr std::uint64_t hash_multiplier = 0x9E3779B97F4A7C15ULL;
 constexpr std::uint64_t bsgs_max_order_bits = 44;  // ⌈√n⌉ ≤ 2^22 table entries
@@ -347,10 +337,14 @@ BigInt prime_order_log(const Arith& ar, const typename Arith::Elem& gamma,
   return rho(ar, gamma, h, q, rng, ops);
 }
 
+// Logs mod q of the parts that index calculus solved (prime q → log_g x mod q).
+using KnownParts = std::map<BigInt, BigInt, bool (*)(const BigInt&, const BigInt&)>;
+bool less_big(const BigInt& a, const BigInt& b) { return a < b; }
+
 template <class Arith>
 BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const typename Arith::Elem& x,
-                      const Factorization& order_factorization, DlogMethod part_method, Rng& rng,
-                      OpCounter& ops) {
+                      const Factorization& order_factorization, DlogMethod part_method,
+                      const KnownParts& known, Rng& rng, OpCounter& ops) {
   using Elem = typename Arith::Elem;
   const BigInt n = product(order_factorization);
   BigInt y(0);
@@ -358,18 +352,22 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
   for (const PrimePower& pp : order_factorization) {
     const BigInt& q = pp.prime;
     const BigInt qe = NTL::power(q, pp.exponent);
-    const Elem g_q = counted_pow(ar, g, n / qe, ops);  // order q^e
-    const Elem x_q = counted_pow(ar, x, n / qe, ops);
-    const Elem gamma = counted_pow(ar, g_q, qe / q, ops);  // order q
-    // Digits of log_{g_q} x_q in base q, lowest first.
     BigInt digits_value(0);
-    BigInt q_k(1);
-    for (long k = 0; k < pp.exponent; ++k) {
-      const Elem shifted = ar.mul(x_q, counted_pow(ar, g_q, (qe - digits_value) % qe, ops));
-      const Elem h_k = counted_pow(ar, shifted, qe / (q_k * q), ops);
-      const BigInt d = prime_order_log(ar, gamma, h_k, q, part_method, rng, ops);
-      digits_value += d * q_k;
-      q_k *= q;
+    if (auto it = known.find(q); it != known.end() && pp.exponent == 1) {
+      digits_value = it->second;
+    } else {
+      const Elem g_q = counted_pow(ar, g, n / qe, ops);  // order q^e
+      const Elem x_q = counted_pow(ar, x, n / qe, ops);
+      const Elem gamma = counted_pow(ar, g_q, qe / q, ops);  // order q
+      // Digits of log_{g_q} x_q in base q, lowest first.
+      BigInt q_k(1);
+      for (long k = 0; k < pp.exponent; ++k) {
+        const Elem shifted = ar.mul(x_q, counted_pow(ar, g_q, (qe - digits_value) % qe, ops));
+        const Elem h_k = counted_pow(ar, shifted, qe / (q_k * q), ops);
+        const BigInt d = prime_order_log(ar, gamma, h_k, q, part_method, rng, ops);
+        digits_value += d * q_k;
+        q_k *= q;
+      }
     }
     // CRT: y ≡ digits_value (mod q^e) and the previous y (mod `modulus`).
     const BigInt t = NTL::MulMod((digits_value - y) % qe, NTL::InvMod(modulus % qe, qe), qe);
@@ -382,7 +380,7 @@ BigInt pohlig_hellman(const Arith& ar, const typename Arith::Elem& g, const type
 template <class Arith>
 BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
              const Factorization& order_factorization, DlogMethod method, DlogMethod part_method,
-             std::uint64_t seed, OpCounter& ops) {
+             const KnownParts& known, std::uint64_t seed, OpCounter& ops) {
   Rng rng(seed);
   const auto ge = ar.from_big(g);
   const auto xe = ar.from_big(x);
@@ -402,13 +400,40 @@ BigInt solve(const Arith& ar, const BigInt& g, const BigInt& x,
       return rho(ar, ge, xe, n, rng, ops);
     case DlogMethod::automatic:
     case DlogMethod::pohlig_hellman:
-      return pohlig_hellman(ar, ge, xe, order_factorization, part_method, rng, ops);
+    case DlogMethod::index_calculus:
+      return pohlig_hellman(ar, ge, xe, order_factorization, part_method, known, rng, ops);
   }
   throw std::invalid_argument("dlog: unknown method");
 }
 
+// The crossover rule of `automatic` (dlp/README.md, "Crossover"): expected CPU
+// seconds on one core of the project VM. Index calculus: measured medians of a
+// first log (precomputation included) on safe primes, interpolated geometrically
+// in bits(p). Rho: 1.5·√q steps (the measured median work over √q) at 1.8 ns a step
+// on the Montgomery path (p < 2^64) and about 60 ns on NTL integers.
+double index_calculus_expected_seconds(long bits) {
+  struct Point {
+    double bits, seconds;
+  };
+  static constexpr Point measured[] = {{32, 0.005}, {40, 0.010}, {44, 0.017},   {48, 0.027},
+                                       {56, 0.038}, {64, 0.080}, {80, 0.40},    {96, 2.0},
+                                       {112, 15.0}, {128, 50.0}, {160, 1500.0}, {200, 1.0e5}};
+  const double b = std::clamp(static_cast<double>(bits), 32.0, 200.0);
+  std::size_t k = 0;
+  while (k + 2 < std::size(measured) && measured[k + 1].bits < b) ++k;
+  const double t = (b - measured[k].bits) / (measured[k + 1].bits - measured[k].bits);
+  return std::exp(std::log(measured[k].seconds) +
+                  t * (std::log(measured[k + 1].seconds) - std::log(measured[k].seconds)));
+}
+
+double rho_expected_seconds(const BigInt& q, long p_bits) {
+  const double step = p_bits <= 64 ? 1.8e-9 : 6.0e-8;
+  return 1.5 * std::exp2(0.5 * NTL::log(q) / std::log(2.0)) * step;
+}
+
 BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
-                    DlogMethod part_method, std::uint64_t seed, OpCounter& ops) {
+                    DlogMethod part_method, const DlogOptions& options, OpCounter& ops,
+                    DlogMethod& used) {
   group.check_element(g, "dlog", "g");
   group.check_element(x, "dlog", "x");
   const Factorization order_factorization = group.element_order_factorization(g);
@@ -418,12 +443,69 @@ BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMe
         fmt::format("dlog: x = {} is not a power of g = {} (order {}) mod p = {}", to_string(x),
                     to_string(g), to_string(n), to_string(group.p())));
   }
+  used = method == DlogMethod::automatic || method == DlogMethod::index_calculus
+             ? DlogMethod::pohlig_hellman
+             : method;
+  KnownParts known(less_big);
+  const bool ph_like = method == DlogMethod::automatic || method == DlogMethod::pohlig_hellman ||
+                       method == DlogMethod::index_calculus;
+  const long p_bits = NTL::NumBits(group.p());
+  if (options.table != nullptr && ph_like) {
+    if (options.table->p() != group.p() || options.table->g() != g) {
+      throw std::invalid_argument(
+          fmt::format("dlog: the precomputation is for p = {}, g = {}, not p = {}, g = {}",
+                      to_string(options.table->p()), to_string(options.table->g()),
+                      to_string(group.p()), to_string(g)));
+    }
+  } else if (method == DlogMethod::index_calculus && (p_bits <= 16 || p_bits > 200)) {
+    throw std::domain_error(
+        fmt::format("dlog: index calculus needs 2^16 < p < 2^200; p = {} has {} bits (use auto)",
+                    to_string(group.p()), p_bits));
+  }
+  std::optional<IndexCalculusTable> built;
+  const IndexCalculusTable* table = ph_like ? options.table : nullptr;
+  if (table == nullptr && ph_like && p_bits > 16 && p_bits <= 200) {
+    // Index calculus covers every prime part it is asked for in one table; auto asks
+    // when the largest exponent-1 part costs rho more than a whole index calculus.
+    long min_part_bits = 0;
+    if (method == DlogMethod::index_calculus) {
+      min_part_bits = 10;
+    } else if (method == DlogMethod::automatic) {
+      for (const PrimePower& pp : order_factorization) {
+        if (pp.exponent == 1 && pp.prime > 2 &&
+            rho_expected_seconds(pp.prime, p_bits) > index_calculus_expected_seconds(p_bits)) {
+          min_part_bits = 24;
+        }
+      }
+    }
+    bool any_part = false;
+    for (const PrimePower& pp : order_factorization) {
+      any_part |= min_part_bits > 0 && pp.exponent == 1 && pp.prime > 2 &&
+                  NTL::NumBits(pp.prime) >= min_part_bits;
+    }
+    if (any_part) {
+      IndexCalculusOptions ic;
+      ic.threads = options.threads;
+      ic.seed = options.seed;
+      ic.min_part_bits = min_part_bits;
+      ic.progress = options.progress;
+      built = IndexCalculusTable::build(group, g, ic, &ops);
+      table = &*built;
+    }
+  }
+  if (table != nullptr) {
+    const std::vector<BigInt> logs = table->part_logs(x, derive_seed(options.seed, 1), &ops);
+    for (std::size_t k = 0; k < logs.size(); ++k) known.emplace(table->parts()[k], logs[k]);
+    used = DlogMethod::index_calculus;
+  }
   BigInt y;
   const auto p_word = group.p_u64();
   if (p_word && *p_word > 2) {
-    y = solve(MontArith(*p_word), g, x, order_factorization, method, part_method, seed, ops);
+    y = solve(MontArith(*p_word), g, x, order_factorization, method, part_method, known,
+              options.seed, ops);
   } else {
-    y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, seed, ops);
+    y = solve(BigArith(group.p()), g, x, order_factorization, method, part_method, known,
+              options.seed, ops);
   }
   if (group.pow(g, y) != x) {
     throw std::logic_error(fmt::format("dlog: internal error, {}^{} != {} mod {}", to_string(g),
@@ -444,43 +526,66 @@ std::string_view to_string(DlogMethod method) {
       return "rho";
     case DlogMethod::pohlig_hellman:
       return "pohlig-hellman";
+    case DlogMethod::index_calculus:
+      return "index-calculus";
   }
   return "unknown";
 }
 
 DlogMethod parse_dlog_method(std::string_view text) {
-  for (DlogMethod m :
-       {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho, DlogMethod::pohlig_hellman}) {
+  for (DlogMethod m : {DlogMethod::automatic, DlogMethod::bsgs, DlogMethod::rho,
+                       DlogMethod::pohlig_hellman, DlogMethod::index_calculus}) {
     if (text == to_string(m)) return m;
   }
   throw std::invalid_argument(
-      fmt::format("parse_dlog_method: method '{}' is not one of auto, bsgs, rho, pohlig-hellman",
+      fmt::format("method '{}' is not one of auto, bsgs, rho, pohlig-hellman, index-calculus",
                   std::string(text)));
+}
+
+DlogResult solve_dlog(const Group& group, const BigInt& g, const BigInt& x,
+                      const DlogOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  OpCounter meter(options.budget.value_or(std::numeric_limits<std::uint64_t>::max()));
+  DlogResult result;
+  try {
+    result.y = checked_dlog(group, g, x, options.method, DlogMethod::automatic, options, meter,
+                            result.method_used);
+  } catch (const BudgetExhausted&) {
+    result.y.reset();
+  }
+  result.work = meter.used();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
 }
 
 BigInt dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMethod method,
             std::uint64_t seed) {
-  OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
-  return checked_dlog(group, g, x, method, DlogMethod::automatic, seed, unlimited);
+  DlogOptions options;
+  options.method = method;
+  options.seed = seed;
+  return *solve_dlog(group, g, x, options).y;
 }
 
 BigInt dlog_pohlig_hellman(const Group& group, const BigInt& g, const BigInt& x,
                            DlogMethod part_method, std::uint64_t seed) {
-  if (part_method == DlogMethod::pohlig_hellman) {
+  if (part_method == DlogMethod::pohlig_hellman || part_method == DlogMethod::index_calculus) {
     throw std::invalid_argument("dlog_pohlig_hellman: part method must be auto, bsgs or rho");
   }
-  OpCounter unlimited(std::numeric_limits<std::uint64_t>::max());
-  return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, seed, unlimited);
+  OpCounter unlimited;
+  DlogOptions options;
+  options.seed = seed;
+  DlogMethod used{};
+  return checked_dlog(group, g, x, DlogMethod::pohlig_hellman, part_method, options, unlimited,
+                      used);
 }
 
 std::optional<BigInt> dlog_with_budget(const Group& group, const BigInt& g, const BigInt& x,
                                        std::uint64_t max_group_operations, std::uint64_t seed) {
-  OpCounter budget(max_group_operations);
-  try {
-    return checked_dlog(group, g, x, DlogMethod::automatic, DlogMethod::automatic, seed, budget);
-  } catch (const BudgetExhausted&) {
-    return std::nullopt;
-  }
+  DlogOptions options;
+  options.seed = seed;
+  options.budget = max_group_operations;
+  return solve_dlog(group, g, x, options).y;
 }
 
 }  // namespace pqrl::dlp
