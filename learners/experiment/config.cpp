@@ -3,8 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <set>
 #include <stdexcept>
+
+#include "pqrl/core/json_read.hpp"
 
 namespace pqrl::learners::experiment {
 
@@ -17,40 +18,6 @@ const std::vector<std::string>& known_agents() {
 namespace {
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("config: " + what); }
-
-// Reads the fields of one JSON object, refusing any field it was not asked for.
-class Fields {
- public:
-  Fields(const nlohmann::json& json, std::string path) : json_(json), path_(std::move(path)) {
-    if (!json_.is_object()) bad(fmt::format("'{}' must be an object", path_));
-  }
-  ~Fields() noexcept(false) {
-    if (std::uncaught_exceptions() > 0) return;
-    for (const auto& item : json_.items()) {
-      if (!used_.count(item.key())) bad(fmt::format("unknown field '{}{}'", prefix(), item.key()));
-    }
-  }
-  template <class T>
-  void read(const char* key, T& value) {
-    used_.insert(key);
-    if (!json_.contains(key)) return;
-    try {
-      value = json_.at(key).get<T>();
-    } catch (const nlohmann::json::exception&) {
-      bad(fmt::format("field '{}{}' has the wrong type ({})", prefix(), key, json_.at(key).dump()));
-    }
-  }
-  const nlohmann::json* child(const char* key) {
-    used_.insert(key);
-    return json_.contains(key) ? &json_.at(key) : nullptr;
-  }
-  std::string prefix() const { return path_.empty() ? "" : path_ + "."; }
-
- private:
-  const nlohmann::json& json_;
-  std::string path_;
-  std::set<std::string> used_;
-};
 
 }  // namespace
 
@@ -155,46 +122,50 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   };
 }
 
-ExperimentConfig config_from_json(const nlohmann::json& json) {
+ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view context) {
+  const std::string where(context);
   ExperimentConfig c;
-  Fields top(json, "");
+  JsonFields top(json, where);
   top.read("master_seed", c.master_seed);
   top.read("bits", c.bits);
   std::vector<std::string> env_names;
-  top.read("envs", env_names);
-  if (json.contains("envs")) {
+  if (top.read("envs", env_names)) {
     c.envs.clear();
-    for (const auto& name : env_names) c.envs.push_back(agents::parse_env_kind(name));
+    for (const auto& name : env_names)
+      c.envs.push_back(with_json_context(where, [&] { return agents::parse_env_kind(name); }));
   }
   top.read("agents", c.agents);
   top.read("seeds", c.seeds);
-  if (const auto* primes = top.child("primes")) {
-    Fields f(*primes, "primes");
+  // Each section: a JsonFields over the object, every field read, then unknown ones refused.
+  const auto section = [&](const char* name, const auto& body) {
+    if (const auto* j = top.child(name)) {
+      JsonFields f(*j, where, name);
+      body(f);
+      f.finish();
+    }
+  };
+  section("primes", [&](JsonFields& f) {
     for (const char* env : {"sl", "cliffwalk", "deterministic"}) f.read(env, c.primes[env]);
-  }
-  if (const auto* sl = top.child("sl")) {
-    Fields f(*sl, "sl");
+  });
+  section("sl", [&](JsonFields& f) {
     f.read("gamma", c.sl.gamma);
     f.read("horizon", c.sl.horizon);
     f.read("train_steps", c.sl.train_steps);
     f.read("eval_episodes", c.sl.eval_episodes);
-  }
-  if (const auto* cw = top.child("cliffwalk")) {
-    Fields f(*cw, "cliffwalk");
+  });
+  section("cliffwalk", [&](JsonFields& f) {
     f.read("gamma", c.cliffwalk.gamma);
     f.read("delta", c.cliffwalk.delta);
     f.read("horizon", c.cliffwalk.horizon);
     f.read("train_steps", c.cliffwalk.train_steps);
     f.read("eval_episodes", c.cliffwalk.eval_episodes);
     f.read("exact_max_p", c.cliffwalk.exact_max_p);
-  }
-  if (const auto* d = top.child("deterministic")) {
-    Fields f(*d, "deterministic");
+  });
+  section("deterministic", [&](JsonFields& f) {
     f.read("chain", c.deterministic.chain);
     f.read("instances", c.deterministic.instances);
-  }
-  if (const auto* q = top.child("quantum")) {
-    Fields f(*q, "quantum");
+  });
+  section("quantum", [&](JsonFields& f) {
     f.read("parameters", c.quantum.parameters);
     f.read("epsilon", c.quantum.epsilon);
     f.read("delta", c.quantum.delta);
@@ -204,20 +175,26 @@ ExperimentConfig config_from_json(const nlohmann::json& json) {
     f.read("shots", c.quantum.shots);
     f.read("votes", c.quantum.votes);
     f.read("max_train_size", c.quantum.max_train_size);
-  }
-  if (const auto* s = top.child("dlp_solver")) {
-    Fields f(*s, "dlp_solver");
+  });
+  section("dlp_solver", [&](JsonFields& f) {
     f.read("max_group_operations", c.dlp_solver.max_group_operations);
     f.read("train_size", c.dlp_solver.train_size);
-  }
-  if (const auto* d = top.child("dnn")) {
-    Fields f(*d, "dnn");
+  });
+  section("dnn", [&](JsonFields& f) {
     f.read("hidden", c.dnn.hidden);
     f.read("learning_rate", c.dnn.learning_rate);
     f.read("batch_size", c.dnn.batch_size);
-  }
-  validate(c);
+  });
+  top.finish();
+  with_json_context(where, [&] {
+    validate(c);
+    return 0;
+  });
   return c;
+}
+
+ExperimentConfig read_config_file(const std::filesystem::path& path) {
+  return config_from_json(parse_json_file(path, "config"), json_file_source(path, "config"));
 }
 
 ExperimentConfig default_config() { return ExperimentConfig{}; }

@@ -6,8 +6,10 @@
 /// defaults below, unknown fields are refused (a typo must not silently change a run).
 
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -118,9 +120,15 @@ void validate(const ExperimentConfig& config);
 
 /// The config as JSON (every field, canonical order).
 nlohmann::json to_json(const ExperimentConfig& config);
-/// Reads a config, taking defaults for missing fields; throws std::invalid_argument
-/// for unknown fields or values of the wrong type, naming them.
-ExperimentConfig config_from_json(const nlohmann::json& json);
+/// Reads a config, taking defaults for missing fields; every number is read with its
+/// integrality and the range of its field's type checked (votes 4294967297 or
+/// train_steps -1 are refused, not narrowed). Throws std::invalid_argument
+/// "CONTEXT: …" for unknown fields, values of the wrong type or range, naming the
+/// field path, and for configs validate() refuses.
+ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view context = "config");
+/// config_from_json() of a file read by parse_json_file (size and depth limits);
+/// messages name the file. Throws std::runtime_error when it cannot be read.
+ExperimentConfig read_config_file(const std::filesystem::path& path);
 
 /// The embedded default: runs in about two minutes on 2 cores.
 ExperimentConfig default_config();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pqrl/core/json_read.hpp"
 #include "pqrl/quantum/observable.hpp"
 
 namespace pqrl::learners::policies {
@@ -87,7 +88,7 @@ std::vector<std::pair<int, int>> entangling_pairs(Topology topology, int qubits)
 }
 
 void validate(const PqcModel& m) {
-  const std::string where = "validate";
+  const std::string where = "model";
   if (m.qubits < 1 || m.qubits > max_model_qubits) {
     fail(where, fmt::format("{} qubits outside [1, {}]", m.qubits, max_model_qubits));
   }
@@ -230,54 +231,51 @@ nlohmann::json to_json(const PqcModel& m) {
   return j;
 }
 
-namespace {
-template <typename T>
-T field(const nlohmann::json& j, const char* key, const char* what) {
-  if (!j.contains(key)) fail("model_from_json", fmt::format("missing field '{}'", key));
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    fail("model_from_json", fmt::format("field '{}' is not {}", key, what));
-  }
-}
-}  // namespace
-
-PqcModel model_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) fail("model_from_json", "model is not a JSON object");
+PqcModel model_from_json(const nlohmann::json& j, std::string_view context) {
+  const std::string where(context);
+  JsonFields f(j, where);
   PqcModel m;
-  m.qubits = field<int>(j, "qubits", "an integer");
-  m.depth = field<int>(j, "depth", "an integer");
-  m.topology = parse_topology(field<std::string>(j, "topology", "a string"));
-  m.trainable_entanglement = j.contains("trainable_entanglement")
-                                 ? field<bool>(j, "trainable_entanglement", "a boolean")
-                                 : false;
-  m.kind = parse_policy_kind(field<std::string>(j, "kind", "a string"));
-  m.beta = j.contains("beta") ? field<double>(j, "beta", "a number") : 1.0;
+  m.qubits = f.required<int>("qubits", 1, max_model_qubits);
+  m.depth = f.required<int>("depth");
+  m.topology =
+      with_json_context(where, [&] { return parse_topology(f.required<std::string>("topology")); });
+  f.read("trainable_entanglement", m.trainable_entanglement);
+  m.kind =
+      with_json_context(where, [&] { return parse_policy_kind(f.required<std::string>("kind")); });
+  f.read("beta", m.beta);
   if (m.kind == PolicyKind::softmax) {
-    const auto& obs = j.contains("observables") ? j.at("observables") : nlohmann::json();
-    if (!obs.is_array()) fail("model_from_json", "a softmax model needs an array 'observables'");
-    for (const auto& terms : obs) {
-      if (!terms.is_array()) fail("model_from_json", "each observable is an array of terms");
+    if (f.has("projectors")) f.fail("projectors", "is not allowed in a softmax model");
+    const nlohmann::json& obs = f.required_child("observables");
+    if (!obs.is_array()) f.fail("observables", "must be an array of observables");
+    for (std::size_t a = 0; a < obs.size(); ++a) {
+      const std::string obs_path = fmt::format("observables[{}]", a);
+      if (!obs[a].is_array())
+        pqrl::detail::json_wrong_type(where, obs_path, "an array of terms", obs[a]);
       auto& out = m.observables.emplace_back();
-      for (const auto& t : terms) {
-        if (!t.is_object())
-          fail("model_from_json", "each term is an object {\"z\", \"coefficient\", \"weight\"}");
+      for (std::size_t k = 0; k < obs[a].size(); ++k) {
+        JsonFields t(obs[a][k], where, fmt::format("{}[{}]", obs_path, k));
         WeightedZTerm term;
-        term.qubits = field<std::vector<int>>(t, "z", "an array of qubit indices");
-        term.coefficient =
-            t.contains("coefficient") ? field<double>(t, "coefficient", "a number") : 1.0;
-        term.weight = t.contains("weight") ? field<int>(t, "weight", "an integer") : 0;
+        term.qubits = t.required<std::vector<int>>("z");
+        t.read("coefficient", term.coefficient);
+        t.read("weight", term.weight);
+        t.finish();
         out.push_back(std::move(term));
       }
     }
-    if (j.contains("projectors")) fail("model_from_json", "a softmax model has 'projectors'");
   } else {
-    m.projectors = field<std::vector<std::vector<std::uint64_t>>>(
-        j, "projectors", "an array of arrays of basis states");
-    if (j.contains("observables")) fail("model_from_json", "a raw model has 'observables'");
+    if (f.has("observables")) f.fail("observables", "is not allowed in a raw model");
+    m.projectors = f.required<std::vector<std::vector<std::uint64_t>>>("projectors");
   }
-  validate(m);
+  f.finish();
+  with_json_context(where, [&] {
+    validate(m);
+    return 0;
+  });
   return m;
+}
+
+PqcModel read_model_file(const std::filesystem::path& path) {
+  return model_from_json(parse_json_file(path, "model"), json_file_source(path, "model"));
 }
 
 Eigen::VectorXd parameters_from_json(const PqcModel& model, const nlohmann::json& j) {

@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -140,9 +141,14 @@ quantum::Circuit build_circuit(const PqcModel& model);
 /// SOFTMAX or "projectors": [[i…]…] for RAW.
 nlohmann::json to_json(const PqcModel& model);
 /// Inverse of to_json() ("beta" defaults to 1, "coefficient" to 1, "weight" to 0,
-/// "trainable_entanglement" to false); validates. Throws std::invalid_argument for
-/// missing or mistyped fields and invalid models.
-PqcModel model_from_json(const nlohmann::json& json);
+/// "trainable_entanglement" to false); validates. Every number is read with its
+/// integrality and range checked (qubits in [1, 24], depth an int), and unknown
+/// fields are refused. Throws std::invalid_argument "CONTEXT: …" naming the field
+/// path for missing, mistyped, out-of-range or unknown fields and invalid models.
+PqcModel model_from_json(const nlohmann::json& json, std::string_view context = "model");
+/// model_from_json() of a model file, read by parse_json_file (size and depth limits);
+/// messages name the file. Throws std::runtime_error when it cannot be read.
+PqcModel read_model_file(const std::filesystem::path& path);
 
 /// Parameters from {"phi": […], "theta": […], "lambda": […], "w": […]} with the
 /// group sizes of the model (absent groups may be omitted or empty). Throws
