@@ -4,11 +4,13 @@
 
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 
 #include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/json_read.hpp"
 #include "pqrl/core/parallel.hpp"
 #include "pqrl/core/random.hpp"
 #include "pqrl/envs/dlp/cliffwalk_value.hpp"
@@ -254,13 +256,94 @@ std::filesystem::path cell_path(const std::filesystem::path& out, const CellKey&
   return out / "cells" / (key.id() + ".json");
 }
 
-// A finished cell of this config, or nullopt (missing, torn, or another config's).
+// A number, or null where the value was not finite when written (nlohmann writes NaN as null).
+void read_number_or_null(JsonFields& f, const char* key) {
+  if (const auto* j = f.child(key); j && !j->is_null())
+    (void)read_json_value<double>(*j, f.context(), f.path_of(key));
+}
+
+// A mean with its confidence interval (ci_json).
+void check_ci(JsonFields& parent, const char* key, bool required) {
+  const auto* j = required ? &parent.required_child(key) : parent.child(key);
+  if (!j) return;
+  JsonFields f(*j, parent.context(), parent.path_of(key));
+  (void)f.required<double>("mean");
+  (void)f.required<double>("half_width");
+  read_number_or_null(f, "low");
+  read_number_or_null(f, "high");
+  (void)f.required<std::uint64_t>("samples");
+  f.finish();
+}
+
+// Refuses a cell whose fields are not those run_cell writes, with the types the tables
+// read, or whose key is not the one its file is named after.
+void check_cell(const json& cell, const std::string& source, const std::string& file_id) {
+  JsonFields top(cell, source);
+  JsonFields key(top.required_child("key"), source, "key");
+  CellKey k;
+  k.bits = key.required<long>("bits", 8, 4096);
+  k.env = with_json_context(
+      source, [&] { return agents::parse_env_kind(key.required<std::string>("env")); });
+  k.agent = key.required<std::string>("agent");
+  k.seed_index = key.required<int>("seed_index", 0, std::numeric_limits<int>::max());
+  key.finish();
+  const auto id = top.required<std::string>("id");
+  if (id != k.id() || id != file_id) {
+    top.fail("id", fmt::format("'{}' does not match its key ({}) and file name ({})", id, k.id(),
+                               file_id));
+  }
+  JsonFields seeds(top.required_child("seeds"), source, "seeds");
+  for (const char* name : {"master", "instance", "agent", "learn", "eval"})
+    (void)seeds.required<std::uint64_t>(name);
+  seeds.finish();
+  // What the instance and the agent describe differs between them; only its shape is fixed.
+  for (const char* name : {"instance", "agent"}) {
+    if (!top.required_child(name).is_object())
+      pqrl::detail::json_wrong_type(source, name, "an object", top.required_child(name));
+  }
+  (void)top.required<std::string>("agent_class");
+  JsonFields result(top.required_child("result"), source, "result");
+  check_ci(result, "value", true);
+  check_ci(result, "accuracy", false);
+  check_ci(result, "fraction_value_one", false);
+  for (const char* name : {"exact_value", "exact_accuracy"}) read_number_or_null(result, name);
+  for (const char* name : {"v_rand", "v_opt", "coverage"}) (void)result.required<double>(name);
+  (void)result.required<bool>("violated");
+  const json& checks = result.required_child("checks");
+  if (!checks.is_array())
+    pqrl::detail::json_wrong_type(source, "result.checks", "an array", checks);
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    JsonFields c(checks[i], source, fmt::format("result.checks[{}]", i));
+    (void)c.required<std::string>("name");
+    (void)c.required<std::string>("statement");
+    read_number_or_null(c, "bound");
+    const auto kind = c.required<std::string>("kind");
+    if (kind != "lower" && kind != "upper") c.fail("kind", "must be lower or upper");
+    read_number_or_null(c, "measured");
+    (void)c.required<bool>("violated");
+    c.finish();
+  }
+  result.finish();
+  (void)top.required<std::string>("settings_hash");
+  (void)top.required<std::string>("version");
+  JsonFields timing(top.required_child("timing"), source, "timing");
+  for (const char* name : {"setup_seconds", "learn_seconds", "eval_seconds", "total_seconds"})
+    read_number_or_null(timing, name);
+  timing.finish();
+  top.finish();
+}
+
+// A finished cell of this config, or nullopt: missing, not JSON (torn), beyond the size
+// or depth limits, not shaped as run_cell writes it, or another config's. Such a file
+// is never used; the cell is run again and the file replaced.
 std::optional<json> load_cell(const std::filesystem::path& path, const std::string& hash) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return std::nullopt;
   try {
-    json cell = json::parse(pqrl::read_file(path));
+    // A cell is a few kilobytes; 16 MiB is far beyond any real one.
+    json cell = parse_json_file(path, "cell", JsonLimits{std::size_t{16} << 20, 32});
     if (cell.value("settings_hash", "") != hash) return std::nullopt;
+    check_cell(cell, json_file_source(path, "cell"), path.stem().string());
     return cell;
   } catch (const std::exception&) {
     return std::nullopt;

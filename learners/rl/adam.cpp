@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "pqrl/core/json_read.hpp"
 
 namespace pqrl::learners::rl {
 
@@ -86,12 +89,31 @@ nlohmann::json Adam::state_json() const {
           {"v_max", to_json_array(v_max_)}};
 }
 
-void Adam::restore_state(const nlohmann::json& state) {
+void Adam::restore_state(const nlohmann::json& state, std::string_view context) {
+  const std::string where(context);
   const Eigen::Index n = rates_.size();
-  m_ = from_json_array(state.at("m"), "adam.m", n);
-  v_ = from_json_array(state.at("v"), "adam.v", n);
-  v_max_ = from_json_array(state.at("v_max"), "adam.v_max", n);
-  t_ = state.at("t").get<long>();
+  JsonFields f(state, where, "optimizer");
+  const long t = f.required<long>("t", 0, std::numeric_limits<long>::max());
+  // Moments: finite; second moments (running means of g², and their maximum) ≥ 0.
+  const auto moments = [&](const char* key, bool non_negative) {
+    const auto v = f.required<Eigen::VectorXd>(key);
+    if (v.size() != n) f.fail(key, fmt::format("has {} entries, expected {}", v.size(), n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!std::isfinite(v[i]) || (non_negative && v[i] < 0.0)) {
+        f.fail(key,
+               fmt::format("[{}] = {} must be finite{}", i, v[i], non_negative ? " and >= 0" : ""));
+      }
+    }
+    return v;
+  };
+  Eigen::VectorXd m = moments("m", false);
+  Eigen::VectorXd v = moments("v", true);
+  Eigen::VectorXd v_max = moments("v_max", true);
+  f.finish();
+  m_ = std::move(m);
+  v_ = std::move(v);
+  v_max_ = std::move(v_max);
+  t_ = t;
 }
 
 }  // namespace pqrl::learners::rl

@@ -11,6 +11,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pqrl/core/json.hpp"
@@ -56,8 +57,10 @@ class Adam {
 
   /// {"t", "m", "v", "v_max"}; the rates and constants are configuration, not state.
   nlohmann::json state_json() const;
-  /// Restores a state_json(); throws std::invalid_argument when sizes differ.
-  void restore_state(const nlohmann::json& state);
+  /// Restores a state_json(); all or nothing. Throws std::invalid_argument
+  /// "CONTEXT: field 'optimizer.…' …" when a field is missing, unknown, mistyped or
+  /// of the wrong size, t < 0, a moment is not finite or a second moment negative.
+  void restore_state(const nlohmann::json& state, std::string_view context = "checkpoint");
 
  private:
   Eigen::VectorXd rates_;

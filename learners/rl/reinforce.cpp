@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/json_read.hpp"
 #include "pqrl/core/parallel.hpp"
 
 namespace pqrl::learners::rl {
@@ -21,6 +22,8 @@ double now_seconds() {
 [[noreturn]] void bad_config(const std::string& what) {
   throw std::invalid_argument("trainer config: " + what);
 }
+
+constexpr const char* checkpoint_format = "pqrl-reinforce-checkpoint-1";
 
 // Stream ids of the children of the master seed.
 constexpr std::uint64_t master_stream = 1;
@@ -67,32 +70,33 @@ nlohmann::json to_json(const TrainerConfig& c) {
           {"max_episode_steps", c.max_episode_steps}};
 }
 
-TrainerConfig trainer_config_from_json(const nlohmann::json& j) {
-  try {
-    TrainerConfig c;
-    c.episodes = j.at("episodes").get<long>();
-    c.batch_size = j.at("batch_size").get<int>();
-    c.gamma = j.at("gamma").get<double>();
-    c.final_beta = j.at("final_beta").get<double>();
-    c.baseline = j.at("baseline").get<bool>();
-    c.standardize_returns = j.at("standardize_returns").get<bool>();
-    c.default_learning_rate = j.at("default_learning_rate").get<double>();
-    for (auto it = j.at("learning_rates").begin(); it != j.at("learning_rates").end(); ++it) {
-      c.learning_rates[it.key()] = it.value().get<double>();
-    }
-    const auto& adam = j.at("adam");
-    c.adam.beta1 = adam.at("beta1").get<double>();
-    c.adam.beta2 = adam.at("beta2").get<double>();
-    c.adam.epsilon = adam.at("epsilon").get<double>();
-    c.adam.amsgrad = adam.at("amsgrad").get<bool>();
-    c.observation_scale = from_json_array(j.at("observation_scale"), "observation_scale");
-    c.seed = j.at("seed").get<std::uint64_t>();
-    c.max_episode_steps = j.at("max_episode_steps").get<int>();
+TrainerConfig trainer_config_from_json(const nlohmann::json& j, std::string_view context) {
+  const std::string where(context);
+  JsonFields f(j, where);
+  TrainerConfig c;
+  c.episodes = f.required<long>("episodes");
+  c.batch_size = f.required<int>("batch_size");
+  c.gamma = f.required<double>("gamma");
+  c.final_beta = f.required<double>("final_beta");
+  c.baseline = f.required<bool>("baseline");
+  c.standardize_returns = f.required<bool>("standardize_returns");
+  c.default_learning_rate = f.required<double>("default_learning_rate");
+  c.learning_rates = f.required<std::map<std::string, double>>("learning_rates");
+  JsonFields adam(f.required_child("adam"), where, "adam");
+  c.adam.beta1 = adam.required<double>("beta1");
+  c.adam.beta2 = adam.required<double>("beta2");
+  c.adam.epsilon = adam.required<double>("epsilon");
+  c.adam.amsgrad = adam.required<bool>("amsgrad");
+  adam.finish();
+  c.observation_scale = f.required<Eigen::VectorXd>("observation_scale");
+  c.seed = f.required<std::uint64_t>("seed");
+  c.max_episode_steps = f.required<int>("max_episode_steps");
+  f.finish();
+  with_json_context(where, [&] {
     validate(c);
-    return c;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(fmt::format("trainer config: {}", e.what()));
-  }
+    return 0;
+  });
+  return c;
 }
 
 std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma) {
@@ -106,13 +110,18 @@ std::vector<double> discounted_returns(const std::vector<double>& rewards, doubl
 }
 
 nlohmann::json read_checkpoint(const std::filesystem::path& file) {
-  const std::string text = pqrl::read_file(file);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(
-        fmt::format("checkpoint: '{}' is not valid JSON: {}", file.string(), e.what()));
+  nlohmann::json ck = parse_json_file(file, "checkpoint");
+  const std::string where = json_file_source(file, "checkpoint");
+  if (!ck.is_object()) {
+    pqrl::detail::json_fail(
+        where, fmt::format("expected a JSON object, not {}", pqrl::detail::json_excerpt(ck)));
   }
+  if (ck.value("format", nlohmann::json()) != checkpoint_format) {
+    pqrl::detail::json_fail(
+        where, fmt::format("field 'format' must be \"{}\", not {}", checkpoint_format,
+                           pqrl::detail::json_excerpt(ck.value("format", nlohmann::json()))));
+  }
+  return ck;
 }
 
 /// Per-thread buffers (no allocation per step once warm).
@@ -323,7 +332,7 @@ nlohmann::json ReinforceTrainer::checkpoint_json(const nlohmann::json& run_descr
   const auto& st = master_.state();
   const Policy& p = policy();
   return {
-      {"format", "pqrl-reinforce-checkpoint-1"},
+      {"format", checkpoint_format},
       {"config", to_json(config_)},
       {"run", run_description},
       {"episodes_done", episodes_done_},
@@ -338,62 +347,102 @@ nlohmann::json ReinforceTrainer::checkpoint_json(const nlohmann::json& run_descr
       {"curve", curve}};
 }
 
-void ReinforceTrainer::restore(const nlohmann::json& ck) {
-  constexpr const char* where = "REINFORCE";
-  try {
-    if (ck.at("format") != "pqrl-reinforce-checkpoint-1") {
-      throw std::invalid_argument(
-          fmt::format("{}: unknown checkpoint format {}", where, ck.at("format").dump()));
-    }
-    const nlohmann::json mine = to_json(config_);
-    const nlohmann::json& theirs = ck.at("config");
-    for (auto it = mine.begin(); it != mine.end(); ++it) {
-      if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value()) {
-        throw std::invalid_argument(fmt::format(
-            "{}: checkpoint was written with {} = {}, this run has {}", where, it.key(),
-            theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "nothing", it.value().dump()));
-      }
-    }
-    Policy& master_policy = *policies_.front();
-    const Eigen::VectorXd params =
-        from_json_array(ck.at("parameters"), "parameters", master_policy.num_parameters());
-    const auto st = ck.at("rng_state").get<std::array<std::uint64_t, 4>>();
-    Adam adam = adam_;
-    adam.restore_state(ck.at("optimizer"));
-    LinearBaseline baseline = baseline_;
-    baseline.set_coefficients(
-        from_json_array(ck.at("baseline"), "baseline", baseline_.num_features()));
-    std::vector<EpisodeRecord> curve;
-    for (const auto& row : ck.at("curve")) {
-      EpisodeRecord r;
-      r.episode = row.at(0).get<long>();
-      r.episode_return = row.at(1).get<double>();
-      r.length = row.at(2).get<int>();
-      r.mean_last_10 = row.at(3).get<double>();
-      r.beta = row.at(4).get<double>();
-      r.wall_seconds = row.at(5).get<double>();
-      curve.push_back(r);
-    }
-    const long episodes_done = ck.at("episodes_done").get<long>();
-    if (episodes_done != static_cast<long>(curve.size())) {
-      throw std::invalid_argument(
-          fmt::format("{}: checkpoint says {} episodes done but its curve has {}", where,
-                      episodes_done, curve.size()));
-    }
-    // Everything parsed: commit.
-    master_policy.set_parameters(params);
-    if (master_policy.has_beta()) master_policy.set_beta(ck.at("beta").get<double>());
-    master_ = Rng::from_state(st);
-    adam_ = adam;
-    baseline_ = baseline;
-    curve_ = std::move(curve);
-    episodes_done_ = episodes_done;
-    batches_done_ = ck.at("batches_done").get<long>();
-    wall_offset_ = ck.at("wall_seconds").get<double>();
-    clock_start_ = now_seconds();
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(fmt::format("{}: malformed checkpoint: {}", where, e.what()));
+void ReinforceTrainer::restore(const nlohmann::json& ck, std::string_view context) {
+  const std::string where(context);
+  JsonFields f(ck, where);
+  if (f.required<std::string>("format") != checkpoint_format) {
+    f.fail("format", fmt::format("must be \"{}\", not {}", checkpoint_format,
+                                 pqrl::detail::json_excerpt(ck.at("format"))));
   }
+  const nlohmann::json mine = to_json(config_);
+  const nlohmann::json& theirs = f.required_child("config");
+  if (!theirs.is_object()) pqrl::detail::json_wrong_type(where, "config", "an object", theirs);
+  for (auto it = mine.begin(); it != mine.end(); ++it) {
+    if (!theirs.contains(it.key()) || theirs.at(it.key()) != it.value()) {
+      pqrl::detail::json_fail(
+          where, fmt::format("checkpoint was written with {} = {}, this run has {}", it.key(),
+                             theirs.contains(it.key()) ? theirs.at(it.key()).dump() : "nothing",
+                             it.value().dump()));
+    }
+  }
+  for (const auto& item : theirs.items()) {
+    if (!mine.contains(item.key()))
+      pqrl::detail::json_fail(where, fmt::format("unknown field 'config.{}'", item.key()));
+  }
+  (void)f.child("run");            // the caller's description, read by the caller
+  (void)f.child("curve_columns");  // documentation of the rows
+  Policy& master_policy = *policies_.front();
+  const auto params = f.required<Eigen::VectorXd>("parameters");
+  if (params.size() != master_policy.num_parameters()) {
+    f.fail("parameters", fmt::format("has {} entries, the policy has {}", params.size(),
+                                     master_policy.num_parameters()));
+  }
+  const auto st = f.required<std::array<std::uint64_t, 4>>("rng_state");
+  if (st == std::array<std::uint64_t, 4>{}) f.fail("rng_state", "is all zero (not a valid state)");
+  const double beta = f.required<double>("beta");
+  if (!(beta > 0.0) || !std::isfinite(beta)) f.fail("beta", "must be positive and finite");
+  Adam adam = adam_;
+  adam.restore_state(f.required_child("optimizer"), where);
+  LinearBaseline baseline = baseline_;
+  const auto coefficients = f.required<Eigen::VectorXd>("baseline");
+  if (coefficients.size() != baseline_.num_features()) {
+    f.fail("baseline", fmt::format("has {} entries, expected {}", coefficients.size(),
+                                   baseline_.num_features()));
+  }
+  baseline.set_coefficients(coefficients);
+  const long episodes_done = f.required<long>("episodes_done", 0, config_.episodes);
+  // Every batch but the last has batch_size episodes, and each takes one Adam step.
+  const long batches_expected = (episodes_done + config_.batch_size - 1) / config_.batch_size;
+  const long batches_done = f.required<long>("batches_done", 0, num_batches());
+  if (batches_done != batches_expected) {
+    f.fail("batches_done", fmt::format("= {} does not match {} episodes in batches of {}",
+                                       batches_done, episodes_done, config_.batch_size));
+  }
+  if (adam.steps() != batches_done) {
+    f.fail("optimizer", fmt::format("has taken {} steps, the checkpoint {} batches", adam.steps(),
+                                    batches_done));
+  }
+  const double wall_seconds = f.required<double>("wall_seconds");
+  if (!(wall_seconds >= 0.0) || !std::isfinite(wall_seconds))
+    f.fail("wall_seconds", "must be finite and >= 0");
+  const nlohmann::json& rows = f.required_child("curve");
+  if (!rows.is_array()) pqrl::detail::json_wrong_type(where, "curve", "an array", rows);
+  if (static_cast<long>(rows.size()) != episodes_done) {
+    pqrl::detail::json_fail(
+        where, fmt::format("checkpoint says {} episodes done but its curve has {}", episodes_done,
+                           rows.size()));
+  }
+  std::vector<EpisodeRecord> curve;
+  curve.reserve(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string path = fmt::format("curve[{}]", i);
+    const auto& row = rows[i];
+    if (!row.is_array() || row.size() != 6)
+      pqrl::detail::json_wrong_type(where, path, "an array of 6 entries", row);
+    EpisodeRecord r;
+    r.episode = read_json_value<long>(row[0], where, path + "[0]");
+    if (r.episode != static_cast<long>(i) + 1)
+      pqrl::detail::json_fail(where,
+                              fmt::format("field '{}[0]' = {} must be {}", path, r.episode, i + 1));
+    r.episode_return = read_json_value<double>(row[1], where, path + "[1]");
+    r.length = read_json_value<int>(row[2], where, path + "[2]");
+    r.mean_last_10 = read_json_value<double>(row[3], where, path + "[3]");
+    r.beta = read_json_value<double>(row[4], where, path + "[4]");
+    r.wall_seconds = read_json_value<double>(row[5], where, path + "[5]");
+    curve.push_back(r);
+  }
+  f.finish();
+  // Everything checked: commit.
+  master_policy.set_parameters(params);
+  if (master_policy.has_beta()) master_policy.set_beta(beta);
+  master_ = Rng::from_state(st);
+  adam_ = adam;
+  baseline_ = baseline;
+  curve_ = std::move(curve);
+  episodes_done_ = episodes_done;
+  batches_done_ = batches_done;
+  wall_offset_ = wall_seconds;
+  clock_start_ = now_seconds();
 }
 
 }  // namespace pqrl::learners::rl

@@ -25,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pqrl/core/random.hpp"
@@ -75,8 +76,10 @@ void validate(const TrainerConfig& config);
 /// The configuration as JSON (stored in checkpoints to refuse a mismatched resume).
 nlohmann::json to_json(const TrainerConfig& config);
 /// Inverse of to_json() (threads = 1: the thread count is not part of a run's
-/// identity); validates. Throws std::invalid_argument for missing or mistyped fields.
-TrainerConfig trainer_config_from_json(const nlohmann::json& json);
+/// identity); validates. Throws std::invalid_argument "CONTEXT: …" naming the field
+/// for missing, unknown, mistyped or out-of-range fields (integers are never narrowed).
+TrainerConfig trainer_config_from_json(const nlohmann::json& json,
+                                       std::string_view context = "trainer config");
 
 /// One row of the learning curve.
 struct EpisodeRecord {
@@ -158,9 +161,13 @@ class ReinforceTrainer {
   /// RNG state, baseline, counters, curve; `run_description` is stored under "run".
   nlohmann::json checkpoint_json(const nlohmann::json& run_description = nullptr) const;
   /// Continues from a checkpoint_json() taken by a trainer of the same configuration
-  /// (threads may differ). Throws std::invalid_argument when the configuration or
-  /// the parameter count differs, naming what.
-  void restore(const nlohmann::json& checkpoint);
+  /// (threads may differ); all or nothing. Throws std::invalid_argument "CONTEXT: …"
+  /// when the configuration or the parameter count differs, and for a tampered
+  /// checkpoint: unknown, missing or mistyped fields, episodes_done outside [0,
+  /// episodes] or not its curve's length, batches_done not ceil(episodes_done /
+  /// batch_size), an optimizer with t < 0, another step count or a negative second
+  /// moment, non-finite values.
+  void restore(const nlohmann::json& checkpoint, std::string_view context = "checkpoint");
 
  private:
   struct Worker;
@@ -185,8 +192,9 @@ class ReinforceTrainer {
 /// Discounted returns G_t = Σ_{k ≥ t} γ^{k−t} r_k of one episode's rewards.
 std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma);
 
-/// Reads a checkpoint file; throws std::runtime_error when unreadable,
-/// std::invalid_argument when not JSON.
+/// Reads a checkpoint file with parse_json_file (size and depth limits) and checks its
+/// format; throws std::runtime_error when unreadable, std::invalid_argument naming the
+/// file when not JSON, too large or too deep, or not a checkpoint.
 nlohmann::json read_checkpoint(const std::filesystem::path& file);
 
 }  // namespace pqrl::learners::rl
