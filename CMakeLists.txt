@@ -12,6 +12,7 @@ option(PQRL_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_BUILD_EXAMPLES "Build the pqrl command line and examples" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PQRL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang++ only; see scripts/fuzz.sh)" OFF)
 option(PQRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -37,6 +38,15 @@ endif()
 if(PQRL_SANITIZE)
   list(APPEND pqrl_compile_flags -fsanitize=address,undefined -fno-omit-frame-pointer
        -fno-sanitize-recover=undefined)
+  list(APPEND pqrl_link_flags -fsanitize=address,undefined)
+endif()
+if(PQRL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PQRL_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # The libraries get the coverage instrumentation; the fuzz targets add libFuzzer's main.
+  list(APPEND pqrl_compile_flags -fsanitize=fuzzer-no-link,address,undefined
+       -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   list(APPEND pqrl_link_flags -fsanitize=address,undefined)
 endif()
 # pqrl_apply_build_flags(target): the flags above, PRIVATE to `target`.
@@ -86,6 +96,10 @@ add_subdirectory(learners)
 if(PQRL_BUILD_EXAMPLES)
   find_package(CLI11 REQUIRED)
   add_subdirectory(examples)
+endif()
+
+if(PQRL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(PQRL_BUILD_TESTS)

@@ -8,13 +8,29 @@
 
 namespace pqrl::dlp {
 
+namespace {
+// The text for a message: a line of input, not megabytes of it; bytes that do not print
+// are shown as '?'.
+std::string excerpt(std::string_view text) {
+  std::string out;
+  for (const char c : text.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  if (text.size() > 40) out += fmt::format("... ({} characters)", text.size());
+  return out;
+}
+}  // namespace
+
 BigInt parse_bigint(std::string_view text, std::string_view what) {
-  std::size_t start = (!text.empty() && text.front() == '-') ? 1 : 0;
+  const std::size_t start = (!text.empty() && text.front() == '-') ? 1 : 0;
   bool ok = text.size() > start;
   for (std::size_t i = start; ok && i < text.size(); ++i) ok = text[i] >= '0' && text[i] <= '9';
-  if (!ok) {
+  if (!ok)
     throw std::invalid_argument(
-        fmt::format("{} '{}' is not a decimal integer", what, std::string(text)));
+        fmt::format("{} '{}' is not a decimal integer", what, excerpt(text)));
+  // NTL converts digit by digit (quadratic time): the cap keeps a bad input from hanging us.
+  if (text.size() - start > max_decimal_digits) {
+    throw std::invalid_argument(fmt::format("{} '{}' has {} digits, more than {}", what,
+                                            excerpt(text), text.size() - start,
+                                            max_decimal_digits));
   }
   return NTL::conv<BigInt>(std::string(text).c_str());
 }

@@ -6,6 +6,7 @@
 
 #include <NTL/ZZ.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -17,8 +18,12 @@ namespace pqrl::dlp {
 /// Arbitrary-precision integer used throughout pqrl's public API.
 using BigInt = NTL::ZZ;
 
-/// Parses a decimal integer (optional leading '-', digits only, no spaces).
-/// Throws std::invalid_argument naming `what` and the text when it is not one.
+/// Most digits parse_bigint accepts (about 332,000 bits, far beyond any prime we use).
+inline constexpr std::size_t max_decimal_digits = 100000;
+
+/// Parses a decimal integer (optional leading '-', at most max_decimal_digits digits,
+/// nothing else). Throws std::invalid_argument naming `what` and the text (its first
+/// 40 characters) when it is not one.
 BigInt parse_bigint(std::string_view text, std::string_view what = "integer");
 
 /// Decimal text of `value`.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command: set up, check the formatting, build everything with
 # warnings as errors, run every test; then an AddressSanitizer + UndefinedBehaviorSanitizer
-# build runs every unit test suite (core, dlp, quantum, envs, learners).
+# build runs every unit test suite (core, dlp, quantum, envs, learners); then each libFuzzer
+# target runs for ${PQRL_FUZZ_SECONDS:-30} s from its seed corpus (scripts/fuzz.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -18,3 +19,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPQRL_SANITIZE=ON -D
   -DPQRL_BUILD_EXAMPLES=OFF -DPQRL_BUILD_BENCHMARKS=OFF ${PQRL_CMAKE_ARGS:-} >/dev/null
 cmake --build build-asan -j "$jobs"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$jobs" -L 'core|dlp|quantum|envs|learners')
+
+echo "== fuzzing: every reader from its seed corpus (scripts/fuzz.sh)" >&2
+bash scripts/fuzz.sh

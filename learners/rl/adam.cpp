@@ -100,8 +100,9 @@ void Adam::restore_state(const nlohmann::json& state, std::string_view context) 
     if (v.size() != n) f.fail(key, fmt::format("has {} entries, expected {}", v.size(), n));
     for (Eigen::Index i = 0; i < n; ++i) {
       if (!std::isfinite(v[i]) || (non_negative && v[i] < 0.0)) {
-        f.fail(key,
-               fmt::format("[{}] = {} must be finite{}", i, v[i], non_negative ? " and >= 0" : ""));
+        pqrl::detail::json_fail(
+            where, fmt::format("field '{}[{}]' = {} must be finite{}", f.path_of(key), i, v[i],
+                               non_negative ? " and >= 0" : ""));
       }
     }
     return v;

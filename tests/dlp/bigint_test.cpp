@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace {
 
@@ -70,3 +71,28 @@ TEST(Bigint, SameSeedSameDraws) {
 }
 
 }  // namespace
+
+TEST(Bigint, ParseRefusesTooManyDigitsAndQuotesLongTextShortly) {
+  const std::string most(pqrl::dlp::max_decimal_digits, '7');
+  EXPECT_EQ(pqrl::dlp::to_string(pqrl::dlp::parse_bigint("-" + most)), "-" + most);
+  try {
+    (void)pqrl::dlp::parse_bigint(most + "7", "--p");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("has 100001 digits, more than 100000"));
+    EXPECT_LT(std::string(e.what()).size(), 200u);
+  }
+  try {
+    (void)pqrl::dlp::parse_bigint(std::string(1000000, '1') + "x\x01", "--g");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("--g '1111111111111111111111111111111111111111... "
+                                               "(1000002 characters)' is not a decimal integer"));
+  }
+  try {
+    (void)pqrl::dlp::parse_bigint(std::string("1\x01", 2), "--x");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("--x '1?'"));
+  }
+}
