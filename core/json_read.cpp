@@ -168,7 +168,7 @@ std::int64_t json_signed(const nlohmann::json& j, std::string_view context, std:
     if (i < low || i > high) not_an_integer(context, path, j, range);
     return i;
   }
-  json_wrong_type(context, path, "an integer", j);
+  not_an_integer(context, path, j, range);
 }
 
 std::uint64_t json_unsigned(const nlohmann::json& j, std::string_view context,
@@ -189,7 +189,7 @@ std::uint64_t json_unsigned(const nlohmann::json& j, std::string_view context,
     if (u > high) not_an_integer(context, path, j, range);
     return u;
   }
-  json_wrong_type(context, path, "an integer", j);
+  not_an_integer(context, path, j, range);
 }
 
 double json_double(const nlohmann::json& j, std::string_view context, std::string_view path) {

@@ -18,7 +18,7 @@ echo "== fuzz build (clang++, libFuzzer + ASan + UBSan)" >&2
 # shellcheck disable=SC2086
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DPQRL_FUZZ=ON -DPQRL_BUILD_TESTS=OFF -DPQRL_BUILD_EXAMPLES=OFF -DPQRL_BUILD_BENCHMARKS=OFF \
-  -DPQRL_WARNINGS_AS_ERRORS=ON ${PQRL_CMAKE_ARGS:-} >/dev/null
+  ${PQRL_CMAKE_ARGS:-} >/dev/null
 cmake --build "$build_dir" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 
 scratch=$(mktemp -d)

@@ -78,16 +78,23 @@ TEST(ParseJson, DepthLimitRefusesDeepNestingWithoutCrashing) {
   EXPECT_THAT(refusal([] { parse_json_text(nested(100000), "x"); }), HasSubstr("deeper than"));
   std::string deep_object;
   for (int i = 0; i < 1000; ++i) deep_object += "{\"a\":";
-  deep_object += "1" + std::string(1000, '}');
+  deep_object += '1';
+  deep_object.append(1000, '}');
   EXPECT_THAT(refusal([&] { parse_json_text(deep_object, "x"); }), HasSubstr("deeper than"));
   EXPECT_EQ(parse_json_text(nested(3), "x", pqrl::JsonLimits{1000, 3}).dump(), nested(3));
-  EXPECT_THAT(refusal([] { parse_json_text(nested(4), "x", pqrl::JsonLimits{1000, 3}); }),
+  EXPECT_THAT(refusal([] {
+                parse_json_text(nested(4), "x", pqrl::JsonLimits{1000, 3});
+              }),
               HasSubstr("limit of 3 levels"));
 }
 
 TEST(ParseJson, FilesBeyondTheSizeLimitAreRefused) {
   Scratch s;
-  const auto big = s.write("big.json", "[" + std::string(2000, ' ') + "1]");
+  std::string text(2003, ' ');
+  text.front() = '[';
+  text[2001] = '1';
+  text.back() = ']';
+  const auto big = s.write("big.json", text);
   const std::string m = refusal([&] { parse_json_file(big, "model", pqrl::JsonLimits{1000, 64}); });
   EXPECT_THAT(m, HasSubstr("model '" + big.string() + "' is larger than the limit of 1000 bytes"));
   EXPECT_EQ(parse_json_file(big, "model", pqrl::JsonLimits{2003, 64}).dump(), "[1]");
@@ -102,7 +109,8 @@ TEST(ParseJson, FifoAndMissingFilesAreRefusedAtOnce) {
     parse_json_file(fifo, "model");
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot read model '" + fifo.string() + "': not a regular file"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("cannot read model '" + fifo.string() + "': not a regular file"));
   }
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
   try {
@@ -122,15 +130,20 @@ TEST(JsonFields, IntegersAreNeverNarrowed) {
   int i = 0;
   std::uint64_t u = 0;
   std::string m = refusal([&] { f.read("big", i); });
-  EXPECT_THAT(m, HasSubstr("model: field 'big' = 4294967301 is not an integer in [-2147483648, 2147483647]"));
+  EXPECT_THAT(
+      m,
+      HasSubstr("model: field 'big' is not an integer in [-2147483648, 2147483647]: 4294967301"));
   expect_plain(m);
-  EXPECT_THAT(refusal([&] { f.read("frac", i); }), HasSubstr("field 'frac' = 4.7 is not an integer"));
+  EXPECT_THAT(refusal([&] { f.read("frac", i); }),
+              HasSubstr("field 'frac' is not an integer in [-2147483648, 2147483647]: 4.7"));
   EXPECT_THAT(refusal([&] { f.read("neg", u); }),
-              HasSubstr("field 'neg' = -1 is not an integer in [0, 18446744073709551615]"));
-  EXPECT_THAT(refusal([&] { f.read("huge", u); }), HasSubstr("field 'huge' = 1e+30 is not an integer"));
+              HasSubstr("field 'neg' is not an integer in [0, 18446744073709551615]"));
+  EXPECT_THAT(refusal([&] { f.read("huge", u); }),
+              HasSubstr("field 'huge' is not an integer in [0, 18446744073709551615]: 1e+30"));
   EXPECT_THAT(refusal([&] { f.read("t", i); }),
-              HasSubstr("field 't' has the wrong type: expected an integer, not true"));
-  EXPECT_THAT(refusal([&] { f.read("s", u); }), HasSubstr("expected an integer, not \"x\""));
+              HasSubstr("field 't' is not an integer in [-2147483648, 2147483647]: true"));
+  EXPECT_THAT(refusal([&] { f.read("s", u); }),
+              HasSubstr("field 's' is not an integer in [0, 18446744073709551615]: \"x\""));
   EXPECT_EQ(i, 0);  // a refused read leaves the value alone
   EXPECT_TRUE(f.read("thousand", i));
   EXPECT_EQ(i, 1000);
@@ -158,7 +171,7 @@ TEST(JsonFields, UnknownMissingAndNestedFieldsAreNamedByPath) {
   EXPECT_THAT(refusal([&] { (void)top.required<int>("seeds"); }),
               HasSubstr("config 'c.json': missing field 'seeds'"));
   EXPECT_THAT(refusal([&] { (void)top.required<std::vector<int>>("list"); }),
-              HasSubstr("field 'list[1]' has the wrong type: expected an integer, not \"2\""));
+              HasSubstr("field 'list[1]' is not an integer in [-2147483648, 2147483647]: \"2\""));
   top.finish();  // every field was asked about
   EXPECT_THAT(refusal([] { JsonFields(nlohmann::json::array(), "model"); }),
               HasSubstr("model: expected a JSON object, not []"));

@@ -74,16 +74,19 @@ TEST(Bigint, SameSeedSameDraws) {
 
 TEST(Bigint, ParseRefusesTooManyDigitsAndQuotesLongTextShortly) {
   const std::string most(pqrl::dlp::max_decimal_digits, '7');
-  EXPECT_EQ(pqrl::dlp::to_string(pqrl::dlp::parse_bigint("-" + most)), "-" + most);
+  const std::string negative = '-' + most;
+  EXPECT_EQ(pqrl::dlp::to_string(pqrl::dlp::parse_bigint(negative)), negative);
   try {
-    (void)pqrl::dlp::parse_bigint(most + "7", "--p");
+    (void)pqrl::dlp::parse_bigint(most + '7', "--p");
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("has 100001 digits, more than 100000"));
     EXPECT_LT(std::string(e.what()).size(), 200u);
   }
   try {
-    (void)pqrl::dlp::parse_bigint(std::string(1000000, '1') + "x\x01", "--g");
+    std::string text(1000000, '1');
+    text += "x\x01";
+    (void)pqrl::dlp::parse_bigint(text, "--g");
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("--g '1111111111111111111111111111111111111111... "

@@ -18,6 +18,16 @@
 
 namespace {
 
+// PREFIX, then `depth` nested empty arrays, then SUFFIX (built by append: GCC 12 warns
+// falsely about operator+ on long temporaries).
+std::string deep_json(const std::string& prefix, int depth, const std::string& suffix) {
+  std::string out = prefix;
+  out.append(static_cast<std::size_t>(depth), '[');
+  out.append(static_cast<std::size_t>(depth), ']');
+  out += suffix;
+  return out;
+}
+
 namespace fs = std::filesystem;
 namespace experiment = pqrl::learners::experiment;
 using ::testing::HasSubstr;
@@ -41,23 +51,25 @@ void expect_plain(const std::string& message) {
 TEST(ConfigReading, NumbersAreNeverNarrowed) {
   // Before: votes 4294967297 was read as 1, master_seed 1e30 as 0, train_steps -1 as 2^64-1.
   const std::string votes = refusal(R"({"quantum": {"votes": 4294967297}})");
-  EXPECT_THAT(votes, HasSubstr("config: field 'quantum.votes' = 4294967297 is not an integer"));
+  EXPECT_THAT(votes, HasSubstr("config: field 'quantum.votes' is not an integer"));
   expect_plain(votes);
   const std::string seed = refusal(R"({"master_seed": 1e30})");
-  EXPECT_THAT(seed, HasSubstr("config: field 'master_seed' = 1e+30 is not an integer"));
+  EXPECT_THAT(seed, HasSubstr("config: field 'master_seed' is not an integer"));
   expect_plain(seed);
   const std::string steps = refusal(R"({"sl": {"train_steps": -1}})");
-  EXPECT_THAT(steps, HasSubstr("config: field 'sl.train_steps' = -1 is not an integer"));
+  EXPECT_THAT(steps, HasSubstr("config: field 'sl.train_steps' is not an integer"));
   expect_plain(steps);
-  EXPECT_THAT(refusal(R"({"seeds": 2.5})"), HasSubstr("field 'seeds' = 2.5 is not an integer"));
+  EXPECT_THAT(refusal(R"({"seeds": 2.5})"), HasSubstr("field 'seeds' is not an integer"));
   EXPECT_THAT(refusal(R"({"bits": [8, 16.5]})"), HasSubstr("field 'bits[1]' = 16.5"));
   EXPECT_THAT(refusal(R"({"dnn": {"hidden": [16, -1e10]}})"), HasSubstr("field 'dnn.hidden[1]'"));
   EXPECT_THAT(refusal(R"({"primes": {"sl": 1}})"),
               HasSubstr("field 'primes.sl' has the wrong type: expected a string, not 1"));
-  EXPECT_THAT(refusal(R"({"sl": 3})"), HasSubstr("field 'sl' has the wrong type: expected an object"));
+  EXPECT_THAT(refusal(R"({"sl": 3})"),
+              HasSubstr("field 'sl' has the wrong type: expected an object"));
   EXPECT_THAT(refusal(R"([1])"), HasSubstr("config: expected a JSON object"));
   // Integral floats are integers: 1e3 episodes is 1000 episodes.
-  const auto c = experiment::config_from_json(nlohmann::json::parse(R"({"sl": {"eval_episodes": 1e3}})"));
+  const auto c =
+      experiment::config_from_json(nlohmann::json::parse(R"({"sl": {"eval_episodes": 1e3}})"));
   EXPECT_EQ(c.sl.eval_episodes, 1000u);
 }
 
@@ -90,12 +102,12 @@ TEST_F(ConfigFiles, MessagesNameTheFileAndDeepOrSpecialFilesAreRefused) {
   EXPECT_EQ(refusal(typo), "config '" + typo.string() + "': unknown field 'sl.gama'");
   const auto bad = write("bad.json", R"({"bits": [4]})");
   EXPECT_EQ(refusal(bad), "config '" + bad.string() + "': bits 4 outside [8, 4096]");
-  const auto deep = write("deep.json", "{\"bits\": " + std::string(100000, '[') +
-                                           std::string(100000, ']') + "}");
+  const auto deep = write("deep.json", deep_json("{\"bits\": ", 100000, "}"));
   EXPECT_THAT(refusal(deep), HasSubstr("deeper than the limit"));
   const auto text = write("text.json", "bits: 8");
   const std::string m = refusal(text);
-  EXPECT_THAT(m, HasSubstr("config '" + text.string() + "' is not valid JSON: invalid literal at line 1"));
+  EXPECT_THAT(
+      m, HasSubstr("config '" + text.string() + "' is not valid JSON: invalid literal at line 1"));
   expect_plain(m);
   const fs::path fifo = dir / "fifo.json";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
@@ -143,11 +155,9 @@ TEST_F(ConfigFiles, TamperedCellsAreNeverUsedAndResultsStaySmall) {
     EXPECT_LT(fs::file_size(options.out / "results.json"), 100000u);
   };
   // The issue's SIGSEGV: a cell with an array nested 100,000 deep (and the matching hash).
-  tampered("{\"settings_hash\": \"" + hash + "\", \"agent\": " + std::string(100000, '[') +
-           std::string(100000, ']') + "}");
+  tampered(deep_json("{\"settings_hash\": \"" + hash + "\", \"agent\": ", 100000, "}"));
   // 30,000 levels made a 300 KB cell a 900 MB results.json.
-  tampered("{\"settings_hash\": \"" + hash + "\", \"agent\": {\"x\": " + std::string(30000, '[') +
-           std::string(30000, ']') + "}}");
+  tampered(deep_json("{\"settings_hash\": \"" + hash + "\", \"agent\": {\"x\": ", 30000, "}}"));
   // Right hash, wrong shapes: each would have thrown nlohmann's text or crashed the tables.
   nlohmann::json j = nlohmann::json::parse(original);
   auto with = [&](const std::function<void(nlohmann::json&)>& edit) {

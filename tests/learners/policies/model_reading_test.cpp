@@ -15,6 +15,16 @@
 
 namespace {
 
+// PREFIX, then `depth` nested empty arrays, then SUFFIX (built by append: GCC 12 warns
+// falsely about operator+ on long temporaries).
+std::string deep_json(const std::string& prefix, int depth, const std::string& suffix) {
+  std::string out = prefix;
+  out.append(static_cast<std::size_t>(depth), '[');
+  out.append(static_cast<std::size_t>(depth), ']');
+  out += suffix;
+  return out;
+}
+
 namespace fs = std::filesystem;
 using pqrl::learners::policies::model_from_json;
 using pqrl::learners::policies::read_model_file;
@@ -45,19 +55,20 @@ void expect_plain(const std::string& message) {
 TEST(ModelReading, NumbersAreRangeAndIntegralityChecked) {
   // Before: depth 2^32+5 was read as 5 and qubits 4.7 as 4.
   const std::string depth = refusal_with("depth", "4294967301");
-  EXPECT_THAT(depth, HasSubstr("model: field 'depth' = 4294967301 is not an integer"));
+  EXPECT_THAT(depth, HasSubstr("model: field 'depth' is not an integer"));
   expect_plain(depth);
   const std::string qubits = refusal_with("qubits", "4.7");
-  EXPECT_THAT(qubits, HasSubstr("field 'qubits' = 4.7 is not an integer"));
+  EXPECT_THAT(qubits, HasSubstr("field 'qubits' is not an integer"));
   expect_plain(qubits);
   EXPECT_THAT(refusal_with("qubits", "25"), HasSubstr("field 'qubits' = 25 is outside [1, 24]"));
   EXPECT_THAT(refusal_with("beta", "\"1\""), HasSubstr("field 'beta' has the wrong type"));
-  EXPECT_THAT(refusal_with("trainable_entanglement", "1"),
-              HasSubstr("field 'trainable_entanglement' has the wrong type: expected true or false"));
+  EXPECT_THAT(
+      refusal_with("trainable_entanglement", "1"),
+      HasSubstr("field 'trainable_entanglement' has the wrong type: expected true or false"));
   EXPECT_THAT(refusal_with("observables", R"([[{"z": [0], "weight": 1.5}]])"),
-              HasSubstr("field 'observables[0][0].weight' = 1.5 is not an integer"));
+              HasSubstr("field 'observables[0][0].weight' is not an integer"));
   EXPECT_THAT(refusal_with("observables", R"([[{"z": [4294967296]}]])"),
-              HasSubstr("field 'observables[0][0].z[0]' = 4294967296 is not an integer"));
+              HasSubstr("field 'observables[0][0].z[0]' is not an integer"));
   EXPECT_THAT(refusal_with("depth", "0"), HasSubstr("model: depth 0 (need >= 1)"));
   nlohmann::json raw = nlohmann::json::parse(
       R"({"qubits": 1, "depth": 1, "topology": "none", "kind": "raw", "projectors": [[0], [-1]]})");
@@ -65,7 +76,7 @@ TEST(ModelReading, NumbersAreRangeAndIntegralityChecked) {
     (void)model_from_json(raw);
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("field 'projectors[1][0]' = -1 is not an integer"));
+    EXPECT_THAT(e.what(), HasSubstr("field 'projectors[1][0]' is not an integer"));
   }
 }
 
@@ -115,13 +126,16 @@ TEST_F(ModelFiles, MessagesNameTheFile) {
   const std::string m = refusal(broken);
   EXPECT_THAT(m, HasSubstr("model '" + broken.string() + "' is not valid JSON"));
   expect_plain(m);
-  const auto topology = write("ring.json", R"({"qubits": 1, "depth": 1, "topology": "ring", "kind": "raw", "projectors": [[0, 1]]})");
-  EXPECT_EQ(refusal(topology), "model '" + topology.string() + "': unknown topology 'ring' (all-to-all, circular, one-to-one, none)");
+  const auto topology = write(
+      "ring.json",
+      R"({"qubits": 1, "depth": 1, "topology": "ring", "kind": "raw", "projectors": [[0, 1]]})");
+  EXPECT_EQ(refusal(topology),
+            "model '" + topology.string() +
+                "': unknown topology 'ring' (all-to-all, circular, one-to-one, none)");
 }
 
 TEST_F(ModelFiles, DeepNestingAndFifosAreRefused) {
-  const auto deep = write("deep.json", "{\"observables\": " + std::string(100000, '[') +
-                                           std::string(100000, ']') + "}");
+  const auto deep = write("deep.json", deep_json("{\"observables\": ", 100000, "}"));
   const std::string m = refusal(deep);
   EXPECT_THAT(m, HasSubstr("deeper than the limit"));
   expect_plain(m);

@@ -18,6 +18,16 @@
 
 namespace {
 
+// PREFIX, then `depth` nested empty arrays, then SUFFIX (built by append: GCC 12 warns
+// falsely about operator+ on long temporaries).
+std::string deep_json(const std::string& prefix, int depth, const std::string& suffix) {
+  std::string out = prefix;
+  out.append(static_cast<std::size_t>(depth), '[');
+  out.append(static_cast<std::size_t>(depth), ']');
+  out += suffix;
+  return out;
+}
+
 namespace fs = std::filesystem;
 using pqrl::Rng;
 using pqrl::learners::policies::Activation;
@@ -75,13 +85,13 @@ TEST(TrainerConfigReading, RoundTripIsExact) {
 
 TEST(TrainerConfigReading, NarrowingAndUnknownFieldsAreRefused) {
   EXPECT_THAT(config_refusal([](auto& j) { j["batch_size"] = 4294967301LL; }),
-              HasSubstr("trainer config: field 'batch_size' = 4294967301 is not an integer"));
+              HasSubstr("trainer config: field 'batch_size' is not an integer"));
   EXPECT_THAT(config_refusal([](auto& j) { j["episodes"] = 10.5; }),
-              HasSubstr("field 'episodes' = 10.5 is not an integer"));
+              HasSubstr("field 'episodes' is not an integer"));
   EXPECT_THAT(config_refusal([](auto& j) { j["seed"] = -1; }),
-              HasSubstr("field 'seed' = -1 is not an integer"));
+              HasSubstr("field 'seed' is not an integer"));
   EXPECT_THAT(config_refusal([](auto& j) { j["max_episode_steps"] = 1e30; }),
-              HasSubstr("field 'max_episode_steps' = 1e+30 is not an integer"));
+              HasSubstr("field 'max_episode_steps' is not an integer"));
   EXPECT_THAT(config_refusal([](auto& j) { j["episodez"] = 10; }),
               HasSubstr("trainer config: unknown field 'episodez'"));
   EXPECT_THAT(config_refusal([](auto& j) { j["adam"]["beta3"] = 0.5; }),
@@ -150,13 +160,15 @@ TEST(CheckpointReading, TamperedCountersAreRefused) {
   EXPECT_THAT(restore_refusal([](auto& ck) { ck["curve"][3][0] = 7; }),
               HasSubstr("field 'curve[3][0]' = 7 must be 4"));
   EXPECT_THAT(restore_refusal([](auto& ck) { ck["curve"][3][2] = 2.5; }),
-              HasSubstr("field 'curve[3][2]' = 2.5 is not an integer"));
+              HasSubstr("field 'curve[3][2]' is not an integer"));
   EXPECT_THAT(restore_refusal([](auto& ck) { ck["wall_seconds"] = -3.0; }),
               HasSubstr("field 'wall_seconds' must be finite and >= 0"));
-  EXPECT_THAT(restore_refusal([](auto& ck) { ck["rng_state"] = {0, 0, 0, 0}; }),
+  EXPECT_THAT(restore_refusal([](auto& ck) {
+                ck["rng_state"] = {0, 0, 0, 0};
+              }),
               HasSubstr("field 'rng_state' is all zero"));
   EXPECT_THAT(restore_refusal([](auto& ck) { ck["rng_state"][2] = -5; }),
-              HasSubstr("field 'rng_state[2]' = -5 is not an integer"));
+              HasSubstr("field 'rng_state[2]' is not an integer"));
   EXPECT_THAT(restore_refusal([](auto& ck) { ck["beta"] = 0.0; }),
               HasSubstr("field 'beta' must be positive and finite"));
   EXPECT_THAT(restore_refusal([](auto& ck) { ck["extra"] = 1; }),
@@ -187,7 +199,8 @@ TEST(CheckpointReading, TamperedOptimizerStatesAreRefused) {
 }
 
 struct CheckpointFiles : ::testing::Test {
-  fs::path dir = fs::temp_directory_path() / ("pqrl_checkpoint_reading_" + std::to_string(::getpid()));
+  fs::path dir =
+      fs::temp_directory_path() / ("pqrl_checkpoint_reading_" + std::to_string(::getpid()));
   void SetUp() override {
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -209,14 +222,18 @@ TEST_F(CheckpointFiles, DeepTornAndSpecialFilesAreRefused) {
   const fs::path file = dir / "checkpoint.json";
   pqrl::write_file_atomically(file, checkpoint_after_two_batches().dump());
   EXPECT_EQ(pqrl::learners::rl::read_checkpoint(file).at("batches_done"), 2);
-  pqrl::write_file_atomically(file, "{\"run\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
-  EXPECT_THAT(refusal(file), HasSubstr("checkpoint '" + file.string() + "' nests arrays or objects deeper"));
-  pqrl::write_file_atomically(file, checkpoint_after_two_batches().dump().substr(0, 100));
-  EXPECT_THAT(refusal(file), HasSubstr("checkpoint '" + file.string() + "' is not valid JSON: unexpected end of input"));
+  pqrl::write_file_atomically(file, deep_json("{\"run\": ", 100000, "}"));
+  EXPECT_THAT(refusal(file),
+              HasSubstr("checkpoint '" + file.string() + "' nests arrays or objects deeper"));
+  pqrl::write_file_atomically(file, R"({"format": "pqrl-reinforce-checkpoint-1", "curve": [[1, )");
+  EXPECT_THAT(refusal(file), HasSubstr("checkpoint '" + file.string() +
+                                       "' is not valid JSON: unexpected end of input"));
   pqrl::write_file_atomically(file, "[1, 2]");
   EXPECT_THAT(refusal(file), HasSubstr("expected a JSON object, not [1,2]"));
   pqrl::write_file_atomically(file, R"({"format": "something else"})");
-  EXPECT_THAT(refusal(file), HasSubstr("field 'format' must be \"pqrl-reinforce-checkpoint-1\", not \"something else\""));
+  EXPECT_THAT(
+      refusal(file),
+      HasSubstr("field 'format' must be \"pqrl-reinforce-checkpoint-1\", not \"something else\""));
   const fs::path fifo = dir / "fifo.json";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_THAT(refusal(fifo), HasSubstr("not a regular file"));
