@@ -3,7 +3,10 @@
 // over the primes of: our first log (precomputation included), each further log
 // with the same precomputation, our peak memory; PARI's first log and a second log
 // (PARI keeps its own precomputation between znlog calls on one p). Every answer of
-// ours is checked against PARI's.
+// ours is checked against PARI's. Times are given as wall clock and as CPU time
+// (ours: the process's CPU time over all threads; PARI's getabstime is CPU time,
+// getwalltime wall clock): on a busy machine compare CPU on one thread, and wall
+// clock when we use two threads.
 //
 //   build/examples/bench_index_calculus_pari [--bits 64,80,96] [--primes 3]
 //        [--threads 1] [--further 10] [--no-pari]
@@ -13,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -45,9 +49,17 @@ double peak_memory_mb() {
   return 0;
 }
 
+// CPU seconds of this process (all threads).
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct PariResult {
   bool ok = false;
-  double first_ms = 0, second_ms = 0;
+  double first_ms = 0, second_ms = 0;  // CPU (getabstime)
+  double first_wall_ms = 0;            // wall clock (getwalltime)
   std::string first_log, second_log;
 };
 
@@ -55,8 +67,8 @@ struct PariResult {
 PariResult pari_znlog(const BigInt& p, const BigInt& g, const BigInt& x1, const BigInt& x2) {
   const std::string path = fmt::format("/tmp/pqrl_ic_pari_{}.gp", ::getpid());
   std::ofstream(path) << "p = " << p << "; g = Mod(" << g << ", p);\n"
-                      << "t = getabstime(); y = znlog(Mod(" << x1 << ", p), g); "
-                      << "print(getabstime() - t); print(y);\n"
+                      << "w = getwalltime(); t = getabstime(); y = znlog(Mod(" << x1 << ", p), g); "
+                      << "print(getabstime() - t); print(y); print(getwalltime() - w);\n"
                       << "t = getabstime(); y = znlog(Mod(" << x2 << ", p), g); "
                       << "print(getabstime() - t); print(y);\nquit\n";
   const std::string command =
@@ -73,12 +85,13 @@ PariResult pari_znlog(const BigInt& p, const BigInt& g, const BigInt& x1, const 
   }
   ::pclose(pipe);
   std::remove(path.c_str());
-  if (lines.size() != 4) return r;
+  if (lines.size() != 5) return r;
   r.ok = true;
   r.first_ms = std::atof(lines[0].c_str());
   r.first_log = lines[1];
-  r.second_ms = std::atof(lines[2].c_str());
-  r.second_log = lines[3];
+  r.first_wall_ms = std::atof(lines[2].c_str());
+  r.second_ms = std::atof(lines[3].c_str());
+  r.second_log = lines[4];
   return r;
 }
 
@@ -121,7 +134,8 @@ int main(int argc, char** argv) {
       "ours: work (group ops) | PARI: first log (s) | PARI: second log (ms) | answers equal |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const long bits : sizes) {
-    std::vector<double> first, next, memory, work, pari_first, pari_second;
+    std::vector<double> first, first_cpu, next, memory, work, pari_first, pari_first_wall,
+        pari_second;
     int equal = 0, compared = 0;
     for (int k = 0; k < primes; ++k) {
       pqrl::Rng rng(
@@ -134,6 +148,7 @@ int main(int argc, char** argv) {
       // First log: the precomputation and one descent, as one would call it cold.
       reset_peak_memory();
       const auto started = std::chrono::steady_clock::now();
+      const double cpu_started = cpu_seconds();
       pqrl::dlp::IndexCalculusOptions options;
       options.threads = threads;
       options.seed = static_cast<std::uint64_t>(k);
@@ -143,6 +158,7 @@ int main(int argc, char** argv) {
       const auto r1 = pqrl::dlp::solve_dlog(group, g, x1, use);
       first.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+      first_cpu.push_back(cpu_seconds() - cpu_started);
       memory.push_back(peak_memory_mb());
       work.push_back(static_cast<double>(table.cost().work + r1.work));
       // Further logs with the same precomputation.
@@ -162,6 +178,7 @@ int main(int argc, char** argv) {
         const PariResult pr = pari_znlog(group.p(), g, x1, x2);
         if (pr.ok) {
           pari_first.push_back(pr.first_ms / 1e3);
+          pari_first_wall.push_back(pr.first_wall_ms / 1e3);
           pari_second.push_back(pr.second_ms);
           compared += 2;
           equal += (pr.first_log == pqrl::dlp::to_string(*r1.y)) +
