@@ -130,9 +130,10 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "| bits | primes | threads | ours: first log (s) | ours: further log (ms) | ours: peak MB | "
-      "ours: work (group ops) | PARI: first log (s) | PARI: second log (ms) | answers equal |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+      "| bits | primes | threads | ours: first log wall (s) | ours: first log CPU (s) | ours: "
+      "further log (ms) | ours: peak MB | ours: work (group ops) | PARI: first log wall (s) | "
+      "PARI: first log CPU (s) | PARI: second log CPU (ms) | answers equal |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const long bits : sizes) {
     std::vector<double> first, first_cpu, next, memory, work, pari_first, pari_first_wall,
         pari_second;
@@ -185,19 +186,26 @@ int main(int argc, char** argv) {
                    (pr.second_log == pqrl::dlp::to_string(y2));
         }
       }
-      std::fprintf(stderr, "%ld bits, prime %d: first %.3f s, further %.2f ms, %.0f MB%s\n", bits,
-                   k, first.back(), next.back(), memory.back(),
-                   pari_first.size() == first.size()
-                       ? fmt::format(", PARI first {:.3f} s second {:.1f} ms", pari_first.back(),
-                                     pari_second.back())
-                             .c_str()
-                       : "");
+      std::fprintf(stderr,
+                   "%ld bits, prime %d: first %.3f s (CPU %.3f s), further %.2f ms, %.0f MB", bits,
+                   k, first.back(), first_cpu.back(), next.back(), memory.back());
+      if (pari_first.size() == first.size()) {
+        std::fprintf(stderr, ", PARI first CPU %.3f s (wall %.3f s), second CPU %.1f ms",
+                     pari_first.back(), pari_first_wall.back(), pari_second.back());
+      }
+      std::fprintf(stderr, "\n");
     }
-    std::printf("| %ld | %d | %d | %.3f | %.2f | %.0f | %.3g | %s | %s | %s |\n", bits, primes,
-                threads, median(first), median(next), median(memory), median(work),
-                pari_first.empty() ? "-" : fmt::format("{:.3f}", median(pari_first)).c_str(),
-                pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second)).c_str(),
-                compared == 0 ? "-" : fmt::format("{}/{}", equal, compared).c_str());
+    const std::string pari_wall =
+        pari_first_wall.empty() ? "-" : fmt::format("{:.3f}", median(pari_first_wall));
+    const std::string pari_cpu =
+        pari_first.empty() ? "-" : fmt::format("{:.3f}", median(pari_first));
+    const std::string pari_next =
+        pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second));
+    const std::string agree = compared == 0 ? "-" : fmt::format("{}/{}", equal, compared);
+    std::printf("| %ld | %d | %d | %.3f | %.3f | %.2f | %.0f | %.3g | %s | %s | %s | %s |\n", bits,
+                primes, threads, median(first), median(first_cpu), median(next), median(memory),
+                median(work), pari_wall.c_str(), pari_cpu.c_str(), pari_next.c_str(),
+                agree.c_str());
     std::fflush(stdout);
   }
   return 0;
