@@ -67,10 +67,12 @@ struct DlogOptions {
   std::uint64_t seed = 0;
   /// Work allowed, in group operations; nullopt = unlimited.
   std::optional<std::uint64_t> budget;
-  /// Worker threads for the index-calculus sieve (≥ 1); results do not depend on it.
+  /// Worker threads for index calculus (sieve and linear algebra, ≥ 1); results and
+  /// work do not depend on it.
   int threads = 1;
-  /// A precomputation for (p, g) to reuse (not owned; may be null). When given, its
-  /// parts are solved by a descent only, whatever the method.
+  /// A precomputation for (p, g) to reuse (not owned; may be null). With auto,
+  /// pohlig-hellman or index-calculus its parts are solved by a descent only (bsgs
+  /// and rho ignore it); a table for another p or g is std::invalid_argument.
   const IndexCalculusTable* table = nullptr;
   /// Progress of long phases (phase name, fraction done); may be empty.
   std::function<void(std::string_view phase, double fraction)> progress;
