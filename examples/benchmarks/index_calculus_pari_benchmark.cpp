@@ -3,7 +3,10 @@
 // over the primes of: our first log (precomputation included), each further log
 // with the same precomputation, our peak memory; PARI's first log and a second log
 // (PARI keeps its own precomputation between znlog calls on one p). Every answer of
-// ours is checked against PARI's.
+// ours is checked against PARI's. Times are given as wall clock and as CPU time
+// (ours: the process's CPU time over all threads; PARI's getabstime is CPU time,
+// getwalltime wall clock): on a busy machine compare CPU on one thread, and wall
+// clock when we use two threads.
 //
 //   build/examples/bench_index_calculus_pari [--bits 64,80,96] [--primes 3]
 //        [--threads 1] [--further 10] [--no-pari]
@@ -13,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -45,9 +49,17 @@ double peak_memory_mb() {
   return 0;
 }
 
+// CPU seconds of this process (all threads).
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct PariResult {
   bool ok = false;
-  double first_ms = 0, second_ms = 0;
+  double first_ms = 0, second_ms = 0;  // CPU (getabstime)
+  double first_wall_ms = 0;            // wall clock (getwalltime)
   std::string first_log, second_log;
 };
 
@@ -55,8 +67,8 @@ struct PariResult {
 PariResult pari_znlog(const BigInt& p, const BigInt& g, const BigInt& x1, const BigInt& x2) {
   const std::string path = fmt::format("/tmp/pqrl_ic_pari_{}.gp", ::getpid());
   std::ofstream(path) << "p = " << p << "; g = Mod(" << g << ", p);\n"
-                      << "t = getabstime(); y = znlog(Mod(" << x1 << ", p), g); "
-                      << "print(getabstime() - t); print(y);\n"
+                      << "w = getwalltime(); t = getabstime(); y = znlog(Mod(" << x1 << ", p), g); "
+                      << "print(getabstime() - t); print(y); print(getwalltime() - w);\n"
                       << "t = getabstime(); y = znlog(Mod(" << x2 << ", p), g); "
                       << "print(getabstime() - t); print(y);\nquit\n";
   const std::string command =
@@ -73,12 +85,13 @@ PariResult pari_znlog(const BigInt& p, const BigInt& g, const BigInt& x1, const 
   }
   ::pclose(pipe);
   std::remove(path.c_str());
-  if (lines.size() != 4) return r;
+  if (lines.size() != 5) return r;
   r.ok = true;
   r.first_ms = std::atof(lines[0].c_str());
   r.first_log = lines[1];
-  r.second_ms = std::atof(lines[2].c_str());
-  r.second_log = lines[3];
+  r.first_wall_ms = std::atof(lines[2].c_str());
+  r.second_ms = std::atof(lines[3].c_str());
+  r.second_log = lines[4];
   return r;
 }
 
@@ -117,11 +130,13 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "| bits | primes | threads | ours: first log (s) | ours: further log (ms) | ours: peak MB | "
-      "ours: work (group ops) | PARI: first log (s) | PARI: second log (ms) | answers equal |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+      "| bits | primes | threads | ours: first log wall (s) | ours: first log CPU (s) | ours: "
+      "further log (ms) | ours: peak MB | ours: work (group ops) | PARI: first log wall (s) | "
+      "PARI: first log CPU (s) | PARI: second log CPU (ms) | answers equal |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const long bits : sizes) {
-    std::vector<double> first, next, memory, work, pari_first, pari_second;
+    std::vector<double> first, first_cpu, next, memory, work, pari_first, pari_first_wall,
+        pari_second;
     int equal = 0, compared = 0;
     for (int k = 0; k < primes; ++k) {
       pqrl::Rng rng(
@@ -134,6 +149,7 @@ int main(int argc, char** argv) {
       // First log: the precomputation and one descent, as one would call it cold.
       reset_peak_memory();
       const auto started = std::chrono::steady_clock::now();
+      const double cpu_started = cpu_seconds();
       pqrl::dlp::IndexCalculusOptions options;
       options.threads = threads;
       options.seed = static_cast<std::uint64_t>(k);
@@ -143,6 +159,7 @@ int main(int argc, char** argv) {
       const auto r1 = pqrl::dlp::solve_dlog(group, g, x1, use);
       first.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+      first_cpu.push_back(cpu_seconds() - cpu_started);
       memory.push_back(peak_memory_mb());
       work.push_back(static_cast<double>(table.cost().work + r1.work));
       // Further logs with the same precomputation.
@@ -162,25 +179,33 @@ int main(int argc, char** argv) {
         const PariResult pr = pari_znlog(group.p(), g, x1, x2);
         if (pr.ok) {
           pari_first.push_back(pr.first_ms / 1e3);
+          pari_first_wall.push_back(pr.first_wall_ms / 1e3);
           pari_second.push_back(pr.second_ms);
           compared += 2;
           equal += (pr.first_log == pqrl::dlp::to_string(*r1.y)) +
                    (pr.second_log == pqrl::dlp::to_string(y2));
         }
       }
-      std::fprintf(stderr, "%ld bits, prime %d: first %.3f s, further %.2f ms, %.0f MB%s\n", bits,
-                   k, first.back(), next.back(), memory.back(),
-                   pari_first.size() == first.size()
-                       ? fmt::format(", PARI first {:.3f} s second {:.1f} ms", pari_first.back(),
-                                     pari_second.back())
-                             .c_str()
-                       : "");
+      std::fprintf(stderr,
+                   "%ld bits, prime %d: first %.3f s (CPU %.3f s), further %.2f ms, %.0f MB", bits,
+                   k, first.back(), first_cpu.back(), next.back(), memory.back());
+      if (pari_first.size() == first.size()) {
+        std::fprintf(stderr, ", PARI first CPU %.3f s (wall %.3f s), second CPU %.1f ms",
+                     pari_first.back(), pari_first_wall.back(), pari_second.back());
+      }
+      std::fprintf(stderr, "\n");
     }
-    std::printf("| %ld | %d | %d | %.3f | %.2f | %.0f | %.3g | %s | %s | %s |\n", bits, primes,
-                threads, median(first), median(next), median(memory), median(work),
-                pari_first.empty() ? "-" : fmt::format("{:.3f}", median(pari_first)).c_str(),
-                pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second)).c_str(),
-                compared == 0 ? "-" : fmt::format("{}/{}", equal, compared).c_str());
+    const std::string pari_wall =
+        pari_first_wall.empty() ? "-" : fmt::format("{:.3f}", median(pari_first_wall));
+    const std::string pari_cpu =
+        pari_first.empty() ? "-" : fmt::format("{:.3f}", median(pari_first));
+    const std::string pari_next =
+        pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second));
+    const std::string agree = compared == 0 ? "-" : fmt::format("{}/{}", equal, compared);
+    std::printf("| %ld | %d | %d | %.3f | %.3f | %.2f | %.0f | %.3g | %s | %s | %s | %s |\n", bits,
+                primes, threads, median(first), median(first_cpu), median(next), median(memory),
+                median(work), pari_wall.c_str(), pari_cpu.c_str(), pari_next.c_str(),
+                agree.c_str());
     std::fflush(stdout);
   }
   return 0;
