@@ -18,7 +18,9 @@
 #include <string>
 #include <thread>
 
+#include "pqrl/core/atomic_file.hpp"
 #include "pqrl/core/int128.hpp"
+#include "pqrl/core/parallel.hpp"
 #include "pqrl/dlp/factorization.hpp"
 #include "pqrl/dlp/montgomery.hpp"
 #include "pqrl/dlp/sieve.hpp"
@@ -112,37 +114,6 @@ class FixedBasePower {
   BigInt p_;
   std::vector<std::vector<BigInt>> table_;
 };
-
-void write_atomically(const std::filesystem::path& path, const std::string& contents) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw std::runtime_error(
-        fmt::format("cannot create '{}': {}", tmp.string(), std::strerror(errno)));
-  }
-  const char* data = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::runtime_error(
-          fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(err)));
-    }
-    data += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("cannot write precomputation file '{}': {}", path.string(),
-                                         std::strerror(err)));
-  }
-}
 
 }  // namespace
 
@@ -409,17 +380,9 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
     const std::uint32_t count = std::min(chunks_per_wave, total_chunks - first);
     std::vector<std::vector<detail::SieveRelation>> found(count);
     std::vector<detail::SieveWork> work(count);
-    std::atomic<std::uint32_t> cursor{0};
-    auto worker = [&]() {
-      for (std::uint32_t k = cursor++; k < count; k = cursor++) {
-        found[k] = sieve.sieve_chunk(first + k, work[k]);
-      }
-    };
-    const int n_threads = std::min<int>(options.threads, static_cast<int>(count));
-    std::vector<std::thread> pool;
-    for (int i = 1; i < n_threads; ++i) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
+    parallel_for(count, options.threads, [&](std::size_t k, int) {
+      found[k] = sieve.sieve_chunk(first + static_cast<std::uint32_t>(k), work[k]);
+    });
     // Charged and merged in chunk order: identical for any number of threads.
     for (std::uint32_t k = 0; k < count; ++k) {
       if (meter) {
@@ -619,17 +582,19 @@ void IndexCalculusTable::save(const std::filesystem::path& path) const {
   }
   std::string body = out.str();
   body += "checksum " + hex64(fnv1a(body)) + "\n";
-  write_atomically(path, body);
+  write_file_atomically(path, body);
 }
 
 IndexCalculusTable IndexCalculusTable::load(const std::filesystem::path& path, const Group& group,
                                             const BigInt& g) {
   const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(fmt::format("cannot open precomputation file '{}'", name));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  std::string text;
+  try {
+    text = read_file(path);  // regular files only: a FIFO would block forever
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(
+        fmt::format("cannot open precomputation file '{}' ({})", name, e.what()));
+  }
   auto corrupt = [&](const std::string& why) {
     return std::invalid_argument(
         fmt::format("precomputation file '{}' is corrupt or not a pqrl table ({})", name, why));

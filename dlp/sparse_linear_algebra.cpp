@@ -1,5 +1,7 @@
 #include "pqrl/dlp/sparse_linear_algebra.hpp"
 
+#include "pqrl/core/parallel.hpp"
+
 #include <NTL/ZZ_pX.h>
 #include <NTL/vec_ZZ_p.h>
 
@@ -8,7 +10,6 @@
 #include <queue>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "pqrl/core/int128.hpp"
 #include "pqrl/core/random.hpp"
@@ -263,15 +264,13 @@ void parallel_ranges(std::uint32_t n, int threads, const Body& body) {
     body(0U, n);
     return;
   }
-  std::vector<std::thread> pool;
-  const std::uint32_t step = (n + threads - 1) / threads;
-  for (int t = 1; t < threads; ++t) {
-    const std::uint32_t lo = std::min(n, step * t);
+  const std::uint32_t step =
+      (n + static_cast<std::uint32_t>(threads) - 1) / static_cast<std::uint32_t>(threads);
+  parallel_for(static_cast<std::size_t>(threads), threads, [&](std::size_t t, int) {
+    const std::uint32_t lo = std::min(n, step * static_cast<std::uint32_t>(t));
     const std::uint32_t hi = std::min(n, lo + step);
-    pool.emplace_back([&body, lo, hi] { body(lo, hi); });
-  }
-  body(0U, std::min(n, step));
-  for (auto& th : pool) th.join();
+    if (lo < hi) body(lo, hi);
+  });
 }
 
 template <class F>
