@@ -141,7 +141,7 @@ namespace {
 [[noreturn]] void not_an_integer(std::string_view context, std::string_view path,
                                  const nlohmann::json& j, const std::string& range) {
   json_fail(context,
-            fmt::format("field '{}' = {} is not an integer in {}", path, json_excerpt(j), range));
+            fmt::format("field '{}' is not an integer in {}: {}", path, range, json_excerpt(j)));
 }
 }  // namespace
 
@@ -179,7 +179,12 @@ std::uint64_t json_unsigned(const nlohmann::json& j, std::string_view context,
     if (u > high) not_an_integer(context, path, j, range);
     return u;
   }
-  if (j.is_number_integer()) not_an_integer(context, path, j, range);  // negative
+  if (j.is_number_integer()) {
+    // Built in code (not parsed), a non-negative int is stored signed.
+    const std::int64_t i = j.get<std::int64_t>();
+    if (i < 0 || static_cast<std::uint64_t>(i) > high) not_an_integer(context, path, j, range);
+    return static_cast<std::uint64_t>(i);
+  }
   if (j.is_number_float()) {
     const double d = j.get<double>();
     if (!(std::trunc(d) == d) || !(d >= 0.0 && d < 18446744073709551616.0)) {

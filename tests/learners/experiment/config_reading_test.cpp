@@ -60,7 +60,9 @@ TEST(ConfigReading, NumbersAreNeverNarrowed) {
   EXPECT_THAT(steps, HasSubstr("config: field 'sl.train_steps' is not an integer"));
   expect_plain(steps);
   EXPECT_THAT(refusal(R"({"seeds": 2.5})"), HasSubstr("field 'seeds' is not an integer"));
-  EXPECT_THAT(refusal(R"({"bits": [8, 16.5]})"), HasSubstr("field 'bits[1]' = 16.5"));
+  EXPECT_THAT(refusal(R"({"bits": [8, 16.5]})"),
+              HasSubstr("field 'bits[1]' is not an integer in [-9223372036854775808, "
+                        "9223372036854775807]: 16.5"));
   EXPECT_THAT(refusal(R"({"dnn": {"hidden": [16, -1e10]}})"), HasSubstr("field 'dnn.hidden[1]'"));
   EXPECT_THAT(refusal(R"({"primes": {"sl": 1}})"),
               HasSubstr("field 'primes.sl' has the wrong type: expected a string, not 1"));
