@@ -1,22 +1,22 @@
 #pragma once
 /// \file
-/// Gymnasium's environment contract in C++, for environments whose observations
-/// are real vectors (classic control, the PQC-generated tasks, CognitiveRadio).
-/// The DLP environments observe big integers and have their own interface
-/// (envs/dlp_env.hpp).
+/// The real-vector instance of the environment contract (envs/basic_env.hpp):
+/// envs::Env = BasicEnv<Eigen::VectorXd>, for classic control, the PQC-generated tasks
+/// and CognitiveRadio. The DLP environments observe big integers and are the other
+/// instance (envs/dlp/dlp_env.hpp). What a real-vector environment states beyond the
+/// contract: its observation box and, where it has one, its internal state.
 ///
-/// Contract: reset(seed) returns the first observation; reset() continues the
-/// environment's own seeded stream; step(action) returns {observation, reward,
-/// terminated, truncated}; step before any reset, or after terminated/truncated,
-/// throws std::logic_error; an action outside [0, num_actions()) throws
-/// std::out_of_range naming it. Time limits are the TimeLimit wrapper, which sets
-/// `truncated`; no environment folds a time limit into `terminated`.
+/// Time limits are the TimeLimit wrapper, which sets `truncated`; no environment folds
+/// a time limit into `terminated`.
 
 #include <Eigen/Core>
 
 #include <cstdint>
 #include <memory>
 #include <string>
+
+#include "pqrl/envs/basic_env.hpp"
+#include "pqrl/envs/wrappers.hpp"
 
 namespace pqrl::envs {
 
@@ -28,35 +28,16 @@ struct BoxSpace {
   Eigen::Index dim() const { return low.size(); }
 };
 
-/// What one step returns. `observation` holds Gymnasium's float32 observation
-/// widened to double (so it compares equal to what Gymnasium prints).
-struct StepResult {
-  Eigen::VectorXd observation;
-  double reward = 0.0;
-  bool terminated = false;
-  bool truncated = false;
-  bool done() const { return terminated || truncated; }
-};
-
-/// Abstract environment with a discrete action space {0, …, num_actions()-1}.
-class Env {
+/// What real-vector environments state beyond the common contract.
+template <>
+class EnvProperties<Eigen::VectorXd> : public EnvBase {
  public:
-  virtual ~Env() = default;
+  /// The environment type, so that a class deriving from envs::Env can keep naming
+  /// it `Env` unqualified (as it could when Env was a class of its own).
+  using Env = BasicEnv<Eigen::VectorXd>;
 
-  /// Registry id, e.g. "CartPole-v1".
-  virtual std::string id() const = 0;
-  /// Reseeds the environment's generator with `seed` and starts an episode.
-  virtual Eigen::VectorXd reset(std::uint64_t seed) = 0;
-  /// Starts an episode, continuing the generator of the last reset(seed).
-  virtual Eigen::VectorXd reset() = 0;
-  /// Applies `action`; see the file comment for the errors it throws.
-  virtual StepResult step(int action) = 0;
-  /// Number of discrete actions.
-  virtual int num_actions() const = 0;
   /// Bounds of the observation.
   virtual BoxSpace observation_space() const = 0;
-  /// Independent copy with the same configuration and current state.
-  virtual std::unique_ptr<Env> clone() const = 0;
 
   /// The environment's internal state (float64; e.g. CartPole's (x, ẋ, θ, θ̇)),
   /// from which the observation is computed. Environments that expose no state
@@ -69,36 +50,35 @@ class Env {
   virtual Eigen::VectorXd set_state(const Eigen::VectorXd& state);
 };
 
-/// Wrapper that ends episodes after `max_steps` steps by setting `truncated`
-/// (on the step whose count reaches the limit; `terminated` may be true on the
-/// same step), as Gymnasium's TimeLimit does.
-class TimeLimit final : public Env {
+/// Abstract environment with real-vector observations and a discrete action space.
+using Env = BasicEnv<Eigen::VectorXd>;
+
+/// What one step of an Env returns. `observation` holds Gymnasium's float32
+/// observation widened to double (so it compares equal to what Gymnasium prints).
+using StepResult = Step<Eigen::VectorXd>;
+
+/// Wrappers of real-vector environments forward the box and the state accessors;
+/// set_state starts an episode (the wrapper's count restarts).
+template <>
+class ForwardingEnv<Eigen::VectorXd> : public WrapperBase<Eigen::VectorXd> {
  public:
-  /// Throws std::invalid_argument when env is null or max_steps < 1.
-  TimeLimit(std::unique_ptr<Env> env, int max_steps);
-
-  std::string id() const override { return env_->id(); }
-  Eigen::VectorXd reset(std::uint64_t seed) override;
-  Eigen::VectorXd reset() override;
-  StepResult step(int action) override;
-  int num_actions() const override { return env_->num_actions(); }
-  BoxSpace observation_space() const override { return env_->observation_space(); }
-  std::unique_ptr<Env> clone() const override;
+  BoxSpace observation_space() const override { return inner().observation_space(); }
   /// The wrapped environment's state.
-  Eigen::VectorXd state() const override { return env_->state(); }
-  /// Sets the wrapped environment's state and starts counting steps from 0.
-  Eigen::VectorXd set_state(const Eigen::VectorXd& state) override;
+  Eigen::VectorXd state() const override { return inner().state(); }
+  /// Sets the wrapped environment's state; the wrapper treats it as an episode start.
+  Eigen::VectorXd set_state(const Eigen::VectorXd& state) override {
+    Eigen::VectorXd first = wrapped().set_state(state);
+    on_start(first);
+    return first;
+  }
 
-  /// The wrapped environment (for its state accessors).
-  const Env& inner() const { return *env_; }
-  int max_steps() const { return max_steps_; }
-  int elapsed_steps() const { return elapsed_; }
-
- private:
-  std::unique_ptr<Env> env_;
-  int max_steps_;
-  int elapsed_ = 0;
-  bool done_ = true;
+ protected:
+  using WrapperBase<Eigen::VectorXd>::WrapperBase;
 };
+
+/// Gymnasium's TimeLimit for real-vector environments (envs/wrappers.hpp).
+using TimeLimit = BasicTimeLimit<Eigen::VectorXd>;
+/// A step budget for real-vector environments (envs/wrappers.hpp).
+using StepBudget = BasicStepBudget<Eigen::VectorXd>;
 
 }  // namespace pqrl::envs

@@ -22,6 +22,7 @@
 /// agents the answer.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -49,7 +50,11 @@ class CliffwalkDlp final : public ConceptEnv {
   /// s ∉ [0, p−2], δ or γ ∉ [0, 1], or horizon < 1 (naming the value).
   CliffwalkDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, CliffwalkDlpConfig config = {});
 
-  std::string id() const override { return "Cliffwalk-DLP"; }
+  /// "Cliffwalk-DLP-v0".
+  std::string id() const override { return std::string(dlp_kind_id(kind())); }
+  DlpKind kind() const override { return DlpKind::cliffwalk; }
+  /// A copy with the same instance, state, generator and log record.
+  std::unique_ptr<DlpEnv> clone() const override { return std::make_unique<CliffwalkDlp>(*this); }
   double gamma() const override { return config_.gamma; }
   double slip_probability() const { return config_.delta; }
   const CliffwalkDlpConfig& config() const { return config_; }

@@ -16,6 +16,7 @@
 /// Observations: training states {x_j, f_s(x_j)}, the test state {x_k, 0}, limbo {0, 0}.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,13 @@ class DeterministicDlp final : public ConceptEnv {
   DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s,
                    DeterministicDlpConfig config = {});
 
-  std::string id() const override { return "Deterministic-DLP"; }
+  /// "Deterministic-DLP-v0".
+  std::string id() const override { return std::string(dlp_kind_id(kind())); }
+  DlpKind kind() const override { return DlpKind::deterministic; }
+  /// A copy with the same instance, state, generator and log record.
+  std::unique_ptr<DlpEnv> clone() const override {
+    return std::make_unique<DeterministicDlp>(*this);
+  }
   double gamma() const override { return 1.0; }
   int k() const { return config_.k; }
 

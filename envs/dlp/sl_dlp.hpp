@@ -8,6 +8,7 @@
 /// discount γ. V_π(s0) = (1−γ^H)/(1−γ)·(2 Acc_π − 1) (H·(2 Acc − 1) for γ = 1).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "pqrl/core/random.hpp"
@@ -31,7 +32,11 @@ class SlDlp final : public ConceptEnv {
   /// s ∉ [0, p−2], γ ∉ [0, 1] or horizon < 1 (naming the value).
   SlDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s, SlDlpConfig config = {});
 
-  std::string id() const override { return "SL-DLP"; }
+  /// "SL-DLP-v0".
+  std::string id() const override { return std::string(dlp_kind_id(kind())); }
+  DlpKind kind() const override { return DlpKind::sl; }
+  /// A copy with the same instance, state, generator and log record.
+  std::unique_ptr<DlpEnv> clone() const override { return std::make_unique<SlDlp>(*this); }
   double gamma() const override { return config_.gamma; }
   int horizon() const { return config_.horizon; }
 

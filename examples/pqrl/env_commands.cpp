@@ -1,4 +1,5 @@
-// env command group: list the registered environments, replay actions from a given state.
+// env command group: list the registered environments (real-vector and DLP), replay
+// actions from a given state (real-vector) or from a seeded reset (DLP).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <optional>
 
 #include "examples/pqrl/cli.hpp"
+#include "pqrl/dlp/bigint.hpp"
 #include "pqrl/envs/registry.hpp"
 
 namespace pqrl::cli {
@@ -21,6 +23,12 @@ struct EnvFlags {
   double margin = 0.1;
   std::uint64_t pqc_seed = 0;
   int path_length = 20;
+  long bits = envs::EnvOptions{}.bits;
+  std::string prime;
+  std::optional<double> gamma;
+  double delta = envs::EnvOptions{}.delta;
+  int horizon = envs::EnvOptions{}.horizon;
+  int k = envs::EnvOptions{}.k;
 
   envs::EnvOptions options() const {
     envs::EnvOptions o;
@@ -31,6 +39,12 @@ struct EnvFlags {
     o.margin = margin;
     o.pqc_seed = pqc_seed;
     o.path_length = path_length;
+    o.bits = bits;
+    if (!prime.empty()) o.prime = envs::parse_prime_family(prime);
+    o.gamma = gamma;
+    o.delta = delta;
+    o.horizon = horizon;
+    o.k = k;
     return o;
   }
 };
@@ -48,6 +62,51 @@ void add_env_flags(CLI::App* command, EnvFlags& flags) {
   command->add_option("--pqc-seed", flags.pqc_seed,
                       "SL-PQC / Cliffwalk-PQC: seed of the generating PQC");
   command->add_option("--path-length", flags.path_length, "Cliffwalk-PQC: states on the path");
+  command->add_option("--bits", flags.bits, "DLP environments: bit length of p");
+  command->add_option("--prime", flags.prime,
+                      "DLP environments: prime family safe, smooth or any (default: safe, "
+                      "Cliffwalk-DLP-v0 smooth)");
+  command->add_option("--gamma", flags.gamma, "SL-DLP-v0 / Cliffwalk-DLP-v0: discount");
+  command->add_option("--delta", flags.delta, "Cliffwalk-DLP-v0: slip probability");
+  command->add_option("--horizon", flags.horizon, "SL-DLP-v0: episode length H");
+  command->add_option("--k", flags.k, "Deterministic-DLP-v0: training states on the chain");
+}
+
+bool is_dlp_id(const std::string& id) {
+  for (const auto& dlp_id : envs::dlp_env_ids()) {
+    if (id == dlp_id) return true;
+  }
+  return false;
+}
+
+// One DLP observation as JSON: x in decimal (any size), the label only where shown.
+nlohmann::ordered_json dlp_line(std::size_t t, const envs::DlpObservation& observation) {
+  nlohmann::ordered_json line = {{"t", t}, {"x", dlp::to_string(observation.x)}};
+  if (observation.label != 0) line["label"] = observation.label;
+  return line;
+}
+
+void replay_dlp(const std::string& id, std::optional<std::uint64_t> seed,
+                const std::vector<long long>& actions, const envs::EnvOptions& options_in) {
+  envs::EnvOptions options = options_in;
+  options.instance_seed = seed.value_or(0);
+  auto environment = envs::make_dlp(id, options);
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    if (actions[i] < 0 || actions[i] >= environment->num_actions()) {
+      throw std::out_of_range(fmt::format("--actions: action {} (item {}) outside [0, {}) for {}",
+                                          actions[i], i, environment->num_actions(), id));
+    }
+  }
+  std::cout << dlp_line(0, environment->reset(options.instance_seed)).dump() << '\n';
+  for (std::size_t t = 0; t < actions.size(); ++t) {
+    const auto result = environment->step(static_cast<int>(actions[t]));
+    nlohmann::ordered_json line = dlp_line(t + 1, result.observation);
+    line["reward"] = result.reward;
+    line["terminated"] = result.terminated;
+    line["truncated"] = result.truncated;
+    std::cout << line.dump() << '\n';
+    if (result.done()) break;
+  }
 }
 
 nlohmann::ordered_json to_json(const Eigen::VectorXd& v) {
@@ -60,13 +119,23 @@ void add_env_commands(CLI::App& app) {
   auto* env = app.add_subcommand("env", "Environments: list them, replay actions from a state");
   env->require_subcommand(1);
 
-  auto* list = env->add_subcommand("list", "Print the environment ids (one per line)");
+  auto* list = env->add_subcommand(
+      "list",
+      "Print the environment ids, one per line; DLP environments follow with their options "
+      "(name=default)");
   auto list_json = std::make_shared<bool>(false);
   list->add_flag("--json", *list_json,
-                 "print one JSON object with each id's dimensions and time limit");
+                 "print one JSON object: \"envs\" (each id's dimensions and time limit) and "
+                 "\"dlp_envs\" (each id's kind and options with their defaults)");
   list->callback([list_json] {
     if (!*list_json) {
       for (const auto& id : envs::env_ids()) std::cout << id << '\n';
+      for (const auto& id : envs::dlp_env_ids()) {
+        std::cout << id;
+        for (const auto& option : envs::dlp_env_options(id))
+          std::cout << ' ' << option.name << '=' << option.default_value;
+        std::cout << '\n';
+      }
       return;
     }
     nlohmann::json entries = nlohmann::json::array();
@@ -77,15 +146,29 @@ void add_env_commands(CLI::App& app) {
                          {"num_actions", made->num_actions()},
                          {"max_steps", envs::standard_time_limit(id)}});
     }
-    print_json({{"envs", entries}});
+    nlohmann::json dlp_entries = nlohmann::json::array();
+    for (const auto& id : envs::dlp_env_ids()) {
+      nlohmann::ordered_json options = nlohmann::ordered_json::object();
+      for (const auto& option : envs::dlp_env_options(id)) {
+        options[option.name] = option.numeric ? nlohmann::ordered_json::parse(option.default_value)
+                                              : nlohmann::ordered_json(option.default_value);
+      }
+      dlp_entries.push_back({{"id", id},
+                             {"kind", envs::dlp_kind_name(envs::parse_dlp_kind(id))},
+                             {"num_actions", 2},
+                             {"options", options}});
+    }
+    print_json({{"envs", entries}, {"dlp_envs", dlp_entries}});
   });
 
-  auto* replay = env->add_subcommand("replay",
-                                     "Set the state, apply the actions, print one JSON object per "
-                                     "step: {\"t\": action index from 0, \"obs\", "
-                                     "\"state\" (after the step), \"reward\", \"terminated\", "
-                                     "\"truncated\"}; stops after the step that ends "
-                                     "the episode");
+  auto* replay = env->add_subcommand(
+      "replay",
+      "Set the state, apply the actions, print one JSON object per step: {\"t\": action "
+      "index from 0, \"obs\", \"state\" (after the step), \"reward\", \"terminated\", "
+      "\"truncated\"}; stops after the step that ends the episode. DLP environments start "
+      "from reset(--seed) of the instance of --seed: first {\"t\": 0, \"x\"[, \"label\"]} "
+      "after the reset, then {\"t\": 1.., \"x\"[, \"label\"], \"reward\", \"terminated\", "
+      "\"truncated\"} per action (x in decimal, label only where shown)");
   struct ReplayArgs {
     std::string id;
     std::string state;
@@ -98,12 +181,22 @@ void add_env_commands(CLI::App& app) {
   replay->add_option(
       "--state", args->state,
       "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
-  replay->add_option("--seed", args->seed, "without --state: start from reset(seed)");
+  replay->add_option("--seed", args->seed,
+                     "without --state: start from reset(seed); DLP environments: also the "
+                     "instance seed (default 0)");
   replay->add_option("--actions", args->actions, "comma-separated actions a0,a1,...")->required();
   add_env_flags(replay, args->flags);
   replay->callback([args] {
-    auto environment = envs::make(args->id, args->flags.options());
     const auto raw_actions = parse_int_list(args->actions, "--actions");
+    if (is_dlp_id(args->id)) {
+      if (!args->state.empty()) {
+        throw UsageError(fmt::format(
+            "env replay: {} starts from a seeded reset (--seed), not from --state", args->id));
+      }
+      replay_dlp(args->id, args->seed, raw_actions, args->flags.options());
+      return;
+    }
+    auto environment = envs::make(args->id, args->flags.options());
     std::vector<int> actions;
     for (std::size_t i = 0; i < raw_actions.size(); ++i) {
       if (raw_actions[i] < 0 || raw_actions[i] >= environment->num_actions()) {

@@ -148,7 +148,9 @@ void add_separation_commands(CLI::App& app) {
   sep->add_option("--config", o->config_file,
                   "JSON config file (fields left out take the defaults)");
   sep->add_option("--bits", o->bits, "bit sizes of p, e.g. 8,16,32,64,128");
-  sep->add_option("--envs", o->envs, "environments: sl,cliffwalk,deterministic");
+  sep->add_option("--envs", o->envs,
+                  "environments: SL-DLP-v0,Cliffwalk-DLP-v0,Deterministic-DLP-v0 (or their short "
+                  "names sl,cliffwalk,deterministic)");
   sep->add_option("--agents", o->agents,
                   "agents: quantum,dlp-solver,random,tabular,nearest-neighbour,linear,dnn");
   sep->add_option("--seeds", o->seeds, "seeds (instances) per bits x env x agent");

@@ -23,24 +23,20 @@
 
 namespace pqrl::learners::agents {
 
-/// The three DLP environments of Theorem 1, recognised from DlpEnv::id().
-enum class EnvKind { sl, cliffwalk, deterministic };
+/// The three DLP environments of Theorem 1: the environments' own typed kind.
+using EnvKind = envs::DlpKind;
 
-/// Kind of `env` from its id ("SL-DLP", "Cliffwalk-DLP", "Deterministic-DLP");
-/// throws std::invalid_argument naming an unknown id.
-EnvKind env_kind(const envs::DlpEnv& env);
+/// Kind of `env`: env.kind(), the environment's typed property.
+inline EnvKind env_kind(const envs::DlpEnv& env) { return env.kind(); }
 /// Short name of a kind: "sl", "cliffwalk", "deterministic".
-std::string_view env_kind_name(EnvKind kind);
-/// Kind from its short name; throws std::invalid_argument naming the text.
-EnvKind parse_env_kind(std::string_view name);
+inline std::string_view env_kind_name(EnvKind kind) { return envs::dlp_kind_name(kind); }
+/// Kind from its registry id ("SL-DLP-v0", …) or short name ("sl", …); throws
+/// std::invalid_argument naming anything else.
+inline EnvKind parse_env_kind(std::string_view name) { return envs::parse_dlp_kind(name); }
 
-/// The label of the state on which `action` was taken, as a classical agent infers
-/// it from the reward alone (Lemma 4's argument): SL-DLP rewards +1/−1 for a
-/// right/wrong label; Cliffwalk-DLP rewards 0/−1; Deterministic-DLP's test state
-/// rewards +1/0 (its training states show the label and reward nothing: nullopt).
-/// Throws std::out_of_range for a bad action, std::invalid_argument for a reward
-/// the environment cannot give.
-std::optional<int> label_from_reward(EnvKind kind, int action, double reward, bool labelled_state);
+/// The label a classical agent infers from the reward of `action` in an environment
+/// of a kind: envs::label_from_reward, the environments' own reward meaning.
+using envs::label_from_reward;
 
 /// Interface of every agent of the experiment.
 class Agent {
@@ -50,10 +46,15 @@ class Agent {
   /// Registry name, e.g. "quantum", "random", "tabular".
   virtual std::string name() const = 0;
 
-  /// Interaction phase: the agent may reset and step `env` for at most
-  /// `step_budget` steps in total (resets are free; BudgetedEnv enforces the cap),
-  /// drawing its own randomness from `rng`.
+  /// Interaction phase: the agent may reset and step `env`, or copies of it
+  /// (env.clone()), for at most `step_budget` steps in total (resets are free;
+  /// BudgetedEnv enforces the cap on `env`), drawing its own randomness from `rng`.
   virtual void learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) = 0;
+
+  /// Steps the last learn() took on copies of its environment, which a budget
+  /// wrapper around the environment cannot see (the DNN agent trains on a copy); 0
+  /// for agents that step the environment they are given.
+  virtual std::uint64_t steps_on_copies() const { return 0; }
 
   /// Start of an evaluation episode: agents whose action depends on the episode's
   /// history (Deterministic-DLP) forget the previous episode's observations.
@@ -77,40 +78,17 @@ class Agent {
   virtual nlohmann::json describe() const { return nlohmann::json::object(); }
 };
 
-/// A DlpEnv that forwards to another one and counts steps, throwing
-/// std::logic_error on the step beyond its budget, so that an agent's learn() can
-/// not exceed the interaction it was given. It does not forward the environment's
-/// record of logs (its recorded_log answers nullopt): a quantum agent's simulation
-/// oracle is attached to the real environment when the agent is made, so the
-/// oracle stays the record's only reader.
-class BudgetedEnv final : public envs::DlpEnv {
+/// The step budget of an agent's learn(): an envs::DlpStepBudget that borrows the
+/// environment and refuses (std::logic_error) the step beyond its budget, so that an
+/// agent can not exceed the interaction it was given. Like every wrapper it does not
+/// forward the environment's record of logs (an oracle attached to it finds nothing):
+/// a quantum agent's simulation oracle is attached to the real environment when the
+/// agent is made, so the oracle stays the record's only reader.
+class BudgetedEnv final : public envs::DlpStepBudget {
  public:
   /// Wraps `env` (not owned; must outlive this object) with a cap of `budget` steps.
-  BudgetedEnv(envs::DlpEnv& env, std::uint64_t budget) : env_(env), budget_(budget) {}
-
-  std::string id() const override { return env_.id(); }
-  const dlp::BigInt& p() const override { return env_.p(); }
-  const dlp::BigInt& g() const override { return env_.g(); }
-  double gamma() const override { return env_.gamma(); }
-  envs::DlpObservation reset(std::uint64_t seed) override { return env_.reset(seed); }
-  envs::DlpObservation reset() override { return env_.reset(); }
-  /// Forwards the step; throws std::logic_error once the budget is spent.
-  envs::DlpStepResult step(int action) override;
-
-  /// Steps taken so far.
-  std::uint64_t steps() const { return steps_; }
-  /// Steps still allowed.
-  std::uint64_t remaining() const { return budget_ - steps_; }
-  /// The wrapped environment.
-  envs::DlpEnv& inner() const { return env_; }
-
- protected:
-  std::optional<dlp::BigInt> recorded_log(const dlp::BigInt& x) const override;
-
- private:
-  envs::DlpEnv& env_;
-  std::uint64_t budget_;
-  std::uint64_t steps_ = 0;
+  BudgetedEnv(envs::DlpEnv& env, std::uint64_t budget)
+      : envs::DlpStepBudget(env, budget, envs::BudgetEnd::refuse) {}
 };
 
 /// One labelled example, as an agent inferred it from the environment.

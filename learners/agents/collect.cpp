@@ -6,7 +6,6 @@ namespace pqrl::learners::agents {
 
 std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint64_t step_budget,
                                                    Rng& rng, const CollectOptions& options) {
-  const EnvKind kind = env_kind(env);
   std::vector<LabelledState> examples;
   std::set<dlp::BigInt> seen;
   auto full = [&] { return options.max_examples != 0 && examples.size() >= options.max_examples; };
@@ -29,7 +28,7 @@ std::vector<LabelledState> collect_labelled_states(envs::DlpEnv& env, std::uint6
       if (labelled) {
         add(observation.x, observation.label);
       } else if (observation.x != 0) {  // x = 0 is Deterministic-DLP's limbo: nothing to learn
-        if (auto label = label_from_reward(kind, action, result.reward, false))
+        if (auto label = env.label_from_reward(action, result.reward, false))
           add(observation.x, *label);
       }
       done = result.done() || options.first_step_only;

@@ -76,7 +76,7 @@ void DlpSolverAgent::fit(const std::vector<LabelledState>& examples) {
 }
 
 void DlpSolverAgent::learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) {
-  const EnvKind kind = env_kind(env);
+  const EnvKind kind = env.kind();
   deterministic_ = kind == EnvKind::deterministic;
   if (deterministic_) return;
   CollectOptions options;

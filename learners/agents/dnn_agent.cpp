@@ -2,6 +2,9 @@
 
 #include <NTL/ZZ.h>
 
+#include <algorithm>
+
+#include "pqrl/envs/observation_transform.hpp"
 #include "pqrl/learners/agents/classical_baselines.hpp"
 #include "pqrl/learners/rl/reinforce.hpp"
 
@@ -14,49 +17,16 @@ Eigen::VectorXd encode_observation(const envs::DlpObservation& observation, long
   return s;
 }
 
-DlpBitsEnv::DlpBitsEnv(envs::DlpEnv& env, std::uint64_t budget)
-    : shared_(std::make_shared<Shared>(Shared{&env, budget})), num_bits_(NTL::NumBits(env.p())) {}
-
-std::string DlpBitsEnv::id() const { return shared_->env->id() + "/bits"; }
-
-Eigen::VectorXd DlpBitsEnv::reset(std::uint64_t seed) {
-  last_ = shared_->env->reset(seed);
-  return encode_observation(last_, num_bits_);
-}
-
-Eigen::VectorXd DlpBitsEnv::reset() {
-  last_ = shared_->env->reset();
-  return encode_observation(last_, num_bits_);
-}
-
-envs::StepResult DlpBitsEnv::step(int action) {
-  envs::StepResult result;
-  if (shared_->steps >= shared_->budget) {
-    // Budget spent: end the episode here without touching the DLP environment.
-    result.observation = encode_observation(last_, num_bits_);
-    result.terminated = true;
-    return result;
-  }
-  ++shared_->steps;
-  const envs::DlpStepResult r = shared_->env->step(action);
-  last_ = r.observation;
-  result.observation = encode_observation(last_, num_bits_);
-  result.reward = r.reward;
-  result.terminated = r.terminated;
-  result.truncated = r.truncated;
-  return result;
-}
-
-envs::BoxSpace DlpBitsEnv::observation_space() const {
-  return {Eigen::VectorXd::Constant(num_bits_ + 1, -1.0),
-          Eigen::VectorXd::Constant(num_bits_ + 1, 1.0)};
-}
-
-std::unique_ptr<envs::Env> DlpBitsEnv::clone() const {
-  auto copy = std::unique_ptr<DlpBitsEnv>(new DlpBitsEnv(shared_));
-  copy->num_bits_ = num_bits_;
-  copy->last_ = last_;
-  return copy;
+std::unique_ptr<envs::Env> dnn_training_env(const envs::DlpEnv& env, std::uint64_t budget) {
+  const long num_bits = NTL::NumBits(env.p());
+  auto budgeted =
+      std::make_unique<envs::DlpStepBudget>(env.clone(), budget, envs::BudgetEnd::truncate);
+  return std::make_unique<envs::ObservationTransform<envs::DlpObservation>>(
+      std::move(budgeted),
+      [num_bits](const envs::DlpObservation& o) { return encode_observation(o, num_bits); },
+      envs::BoxSpace{Eigen::VectorXd::Constant(num_bits + 1, -1.0),
+                     Eigen::VectorXd::Constant(num_bits + 1, 1.0)},
+      "bits");
 }
 
 void DnnAgent::learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) {
@@ -66,11 +36,12 @@ void DnnAgent::learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) {
   shape.hidden = config_.hidden;
   Rng init(config_.seed);
   policies::DnnPolicy policy(shape, init);
+  steps_used_ = 0;
   if (step_budget == 0) {
     policy_ = policy.clone();
     return;
   }
-  DlpBitsEnv bits_env(env, step_budget);
+  const auto bits_env = dnn_training_env(env, step_budget);
   rl::TrainerConfig trainer_config;
   trainer_config.episodes = static_cast<long>(step_budget);  // each episode takes ≥ 1 step
   trainer_config.batch_size = config_.batch_size;
@@ -79,13 +50,21 @@ void DnnAgent::learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) {
   trainer_config.seed = rng();
   trainer_config.threads = 1;
   trainer_config.max_episode_steps = 1000;
-  rl::ReinforceTrainer trainer(bits_env, policy, trainer_config);
-  // The trainer's clone shares the step counter; stop at the first batch boundary
-  // after the budget is spent.
+  rl::ReinforceTrainer trainer(*bits_env, policy, trainer_config);
+  // The trainer steps its own copy of bits_env. Every step it takes is one of the
+  // curve's episode lengths, and it takes one beyond the budget (the truncating step)
+  // only once the budget is spent; so the budget is spent exactly when the lengths
+  // sum to at least step_budget, and the steps taken on the DLP environment are
+  // min(step_budget, that sum). Stop at the first batch boundary after that.
+  std::uint64_t lengths = 0;
+  std::size_t counted = 0;
   while (!trainer.finished()) {
     trainer.train_batch();
-    if (bits_env.steps() >= step_budget) break;
+    for (; counted < trainer.curve().size(); ++counted)
+      lengths += static_cast<std::uint64_t>(trainer.curve()[counted].length);
+    if (lengths >= step_budget) break;
   }
+  steps_used_ = std::min(lengths, step_budget);
   episodes_ = trainer.episodes_done();
   last_mean_return_ = trainer.curve().empty() ? 0.0 : trainer.curve().back().mean_last_10;
   policy_ = trainer.policy().clone();

@@ -21,36 +21,12 @@ namespace pqrl::learners::agents {
 /// The observation encoding: ±1 bits of x (num_bits entries), then the label.
 Eigen::VectorXd encode_observation(const envs::DlpObservation& observation, long num_bits);
 
-/// A DlpEnv seen as a real-vector envs::Env (observations encode_observation'd), with
-/// a step budget shared by all its clones: once spent, episodes end (terminated,
-/// reward 0) without stepping the DLP environment. Clones share the DLP environment,
-/// so use one worker thread.
-class DlpBitsEnv final : public envs::Env {
- public:
-  /// Wraps `env` (not owned; must outlive every clone) with `budget` steps.
-  DlpBitsEnv(envs::DlpEnv& env, std::uint64_t budget);
-  std::string id() const override;
-  Eigen::VectorXd reset(std::uint64_t seed) override;
-  Eigen::VectorXd reset() override;
-  envs::StepResult step(int action) override;
-  int num_actions() const override { return 2; }
-  envs::BoxSpace observation_space() const override;
-  std::unique_ptr<envs::Env> clone() const override;
-  /// Steps taken on the DLP environment so far (by this object and its clones).
-  std::uint64_t steps() const { return shared_->steps; }
-  std::uint64_t budget() const { return shared_->budget; }
-
- private:
-  struct Shared {
-    envs::DlpEnv* env;
-    std::uint64_t budget;
-    std::uint64_t steps = 0;
-  };
-  explicit DlpBitsEnv(std::shared_ptr<Shared> shared) : shared_(std::move(shared)) {}
-  std::shared_ptr<Shared> shared_;
-  long num_bits_ = 1;
-  envs::DlpObservation last_;
-};
+/// What the DNN agent trains on: a copy of `env` in a step budget of `budget` steps
+/// (BudgetEnd::truncate: the step attempted once it is spent ends the episode,
+/// `truncated`, reward 0, without stepping the DLP environment), seen through
+/// encode_observation (an envs::ObservationTransform, id "<env id>/bits"). Every
+/// clone is an independent copy: it copies the DLP environment and the count.
+std::unique_ptr<envs::Env> dnn_training_env(const envs::DlpEnv& env, std::uint64_t budget);
 
 /// Settings of DnnAgent.
 struct DnnAgentConfig {
@@ -72,12 +48,15 @@ class DnnAgent final : public Agent {
   int act(const envs::DlpObservation& observation, Rng& rng) override;
   std::optional<double> probability_plus_one(const envs::DlpObservation& observation) override;
   nlohmann::json describe() const override;
+  /// The steps the last learn() took on its training copy of the environment.
+  std::uint64_t steps_on_copies() const override { return steps_used_; }
 
  private:
   DnnAgentConfig config_;
   std::unique_ptr<Policy> policy_;
   long num_bits_ = 1;
   long episodes_ = 0;
+  std::uint64_t steps_used_ = 0;
   double last_mean_return_ = 0.0;
   Eigen::VectorXd probabilities_;
 };

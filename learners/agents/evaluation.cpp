@@ -39,7 +39,7 @@ MeanCi wilson_ci95(std::uint64_t successes, std::uint64_t trials) {
 Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config,
                           Rng& rng) {
   if (config.episodes == 0) throw std::invalid_argument("evaluate_agent: episodes = 0");
-  const EnvKind kind = env_kind(env);
+  const EnvKind kind = env.kind();
   const double gamma = env.gamma();
   Evaluation evaluation;
   evaluation.returns.reserve(config.episodes);
@@ -66,7 +66,7 @@ Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfi
       ret += discount * result.reward;
       discount *= gamma;
       if (judge) {
-        const int label = *label_from_reward(kind, action, result.reward, false);
+        const int label = *env.label_from_reward(action, result.reward, false);
         ++judged;
         correct += label == envs::label_of_action(action) ? 1 : 0;
         if (plus) evaluation.judged_correct_probability.push_back(label > 0 ? *plus : 1.0 - *plus);

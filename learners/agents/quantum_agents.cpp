@@ -64,7 +64,7 @@ void QuantumAgent::train(const std::vector<LabelledState>& examples, Rng& rng) {
 }
 
 void QuantumAgent::learn(envs::DlpEnv& env, std::uint64_t step_budget, Rng& rng) {
-  const EnvKind kind = env_kind(env);
+  const EnvKind kind = env.kind();
   deterministic_ = kind == EnvKind::deterministic;
   train_seed_ = rng();
   if (deterministic_) return;  // Lemma 6: the training states come with the episode

@@ -8,11 +8,11 @@
 
 #include "pqrl/dlp/concept.hpp"
 #include "pqrl/dlp/group.hpp"
-#include "pqrl/dlp/primes.hpp"
 #include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 #include "pqrl/envs/dlp/cliffwalk_value.hpp"
 #include "pqrl/envs/dlp/deterministic_dlp.hpp"
 #include "pqrl/envs/dlp/sl_dlp.hpp"
+#include "pqrl/envs/registry.hpp"
 #include "pqrl/learners/agents/classical_baselines.hpp"
 #include "pqrl/learners/agents/dlp_solver_agent.hpp"
 #include "pqrl/learners/agents/dnn_agent.hpp"
@@ -25,9 +25,7 @@ namespace pqrl::learners::experiment {
 using dlp::BigInt;
 using nlohmann::json;
 
-std::uint64_t smoothness_bound(long bits) {
-  return std::uint64_t{1} << std::min<long>(16, bits - 3);
-}
+std::uint64_t smoothness_bound(long bits) { return envs::dlp_smoothness_bound(bits); }
 
 QuantumParameters quantum_parameters(const QuantumSettings& settings, const BigInt& order) {
   const long n = svm::bits_of_order(order);
@@ -61,15 +59,14 @@ class DefaultInstance final : public Instance {
  public:
   DefaultInstance(const ExperimentConfig& config, const CellKey& key, std::uint64_t seed)
       : config_(config), key_(key) {
-    Rng rng(seed);
     const std::string env_name(agents::env_kind_name(key.env));
     family_ = config.primes.at(env_name);
-    dlp::PrimeWithFactorization prime =
-        family_ == "safe" ? dlp::random_safe_prime(key.bits, rng)
-                          : dlp::random_smooth_prime(key.bits, smoothness_bound(key.bits), rng);
-    group_.emplace(prime.p, prime.p_minus_1);
-    g_ = group_->random_generator(rng);
-    s_ = dlp::random_below(rng, group_->order());
+    // The registry's recipe (make_dlp draws the same instance from the same seed).
+    envs::DlpInstance instance =
+        envs::draw_dlp_instance(key.bits, envs::parse_prime_family(family_), seed);
+    group_.emplace(std::move(instance.group));
+    g_ = std::move(instance.g);
+    s_ = std::move(instance.s);
     quantum_ = quantum_parameters(config.quantum, group_->order());
     chain_ = config.deterministic.chain != 0
                  ? config.deterministic.chain

@@ -104,7 +104,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     learn_seconds = seconds_since(t0);
     agent_info = agent->describe();
     agent_info["train_steps"] = train_steps;
-    agent_info["train_steps_used"] = budgeted.steps();
+    // Agents that train on copies of the environment (the DNN) count those steps themselves.
+    agent_info["train_steps_used"] = budgeted.steps() + agent->steps_on_copies();
 
     t0 = std::chrono::steady_clock::now();
     Rng eval_rng(seeds.eval);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "pqrl/dlp/bigint.hpp"
 #include "pqrl/envs/registry.hpp"
 #include "tests/examples/cli_runner.hpp"
 
@@ -35,6 +36,13 @@ TEST(EnvCommands, ListPrintsEveryId) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::string expected;
   for (const auto& id : pqrl::envs::env_ids()) expected += id + "\n";
+  // The DLP environments follow, each with its options and their defaults.
+  for (const auto& id : pqrl::envs::dlp_env_ids()) {
+    expected += id;
+    for (const auto& o : pqrl::envs::dlp_env_options(id))
+      expected += " " + o.name + "=" + o.default_value;
+    expected += "\n";
+  }
   EXPECT_EQ(r.out, expected);
   const auto j = run_pqrl("env list --json");
   ASSERT_EQ(j.exit_code, 0);
@@ -142,6 +150,81 @@ TEST(EnvCommands, BadInputIsExitTwoWithOneLineNamingTheValue) {
   expect_one_error_line(run_pqrl("env replay --env CartPole-v1 --actions 1"), "--state");
   expect_one_error_line(run_pqrl("env replay --env SL-PQC --margin 0.6 --seed 1 --actions 1"),
                         "margin 0.6");
+}
+
+TEST(EnvCommands, ListShowsTheDlpEnvironmentsWithTheirOptions) {
+  const auto r = run_pqrl("env list");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\nSL-DLP-v0 bits=32 prime=safe seed=0 gamma=1 horizon=1\n"));
+  EXPECT_THAT(r.out,
+              HasSubstr("\nCliffwalk-DLP-v0 bits=32 prime=smooth seed=0 delta=0.86 gamma=0.9\n"));
+  EXPECT_THAT(r.out, HasSubstr("\nDeterministic-DLP-v0 bits=32 prime=safe seed=0 k=64\n"));
+  const auto j = run_pqrl("env list --json");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto dlp = nlohmann::json::parse(j.out)["dlp_envs"];
+  ASSERT_EQ(dlp.size(), 3u);
+  EXPECT_EQ(dlp[1]["id"], "Cliffwalk-DLP-v0");
+  EXPECT_EQ(dlp[1]["kind"], "cliffwalk");
+  EXPECT_EQ(dlp[1]["num_actions"], 2);
+  EXPECT_EQ(dlp[1]["options"]["delta"], 0.86);
+  EXPECT_EQ(dlp[1]["options"]["prime"], "smooth");
+  EXPECT_EQ(dlp[2]["options"]["k"], 64);
+}
+
+TEST(EnvCommands, ReplaySteppsADlpEnvironmentFromItsReset) {
+  const auto r =
+      run_pqrl("env replay --env SL-DLP-v0 --bits 32 --seed 1 --horizon 3 --actions 1,0,1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(r.out.rfind("{\"t\":0,\"x\":\"", 0), 0u) << "the reset first, x in decimal";
+  EXPECT_FALSE(lines[0].contains("reward"));
+  pqrl::envs::EnvOptions options;
+  options.bits = 32;
+  options.instance_seed = 1;
+  options.horizon = 3;
+  auto env = pqrl::envs::make_dlp("SL-DLP-v0", options);
+  EXPECT_EQ(lines[0]["x"], pqrl::dlp::to_string(env->reset(1).x));
+  const int actions[] = {1, 0, 1};
+  for (std::size_t t = 1; t <= 3; ++t) {
+    const auto step = env->step(actions[t - 1]);
+    EXPECT_EQ(lines[t]["t"], t);
+    EXPECT_EQ(lines[t]["x"], pqrl::dlp::to_string(step.observation.x));
+    EXPECT_FALSE(lines[t].contains("label"));  // SL-DLP shows no label
+    EXPECT_EQ(lines[t]["reward"].get<double>(), step.reward);
+    EXPECT_EQ(lines[t]["terminated"], step.terminated);
+    EXPECT_EQ(lines[t]["truncated"], step.truncated);
+  }
+  EXPECT_EQ(lines[3]["terminated"], true);
+  // The default horizon 1 ends the episode at the first action.
+  const auto one = run_pqrl("env replay --env SL-DLP-v0 --bits 32 --seed 1 --actions 1,0,1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(lines_of(one.out).size(), 2u);
+}
+
+TEST(EnvCommands, ReplayShowsDeterministicDlpsLabelsWhereShown) {
+  const auto r = run_pqrl(
+      "env replay --env Deterministic-DLP-v0 --bits 16 --k 2 --seed 4 --actions 0,0,0,0,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 4u);              // the reset, then k + 1 = 3 steps ending the episode
+  EXPECT_TRUE(lines[0].contains("label"));  // training states x_0, x_1 show their label
+  EXPECT_TRUE(lines[1].contains("label"));
+  EXPECT_FALSE(lines[2].contains("label"));  // the test state x_k does not
+  EXPECT_EQ(lines[3]["truncated"], true);
+  EXPECT_EQ(lines[3]["terminated"], false);
+  const double reward = lines[3]["reward"].get<double>();
+  EXPECT_TRUE(reward == 1.0 ? lines[3]["x"] == lines[0]["x"] : lines[3]["x"] == "0")
+      << "a right label returns to x_0, a wrong one leads to limbo (x = 0)";
+}
+
+TEST(EnvCommands, BadDlpReplayInputIsExitTwo) {
+  expect_one_error_line(run_pqrl("env replay --env SL-DLP-v0 --state 1 --actions 0"), "--seed");
+  expect_one_error_line(run_pqrl("env replay --env SL-DLP-v0 --bits 16 --actions 0,2"), "action 2");
+  expect_one_error_line(run_pqrl("env replay --env SL-DLP-v0 --bits 16 --prime strong --actions 0"),
+                        "'strong'");
+  expect_one_error_line(run_pqrl("env replay --env Cliffwalk-DLP-v0 --delta 2 --actions 0"),
+                        "delta 2");
 }
 
 }  // namespace

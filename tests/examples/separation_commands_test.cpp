@@ -82,6 +82,21 @@ TEST_F(SeparationCli, SameSeedSameResultsBitForBitForAnyJobs) {
             a.at("cells")[0].at("instance").at("p"));
 }
 
+TEST_F(SeparationCli, EnvsAcceptsRegistryIdsAndShortNames) {
+  // The registry ids name the same environments as the short names: same cells, same table.
+  const std::string common = " --master-seed 8 --bits 8 --agents random,tabular --seeds 1";
+  const auto ids =
+      run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
+               (root_ / "ids").string() + " --envs SL-DLP-v0,Deterministic-DLP-v0" + common);
+  ASSERT_EQ(ids.exit_code, 0) << ids.err;
+  const auto names =
+      run_pqrl("separation --quiet --config " + (root_ / "config.json").string() + " --out " +
+               (root_ / "names").string() + " --envs sl,deterministic" + common);
+  ASSERT_EQ(names.exit_code, 0) << names.err;
+  EXPECT_EQ(slurp(root_ / "ids" / "table.txt"), slurp(root_ / "names" / "table.txt"));
+  EXPECT_TRUE(fs::exists(root_ / "ids" / "cells" / "b0008-deterministic-tabular-s00.json"));
+}
+
 TEST_F(SeparationCli, InterruptedRunResumesToTheSameResult) {
   run("full");
   // Stop after 5 cells, as a kill would; then tear one finished cell file and leave a

@@ -97,22 +97,35 @@ TEST(EncodeObservation, BitsThenLabel) {
   EXPECT_EQ(s[3], -1.0);
 }
 
-TEST(DlpBitsEnv, StopsAtItsBudgetWithoutSteppingTheDlpEnvironment) {
+TEST(DnnTrainingEnv, TruncatesAtItsBudgetWithoutSteppingTheDlpEnvironment) {
+  // Replaces DlpBitsEnv (whose clones shared one count and which reported the budget's
+  // end as `terminated`): clones are independent copies, and the budget truncates.
   TinyDlpEnv env({.kind = TinyKind::cliffwalk, .p = 23, .g = 5, .s = 3});
-  agents::DlpBitsEnv bits(env, 3);
-  auto clone = bits.clone();
-  clone->reset(1);
-  int steps = 0;
+  const auto bits = agents::dnn_training_env(env, 3);
+  EXPECT_EQ(bits->id(), "Cliffwalk-DLP/bits");
+  EXPECT_EQ(bits->observation_space().dim(), 6);  // 5 bits of x < 23, then the label
+  auto clone = bits->clone();
+  auto obs = clone->reset(1);
+  int real = 0;
   for (int i = 0; i < 10; ++i) {
-    auto r = clone->step(0);
-    ++steps;
-    if (r.done()) clone->reset();
+    const auto r = clone->step(0);
+    const bool cut = real == 3;
+    if (cut) {
+      // The budget is spent: the episode ends truncated, reward 0, the last observation
+      // again, and the DLP environment is not stepped.
+      EXPECT_TRUE(r.truncated);
+      EXPECT_FALSE(r.terminated);
+      EXPECT_EQ(r.reward, 0.0);
+      EXPECT_EQ(r.observation, obs);
+    } else {
+      ++real;
+    }
+    obs = r.done() ? clone->reset() : r.observation;
   }
-  EXPECT_EQ(steps, 10);
-  EXPECT_EQ(bits.steps(), 3u);  // the clone shares the count
-  auto r = clone->step(0);
-  EXPECT_TRUE(r.terminated);
-  EXPECT_EQ(r.reward, 0.0);
+  EXPECT_EQ(real, 3);
+  // The original was never stepped: its own budget is whole.
+  bits->reset(1);
+  EXPECT_FALSE(bits->step(0).truncated);
 }
 
 TEST(DnnAgent, StatesItsSoftmaxAndSpendsExactlyItsBudget) {

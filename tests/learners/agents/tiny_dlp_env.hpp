@@ -3,8 +3,11 @@
 // from the supplementary's definitions (Appendix G, Eq. 11) with brute-force logs, so
 // agents and the evaluation can be checked by hand independently of envs/dlp/. It
 // counts every read of its log record, for the test that classical agents never
-// reach it.
+// reach it. A clone is an independent copy of the environment but shares the read
+// counter (the instrument, not the state), so an agent that trains on a copy is
+// still watched.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -64,6 +67,20 @@ class TinyDlpEnv final : public envs::DlpEnv {
     }
     return "";
   }
+  envs::DlpKind kind() const override {
+    switch (c_.kind) {
+      case TinyKind::sl:
+        return envs::DlpKind::sl;
+      case TinyKind::cliffwalk:
+        return envs::DlpKind::cliffwalk;
+      case TinyKind::deterministic:
+        return envs::DlpKind::deterministic;
+    }
+    return envs::DlpKind::sl;
+  }
+  std::unique_ptr<envs::DlpEnv> clone() const override {
+    return std::make_unique<TinyDlpEnv>(*this);
+  }
   const dlp::BigInt& p() const override { return p_; }
   const dlp::BigInt& g() const override { return g_; }
   double gamma() const override { return c_.gamma; }
@@ -75,7 +92,7 @@ class TinyDlpEnv final : public envs::DlpEnv {
     return offset <= (c_.p - 3) / 2 ? +1 : -1;
   }
   std::uint64_t log_of(std::uint64_t x) const { return log_[x]; }
-  std::uint64_t log_reads() const { return log_reads_; }
+  std::uint64_t log_reads() const { return *log_reads_; }
   const std::vector<std::uint64_t>& chain() const { return chain_; }
 
   envs::DlpObservation reset(std::uint64_t seed) override {
@@ -140,7 +157,7 @@ class TinyDlpEnv final : public envs::DlpEnv {
 
  protected:
   std::optional<dlp::BigInt> recorded_log(const dlp::BigInt& x) const override {
-    ++log_reads_;
+    ++*log_reads_;
     if (x <= 0 || x >= p_) return std::nullopt;
     const std::uint64_t v = dlp::to_u64(x);
     if (!emitted_.count(v)) return std::nullopt;
@@ -167,7 +184,7 @@ class TinyDlpEnv final : public envs::DlpEnv {
   Rng rng_;
   std::vector<std::uint64_t> log_, pow_, chain_;
   std::set<std::uint64_t> emitted_;
-  mutable std::uint64_t log_reads_ = 0;
+  std::shared_ptr<std::uint64_t> log_reads_ = std::make_shared<std::uint64_t>(0);
   std::uint64_t state_ = 1;
   int position_ = 0;
   int t_ = 0;
