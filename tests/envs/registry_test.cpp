@@ -197,7 +197,7 @@ TEST(Registry, DlpEnvironmentsHaveIdsKindsAndOptions) {
             (std::vector<std::string>{"SL-DLP-v0", "Cliffwalk-DLP-v0", "Deterministic-DLP-v0"}));
   const DlpKind kinds[] = {DlpKind::sl, DlpKind::cliffwalk, DlpKind::deterministic};
   for (std::size_t i = 0; i < 3; ++i) {
-    const auto& id = pqrl::envs::dlp_env_ids()[i];
+    const std::string id = pqrl::envs::dlp_env_ids()[i];
     auto env = pqrl::envs::make_dlp(id);
     EXPECT_EQ(env->id(), id);
     EXPECT_EQ(env->kind(), kinds[i]);
