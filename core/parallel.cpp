@@ -21,7 +21,8 @@ int worker_count(std::size_t count, int threads) noexcept {
 
 void parallel_for(std::size_t count, int threads,
                   const std::function<void(std::size_t index, int worker)>& body) {
-  if (threads < 1) throw std::invalid_argument(fmt::format("threads {} must be at least 1", threads));
+  if (threads < 1)
+    throw std::invalid_argument(fmt::format("threads {} must be at least 1", threads));
   if (count == 0) return;
   const int workers = worker_count(count, threads);
   if (workers == 1) {

@@ -1,5 +1,7 @@
 #include "examples/pqrl/cli.hpp"
 
+#include "pqrl/core/atomic_file.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -33,45 +35,56 @@ std::vector<CommandGroup> registered_command_groups() {
 
 void print_json(const nlohmann::json& value) { std::cout << value.dump() << '\n'; }
 
-namespace {
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) items.push_back(item);
-  if (!text.empty() && text.back() == ',') items.emplace_back();
-  return items;
-}
-}  // namespace
-
-std::vector<double> parse_double_list(const std::string& text, const std::string& what) {
-  std::vector<double> values;
-  for (const auto& item : split_commas(text)) {
-    double value = 0.0;
-    const auto* end = item.data() + item.size();
-    auto [ptr, ec] = std::from_chars(item.data(), end, value);
-    if (item.empty() || ec != std::errc() || ptr != end) {
-      throw UsageError(fmt::format("{}: '{}' is not a number (in '{}')", what, item, text));
-    }
-    values.push_back(value);
-  }
-  if (values.empty()) throw UsageError(fmt::format("{}: empty list", what));
-  return values;
+CLI::Validator finite_number(bool allow_non_finite) {
+  return CLI::Validator(
+      [allow_non_finite](std::string& text) -> std::string {
+        double value = 0.0;
+        const auto* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ptr != end || ec != std::errc())
+          return "'" + text + "' is not a number";
+        if (!allow_non_finite && !std::isfinite(value))
+          return "'" + text + "' is not a finite number";
+        return {};
+      },
+      "NUMBER", "finite");
 }
 
-std::vector<long long> parse_int_list(const std::string& text, const std::string& what) {
-  std::vector<long long> values;
-  for (const auto& item : split_commas(text)) {
-    long long value = 0;
-    const auto* end = item.data() + item.size();
-    auto [ptr, ec] = std::from_chars(item.data(), end, value);
-    if (item.empty() || ec != std::errc() || ptr != end) {
-      throw UsageError(fmt::format("{}: '{}' is not an integer (in '{}')", what, item, text));
-    }
-    values.push_back(value);
+void require_finite(const std::vector<double>& values, const std::string& what) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i]))
+      throw UsageError(fmt::format("{}[{}] = {} is not finite", what, i, values[i]));
   }
-  if (values.empty()) throw UsageError(fmt::format("{}: empty list", what));
-  return values;
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what) {
+  const std::string where = fmt::format("cannot read {} '{}'", what, path.string());
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw UsageError(where + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) throw UsageError(where + ": it is a directory");
+  std::string text;
+  try {
+    text = pqrl::read_file(path);
+  } catch (const std::exception&) {
+    throw UsageError(where + ": not readable");
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Line and column of the byte where parsing failed (1-based).
+    const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i < at; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    if (text.empty()) throw UsageError(where + ": the file is empty");
+    throw UsageError(fmt::format("{}: not valid JSON (line {}, column {})", where, line, column));
+  }
 }
 
 }  // namespace pqrl::cli

@@ -9,12 +9,25 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace pqrl::cli {
+
+/// "[min, max]" of an integer type, for messages.
+template <typename T>
+std::string fmt_range() {
+  return "[" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+         std::to_string(std::numeric_limits<T>::max()) + "]";
+}
 
 /// Bad command-line input detected by a command itself.
 class UsageError : public std::invalid_argument {
@@ -25,11 +38,97 @@ class UsageError : public std::invalid_argument {
 /// Prints `value` as one compact JSON line on stdout.
 void print_json(const nlohmann::json& value);
 
-/// Parses "a,b,c" into doubles; throws UsageError naming `what` and the bad item.
-std::vector<double> parse_double_list(const std::string& text, const std::string& what);
+namespace detail {
+template <typename T>
+struct integer_of {
+  using type = T;
+};
+template <typename T>
+struct integer_of<std::optional<T>> {
+  using type = T;
+};
+template <typename T>
+struct integer_of<std::vector<T>> {
+  using type = T;
+};
+}  // namespace detail
 
-/// Parses "a,b,c" into integers; throws UsageError naming `what` and the bad item.
-std::vector<long long> parse_int_list(const std::string& text, const std::string& what);
+/// Decimal integers of type T, the one reading of every integer flag: digits with an
+/// optional sign, leading zeros read as decimal ("0100" is 100; CLI11 alone would read
+/// octal), anything outside T's range refused naming the value as given.
+template <typename T>
+CLI::Validator decimal() {
+  static_assert(std::is_integral_v<T>);
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::string range = fmt_range<T>();
+        std::string digits = text;
+        if (!digits.empty() && digits.front() == '+') digits.erase(0, 1);
+        T value{};
+        const auto* end = digits.data() + digits.size();
+        const auto [ptr, ec] = std::from_chars(digits.data(), end, value, 10);
+        if (digits.empty() || ptr != end || ec != std::errc()) {
+          return "'" + text + "' is not a decimal integer in " + range;
+        }
+        text = std::to_string(value);  // canonical form for CLI11's own conversion
+        return {};
+      },
+      "INT", "decimal");
+}
+
+/// A number (int, double), rejecting text that is not one and, unless
+/// `allow_non_finite`, nan and inf.
+CLI::Validator finite_number(bool allow_non_finite = false);
+
+/// Throws UsageError "<what>[i] = <value> is not finite" for the first non-finite entry
+/// (lists accept nan and inf as numbers so that the message can name the position).
+void require_finite(const std::vector<double>& values, const std::string& what);
+
+/// Adds an integer option (T, std::optional<T> or std::vector<T>, lists comma-separated)
+/// read by decimal<T>().
+template <typename Target>
+CLI::Option* add_integer(CLI::App* app, const std::string& name, Target& target,
+                         const std::string& description) {
+  using T = typename detail::integer_of<Target>::type;
+  auto* option = app->add_option(name, target, description)->transform(decimal<T>());
+  if constexpr (!std::is_same_v<Target, T> && !std::is_same_v<Target, std::optional<T>>)
+    option->delimiter(',');
+  return option;
+}
+
+/// Adds a floating-point option (double, std::optional<double> or std::vector<double>,
+/// lists comma-separated), refusing text that is not a finite number (lists: see
+/// require_finite).
+template <typename Target>
+CLI::Option* add_number(CLI::App* app, const std::string& name, Target& target,
+                        const std::string& description) {
+  constexpr bool list = std::is_same_v<Target, std::vector<double>>;
+  auto* option = app->add_option(name, target, description)->check(finite_number(list));
+  if constexpr (list) option->delimiter(',');
+  return option;
+}
+
+/// Reads and parses a JSON file; throws UsageError "cannot read <what> '<path>': …"
+/// (no such file, not valid JSON (line L, column C)).
+nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what);
+
+/// Runs `read` (which interprets the JSON of `path`); a bad-input exception becomes a
+/// UsageError "cannot read <what> '<path>': <message>".
+template <typename F>
+auto interpret_file(const std::filesystem::path& path, const std::string& what, F&& read) {
+  try {
+    return read();
+  } catch (const nlohmann::json::exception&) {
+    throw UsageError("cannot read " + what + " '" + path.string() +
+                     "': unexpected structure or field types");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("cannot read " + what + " '" + path.string() + "': " + e.what());
+  } catch (const std::out_of_range& e) {
+    throw UsageError("cannot read " + what + " '" + path.string() + "': " + e.what());
+  } catch (const std::domain_error& e) {
+    throw UsageError("cannot read " + what + " '" + path.string() + "': " + e.what());
+  }
+}
 
 /// Adds one group of subcommands to the application.
 using CommandGroup = void (*)(CLI::App& app);

@@ -37,6 +37,7 @@ void add_isprime(CLI::App& app) {
   cmd->add_flag("--json", *json, "print one JSON object");
   cmd->callback([n_text, json] {
     const dlp::BigInt n = dlp::parse_bigint(*n_text, "N");
+    if (n < 0) throw UsageError("isprime: N = " + *n_text + " is negative");
     const bool prime = dlp::is_prime(n);
     if (*json) {
       print_json({{"n", dlp::to_string(n)}, {"prime", prime}});
@@ -57,12 +58,12 @@ void add_prime(CLI::App& app) {
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("--bits", o->bits, "bit length B of the prime")->required();
+  add_integer(cmd, "--bits", o->bits, "bit length B of the prime")->required();
   auto* safe = cmd->add_flag("--safe", o->safe, "a safe prime p = 2q+1 with q prime");
-  auto* smooth = cmd->add_option("--smooth", o->smooth,
-                                 "p-1 with every prime factor below BOUND (factorization known)");
+  auto* smooth = add_integer(cmd, "--smooth", o->smooth,
+                             "p-1 with every prime factor below BOUND (factorization known)");
   safe->excludes(smooth);
-  cmd->add_option("--seed", o->seed, "seed of the generator (default 0)");
+  add_integer(cmd, "--seed", o->seed, "seed of the generator")->capture_default_str();
   cmd->add_flag("--json", o->json,
                 "print {p, bits, kind, seed, p_minus_1: [{prime, exponent}] or null}");
   cmd->callback([o] {
@@ -116,7 +117,7 @@ void add_generator(CLI::App& app) {
   cmd->add_option("--p", o->p, "the prime p (decimal)")->required();
   auto* random =
       cmd->add_flag("--random", o->random, "a uniformly random generator instead of the smallest");
-  cmd->add_option("--seed", o->seed, "seed for --random (default 0)")->needs(random);
+  add_integer(cmd, "--seed", o->seed, "seed for --random")->capture_default_str()->needs(random);
   cmd->add_flag("--json", o->json, "print {p, g, random, seed}");
   cmd->callback([o] {
     const dlp::Group group(dlp::parse_bigint(o->p, "--p"));
@@ -151,8 +152,9 @@ void add_dlog(CLI::App& app) {
   cmd->add_option("--g", o->g, "the base g in [1, p-1]")->required();
   cmd->add_option("--x", o->x, "the element x in [1, p-1]")->required();
   cmd->add_option("--method", o->method, "auto, bsgs, rho or pohlig-hellman (default auto)");
-  cmd->add_option("--seed", o->seed,
-                  "seed of rho's random walks (the answer does not depend on it)");
+  add_integer(cmd, "--seed", o->seed,
+              "seed of rho's random walks (the answer does not depend on it)")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print {p, g, x, y, method}");
   cmd->callback([o] {
     const dlp::DlogMethod method = dlp::parse_dlog_method(o->method);

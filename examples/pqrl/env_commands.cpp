@@ -8,15 +8,16 @@
 
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/envs/registry.hpp"
+#include "pqrl/learners/rl/run_spec.hpp"
 
 namespace pqrl::cli {
 
 namespace {
 
 struct EnvFlags {
-  std::string reward = "standard";
+  std::string reward = learners::rl::default_mountain_car_reward;
   std::optional<int> max_steps;
-  int channels = 4;
+  int channels = learners::rl::default_radio_channels;
   int max_collisions = 0;
   double margin = 0.1;
   std::uint64_t pqc_seed = 0;
@@ -36,18 +37,26 @@ struct EnvFlags {
 };
 
 void add_env_flags(CLI::App* command, EnvFlags& flags) {
-  command->add_option("--reward", flags.reward,
-                      "MountainCar-v0 reward: standard (-1) or height (-1 + height)");
-  command->add_option("--max-steps", flags.max_steps,
-                      "time limit (default: the environment's standard one)");
-  command->add_option("--channels", flags.channels, "CognitiveRadio: number of channels n");
-  command->add_option("--max-collisions", flags.max_collisions,
-                      "CognitiveRadio: end after this many collisions (0: never)");
-  command->add_option("--margin", flags.margin,
-                      "SL-PQC / Cliffwalk-PQC: margin of the shown states");
-  command->add_option("--pqc-seed", flags.pqc_seed,
-                      "SL-PQC / Cliffwalk-PQC: seed of the generating PQC");
-  command->add_option("--path-length", flags.path_length, "Cliffwalk-PQC: states on the path");
+  command
+      ->add_option("--reward", flags.reward,
+                   "MountainCar-v0 reward: height (the paper's, -1 + height) or standard (-1)")
+      ->capture_default_str();
+  add_integer(command, "--max-steps", flags.max_steps,
+              "time limit (default: the environment's standard one)");
+  add_integer(command, "--channels,--qubits", flags.channels,
+              "CognitiveRadio: number of channels n = qubits")
+      ->capture_default_str();
+  add_integer(command, "--max-collisions", flags.max_collisions,
+              "CognitiveRadio: end after this many collisions (0: never)")
+      ->capture_default_str();
+  add_number(command, "--margin", flags.margin,
+             "SL-PQC / Cliffwalk-PQC: margin of the shown states")
+      ->capture_default_str();
+  add_integer(command, "--pqc-seed", flags.pqc_seed,
+              "SL-PQC / Cliffwalk-PQC: seed of the generating PQC")
+      ->capture_default_str();
+  add_integer(command, "--path-length", flags.path_length, "Cliffwalk-PQC: states on the path")
+      ->capture_default_str();
 }
 
 nlohmann::ordered_json to_json(const Eigen::VectorXd& v) {
@@ -88,22 +97,21 @@ void add_env_commands(CLI::App& app) {
                                      "the episode");
   struct ReplayArgs {
     std::string id;
-    std::string state;
-    std::string actions;
+    std::vector<double> state;
+    std::vector<long long> actions;
     std::optional<std::uint64_t> seed;
     EnvFlags flags;
   };
   auto args = std::make_shared<ReplayArgs>();
   replay->add_option("--env", args->id, "environment id (see pqrl env list)")->required();
-  replay->add_option(
-      "--state", args->state,
-      "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
-  replay->add_option("--seed", args->seed, "without --state: start from reset(seed)");
-  replay->add_option("--actions", args->actions, "comma-separated actions a0,a1,...")->required();
+  add_number(replay, "--state", args->state,
+             "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
+  add_integer(replay, "--seed", args->seed, "without --state: start from reset(seed)");
+  add_integer(replay, "--actions", args->actions, "comma-separated actions a0,a1,...")->required();
   add_env_flags(replay, args->flags);
   replay->callback([args] {
     auto environment = envs::make(args->id, args->flags.options());
-    const auto raw_actions = parse_int_list(args->actions, "--actions");
+    const auto& raw_actions = args->actions;
     std::vector<int> actions;
     for (std::size_t i = 0; i < raw_actions.size(); ++i) {
       if (raw_actions[i] < 0 || raw_actions[i] >= environment->num_actions()) {
@@ -114,7 +122,8 @@ void add_env_commands(CLI::App& app) {
       actions.push_back(static_cast<int>(raw_actions[i]));
     }
     if (!args->state.empty()) {
-      const auto values = parse_double_list(args->state, "--state");
+      const auto& values = args->state;
+      require_finite(values, "--state");
       environment->set_state(Eigen::Map<const Eigen::VectorXd>(
           values.data(), static_cast<Eigen::Index>(values.size())));
     } else if (args->seed) {

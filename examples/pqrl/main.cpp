@@ -3,6 +3,7 @@
 // from app.parse() and is mapped to an exit code in one place.
 #include <fmt/format.h>
 
+#include <cctype>
 #include <iostream>
 #include <new>
 #include <string>
@@ -20,6 +21,44 @@ void print_error(const std::string& message) {
   std::cerr << "pqrl: error: " << line << '\n';
 }
 
+// The subcommand named `name` of `app`, or nullptr.
+CLI::App* subcommand_named(CLI::App* app, const std::string& name) {
+  for (auto* sub : app->get_subcommands([](CLI::App*) { return true; })) {
+    if (sub->check_name(name)) return sub;
+  }
+  return nullptr;
+}
+
+// CLI11 reports a missing required option before an unknown one, so `prime --bit 64`
+// would say "--bits is required". Walk the command line first and name the first
+// option the command does not have (or an unknown command).
+std::string first_unknown_name(CLI::App& app, int argc, char** argv) {
+  CLI::App* current = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string token = argv[i];
+    if (token == "--") break;
+    const bool is_option = token.size() > 1 && token[0] == '-' &&
+                           !std::isdigit(static_cast<unsigned char>(token[1])) && token[1] != '.';
+    if (!is_option) {
+      if (CLI::App* sub = subcommand_named(current, token)) {
+        current = sub;
+      } else if (current == &app) {
+        return fmt::format("unknown command '{}' (see pqrl --help)", token);
+      }
+      continue;
+    }
+    const std::string name = token.substr(0, token.find('='));
+    const CLI::Option* option = current->get_option_no_throw(name);
+    if (option == nullptr) {
+      const std::string where = current == &app ? "pqrl" : "pqrl " + current->get_name();
+      return fmt::format("{}: unknown option '{}' (see {} --help)", where, name, where);
+    }
+    // An option that takes a value consumes the next token (which may look like a number).
+    if (name == token && option->get_expected_min() > 0 && i + 1 < argc) ++i;
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -30,16 +69,12 @@ int main(int argc, char** argv) {
   for (auto add_group : pqrl::cli::registered_command_groups()) add_group(app);
 
   try {
-    // CLI11 reports a misspelt command as "a subcommand is required"; name it instead.
-    if (argc > 1 && argv[1][0] != '-') {
-      const std::string name = argv[1];
-      bool known = false;
-      for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
-        known |= sub->check_name(name);
-      if (!known) {
-        print_error(fmt::format("unknown command '{}' (see pqrl --help)", name));
-        return 2;
-      }
+    // CLI11 reports a misspelt command as "a subcommand is required" and an unknown
+    // option after a missing required one; name them instead.
+    const std::string unknown = first_unknown_name(app, argc, argv);
+    if (!unknown.empty()) {
+      print_error(unknown);
+      return 2;
     }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,6 +11,7 @@
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/core/atomic_file.hpp"
 #include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/rl/run_spec.hpp"
 
 namespace pqrl::cli {
 
@@ -22,8 +23,8 @@ namespace pol = learners::policies;
 struct ModelOptions {
   std::string preset;
   std::string model_file;
-  int depth = 0;
-  int qubits = 0;
+  std::optional<int> depth;
+  std::optional<int> qubits;
 };
 
 void add_model_options(CLI::App* cmd, ModelOptions& o) {
@@ -31,31 +32,27 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
   auto* model =
       cmd->add_option("--model", o.model_file, "JSON model file (format of `pqrl pqc preset`)");
   preset->excludes(model);
-  cmd->add_option("--depth", o.depth, "depth D of a preset (default: the preset's)");
-  cmd->add_option("--qubits", o.qubits, "qubits of cognitive-radio-softmax (2…5)");
+  add_integer(cmd, "--depth", o.depth, "depth D >= 1 of a preset (default: the preset's)");
+  add_integer(cmd, "--qubits,--channels", o.qubits, "qubits of cognitive-radio-softmax (2…5)")
+      ->default_str(std::to_string(learners::rl::default_radio_channels));
 }
 
-nlohmann::json read_json_file(const std::string& path, const char* what) {
-  std::string text;
-  try {
-    text = pqrl::read_file(path);
-  } catch (const std::exception& e) {
-    throw UsageError(fmt::format("{}: cannot read '{}': {}", what, path, e.what()));
-  }
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw UsageError(fmt::format("{}: '{}' is not JSON: {}", what, path, e.what()));
-  }
+// Depth 0 is the presets' internal "their own depth"; on the command line it is refused.
+void check_depth(const std::optional<int>& depth) {
+  if (depth && *depth < 1)
+    throw UsageError(fmt::format("pqc: --depth {} must be at least 1", *depth));
 }
 
 pol::PqcModel load_model(const ModelOptions& o) {
+  check_depth(o.depth);
   if (o.preset.empty() == o.model_file.empty())
     throw UsageError("pqc: give exactly one of --preset NAME, --model FILE");
-  if (!o.preset.empty()) return pol::preset_model(o.preset, o.depth, o.qubits);
-  if (o.depth != 0 || o.qubits != 0)
+  if (!o.preset.empty())
+    return pol::preset_model(o.preset, o.depth.value_or(0), o.qubits.value_or(0));
+  if (o.depth || o.qubits)
     throw UsageError("pqc: --depth and --qubits apply to presets, not to --model");
-  return pol::model_from_json(read_json_file(o.model_file, "--model"));
+  const auto json = read_json_file(o.model_file, "model file");
+  return interpret_file(o.model_file, "model file", [&] { return pol::model_from_json(json); });
 }
 
 // "ry q1 lambda[2]*s[1]": the flat parameter index named by its group.
@@ -85,7 +82,7 @@ void add_eval(CLI::App* pqc) {
   auto* cmd = pqc->add_subcommand("eval", "Evaluate π(·|s), <O_a> and ∇log π(a|s) of a PQC policy");
   auto o = std::make_shared<ModelOptions>();
   auto params_file = std::make_shared<std::string>();
-  auto input_text = std::make_shared<std::string>();
+  auto input = std::make_shared<std::vector<double>>();
   auto action = std::make_shared<int>(0);
   auto shots = std::make_shared<int>(0);
   auto seed = std::make_shared<std::uint64_t>(0);
@@ -95,12 +92,14 @@ void add_eval(CLI::App* pqc) {
   add_model_options(cmd, *o);
   cmd->add_option("--params", *params_file,
                   "JSON {\"phi\", \"theta\", \"lambda\", \"w\"} (default: seeded initialisation)");
-  cmd->add_option("--input", *input_text, "input s0,s1,… (one per qubit)")->required();
-  cmd->add_option("--action", *action, "action a of the gradient (default 0)");
-  cmd->add_option("--shots", *shots, "estimate from R measurements per circuit (default: exact)");
-  cmd->add_option("--seed", *seed, "seed of the shots (default 0)");
-  cmd->add_option("--init-seed", *init_seed, "seed of the default initialisation (default 0)");
-  cmd->add_option("--beta", *beta, "inverse temperature β of SOFTMAX-PQC (default: the model's)");
+  add_number(cmd, "--input", *input, "input s0,s1,… (one per qubit)")->required();
+  add_integer(cmd, "--action", *action, "action a of the gradient")->capture_default_str();
+  add_integer(cmd, "--shots", *shots, "estimate from R measurements per circuit (0: exact)")
+      ->capture_default_str();
+  add_integer(cmd, "--seed", *seed, "seed of the shots")->capture_default_str();
+  add_integer(cmd, "--init-seed", *init_seed, "seed of the default initialisation")
+      ->capture_default_str();
+  add_number(cmd, "--beta", *beta, "inverse temperature β of SOFTMAX-PQC (default: the model's)");
   cmd->add_flag("--json", *json, "print one JSON object");
   cmd->callback([=] {
     pol::PqcModel model = load_model(*o);
@@ -112,13 +111,16 @@ void add_eval(CLI::App* pqc) {
     }
     Eigen::VectorXd params;
     if (!params_file->empty()) {
-      params = pol::parameters_from_json(model, read_json_file(*params_file, "--params"));
+      const auto json = read_json_file(*params_file, "parameters file");
+      params = interpret_file(*params_file, "parameters file",
+                              [&] { return pol::parameters_from_json(model, json); });
     } else {
       Rng init(*init_seed);
       params = pol::initial_parameters(model, init);
     }
     auto policy = pol::make_pqc_policy(model, params);
-    const std::vector<double> s_list = parse_double_list(*input_text, "--input");
+    const std::vector<double>& s_list = *input;
+    require_finite(s_list, "--input");
     if (static_cast<int>(s_list.size()) != model.qubits) {
       throw UsageError(
           fmt::format("--input: {} values, the model has {} qubits", s_list.size(), model.qubits));
@@ -205,12 +207,15 @@ void add_preset(CLI::App* pqc) {
   auto* cmd =
       pqc->add_subcommand("preset", "Print a preset model as JSON (the --model file format)");
   auto name = std::make_shared<std::string>();
-  auto depth = std::make_shared<int>(0);
-  auto qubits = std::make_shared<int>(0);
+  auto o = std::make_shared<ModelOptions>();
   cmd->add_option("NAME", *name, "preset name")->required();
-  cmd->add_option("--depth", *depth, "depth D (default: the preset's)");
-  cmd->add_option("--qubits", *qubits, "qubits of cognitive-radio-softmax (2…5)");
-  cmd->callback([=] { print_json(pol::to_json(pol::preset_model(*name, *depth, *qubits))); });
+  add_integer(cmd, "--depth", o->depth, "depth D >= 1 (default: the preset's)");
+  add_integer(cmd, "--qubits,--channels", o->qubits, "qubits of cognitive-radio-softmax (2…5)")
+      ->default_str(std::to_string(learners::rl::default_radio_channels));
+  cmd->callback([=] {
+    check_depth(o->depth);
+    print_json(pol::to_json(pol::preset_model(*name, o->depth.value_or(0), o->qubits.value_or(0))));
+  });
 
   auto* list = pqc->add_subcommand("presets", "List the preset names, one per line");
   auto json = std::make_shared<bool>(false);

@@ -1,20 +1,14 @@
 // theorem2 and qsvm command groups: the Theorem 2 calculator and explicit
-// quantum-SVM training on a fresh DLP concept (learners/svm/).
+// quantum-SVM training on a fresh DLP concept (learners/svm/qsvm_run.hpp).
 #include <fmt/format.h>
 
-#include <chrono>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "examples/pqrl/cli.hpp"
-#include "pqrl/dlp/group.hpp"
-#include "pqrl/dlp/primes.hpp"
-#include "pqrl/envs/dlp/sl_dlp.hpp"
-#include "pqrl/learners/svm/argmin_training.hpp"
-#include "pqrl/learners/svm/geometry.hpp"
-#include "pqrl/learners/svm/simulation_oracle.hpp"
+#include "pqrl/learners/svm/qsvm_run.hpp"
 #include "pqrl/learners/svm/theorem2.hpp"
 
 namespace pqrl::cli {
@@ -49,13 +43,15 @@ void add_theorem2_command(CLI::App& app) {
       "theorem2",
       "Theorem 2 (Appendix K): c, t, |X|, R, Delta, k per the theorem, Lemmas 7-8 and "
       "Corollary 1; joint feasibility; proposed parameters that meet the target");
+  // ε and δ default to the values `qsvm train` is proposed for.
   auto n = std::make_shared<long>(0);
-  auto epsilon = std::make_shared<double>(0.0);
-  auto delta = std::make_shared<double>(0.0);
+  auto epsilon = std::make_shared<double>(0.05);
+  auto delta = std::make_shared<double>(0.1);
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("--n", *n, "number of bits n = ceil(log2(p-1))")->required();
-  cmd->add_option("--epsilon", *epsilon, "accuracy target epsilon in (0, 0.5)")->required();
-  cmd->add_option("--delta", *delta, "failure probability delta in (0, 1)")->required();
+  add_integer(cmd, "--n", *n, "number of bits n = ceil(log2(p-1))")->required();
+  add_number(cmd, "--epsilon", *epsilon, "accuracy target epsilon in (0, 0.5)")
+      ->capture_default_str();
+  add_number(cmd, "--delta", *delta, "failure probability delta in (0, 1)")->capture_default_str();
   cmd->add_flag("--json", *json, "print one JSON object");
   cmd->callback([n, epsilon, delta, json] {
     const auto report = svm::theorem2_report({*n, *epsilon, *delta});
@@ -79,113 +75,6 @@ void add_theorem2_command(CLI::App& app) {
   });
 }
 
-struct TrainOptions {
-  long bits = 0;
-  std::uint64_t seed = 0;
-  std::optional<double> t;
-  std::optional<long> train_size;
-  std::optional<std::uint64_t> shots;
-  std::string noise = "shots";
-  std::string engine = "analytic";
-  long test_size = 1000;
-  bool json = false;
-};
-
-void run_train(const TrainOptions& o) {
-  if (o.bits < 3) throw UsageError(fmt::format("qsvm train: --bits {} < 3", o.bits));
-  if (o.test_size < 1) throw UsageError(fmt::format("qsvm train: --test-size {} < 1", o.test_size));
-  if (o.train_size && *o.train_size < 1)
-    throw UsageError(fmt::format("qsvm train: --train-size {} < 1", *o.train_size));
-  const auto kind = svm::parse_noise_kind(o.noise);
-  const auto engine = svm::parse_overlap_engine(o.engine);
-  const auto start = std::chrono::steady_clock::now();
-
-  // A fresh concept: safe prime of `bits` bits, random generator and secret, all from the seed.
-  Rng prime_rng(derive_seed(o.seed, 0));
-  const auto prime = dlp::random_safe_prime(o.bits, prime_rng);
-  const dlp::Group group(prime.p, prime.p_minus_1);
-  Rng concept_rng(derive_seed(o.seed, 1));
-  const dlp::BigInt g = group.random_generator(concept_rng);
-  const dlp::BigInt s = dlp::random_below(concept_rng, group.order());
-
-  const long n = svm::bits_of_order(group.order());
-  const auto proposed = svm::proposed({n, 0.05, 0.1});
-  if (!o.t && !proposed.valid_k) {
-    throw UsageError(fmt::format("qsvm train: no proposed k for n = {} bits (k = {} < 1); pass --t",
-                                 n, proposed.k));
-  }
-  const long k = o.t ? svm::k_from_t(n, *o.t) : proposed.k;
-  const long m = o.train_size ? *o.train_size : static_cast<long>(proposed.train_size);
-  const std::uint64_t shots = o.shots ? *o.shots : static_cast<std::uint64_t>(proposed.shots);
-  const svm::NoiseModel noise{kind, kind == svm::NoiseKind::none ? 0 : shots};
-
-  // The agent interacts with SL-DLP: action +1 on each state, label inferred from the
-  // reward. Its simulated circuits read logs from the environment through the oracle.
-  envs::SlDlp env(group, g, s);
-  svm::SimulationOracle oracle(group, g);
-  oracle.attach_environment(env);
-  std::vector<svm::TrainingPoint> points;
-  points.reserve(static_cast<std::size_t>(m));
-  for (long i = 0; i < m; ++i) {
-    const auto obs = i == 0 ? env.reset(derive_seed(o.seed, 2)) : env.reset();
-    const auto step = env.step(envs::action_plus_one);
-    points.push_back({obs.x, step.reward > 0 ? +1 : -1});
-  }
-  svm::ArgminConfig config;
-  config.k = k;
-  config.noise = noise;
-  config.engine = engine;
-  config.seed = derive_seed(o.seed, 3);
-  const auto trained = svm::train_argmin(oracle, points, config);
-
-  // Test: fresh states, each answered once by the noisy classifier; the reward says
-  // whether it was right.
-  const svm::QuantumSvmClassifier classifier(oracle, k, trained.s_prime, noise);
-  Rng test_noise(derive_seed(o.seed, 4));
-  long correct = 0;
-  for (long i = 0; i < o.test_size; ++i) {
-    const auto obs = env.reset();
-    const int label = classifier.predict(obs.x, test_noise);
-    correct += env.step(envs::action_of_label(label)).reward > 0 ? 1 : 0;
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const svm::QsvmGeometry geometry(group.order(), k);
-  const double distance = svm::cyclic_distance(trained.s_prime, s, group.order());
-  const double accuracy = static_cast<double>(correct) / static_cast<double>(o.test_size);
-  if (o.json) {
-    print_json({{"bits", o.bits},
-                {"seed", o.seed},
-                {"child_seeds",
-                 {{"prime", derive_seed(o.seed, 0)},
-                  {"concept", derive_seed(o.seed, 1)},
-                  {"environment", derive_seed(o.seed, 2)},
-                  {"training_noise", derive_seed(o.seed, 3)},
-                  {"test_noise", derive_seed(o.seed, 4)}}},
-                {"p", dlp::to_string(group.p())},
-                {"g", dlp::to_string(g)},
-                {"n", n},
-                {"k", k},
-                {"Delta", geometry.delta()},
-                {"train_size", m},
-                {"noise", svm::to_string(kind)},
-                {"shots", noise.shots},
-                {"engine", svm::to_string(engine)},
-                {"s", dlp::to_string(s)},
-                {"s_prime", dlp::to_string(trained.s_prime)},
-                {"distance", distance},
-                {"training_loss", trained.loss},
-                {"test_size", o.test_size},
-                {"test_accuracy", accuracy},
-                {"noiseless_accuracy", geometry.noiseless_accuracy(trained.s_prime, s)},
-                {"seconds", seconds}});
-  } else {
-    std::cout << fmt::format("s'={} distance={:.6g} training_loss={:.6g} test_accuracy={:.6g}",
-                             dlp::to_string(trained.s_prime), distance, trained.loss, accuracy)
-              << '\n';
-  }
-}
-
 void add_qsvm_commands(CLI::App& app) {
   auto* qsvm = app.add_subcommand("qsvm", "Explicit quantum SVM of Appendix J (simulated)");
   qsvm->require_subcommand(1);
@@ -194,21 +83,42 @@ void add_qsvm_commands(CLI::App& app) {
                                      "SL-DLP; print s', |s'-s|/(p-1), the training "
                                      "loss and the test accuracy. Defaults: the parameters `pqrl "
                                      "theorem2` proposes for eps = 0.05, delta = 0.1");
-  auto o = std::make_shared<TrainOptions>();
-  train->add_option("--bits", o->bits, "bits of the safe prime p")->required();
-  train->add_option("--seed", o->seed, "master seed (prime, concept, data, noise)")->required();
-  train->add_option_function<double>(
-      "--t", [o](double v) { o->t = v; }, "k = floor(n - t log2 n)");
-  train->add_option_function<long>(
-      "--train-size", [o](long v) { o->train_size = v; }, "training-set size |X|");
-  train->add_option_function<std::uint64_t>(
-      "--shots", [o](std::uint64_t v) { o->shots = v; }, "circuit evaluations R per inner product");
-  train->add_option("--noise", o->noise, "noise model: shots (default), bounded or none");
-  train->add_option("--engine", o->engine,
-                    "overlap engine: analytic (default) or statevector (bits <= 20)");
-  train->add_option("--test-size", o->test_size, "number of test states (default 1000)");
+  struct Options {
+    svm::QsvmRunConfig config;
+    std::string noise = "shots";
+    std::string engine = "analytic";
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  add_integer(train, "--bits", o->config.bits, "bits of the safe prime p (>= 3)")->required();
+  add_integer(train, "--seed", o->config.seed, "master seed (prime, concept, data, noise)")
+      ->capture_default_str();
+  add_number(train, "--t", o->config.t, "k = floor(n - t log2 n) (default: the proposed k)");
+  add_integer(train, "--train-size", o->config.train_size,
+              "training-set size |X| (default: the proposed one)");
+  add_integer(train, "--shots", o->config.shots,
+              "circuit evaluations R per inner product (default: the proposed R)");
+  train->add_option("--noise", o->noise, "noise model: shots, bounded or none")
+      ->capture_default_str();
+  train->add_option("--engine", o->engine, "overlap engine: analytic or statevector (bits <= 20)")
+      ->capture_default_str();
+  add_integer(train, "--test-size", o->config.test_size, "number of test states")
+      ->capture_default_str();
   train->add_flag("--json", o->json, "print one JSON object");
-  train->callback([o] { run_train(*o); });
+  train->callback([o] {
+    svm::QsvmRunConfig config = o->config;
+    config.noise = svm::parse_noise_kind(o->noise);
+    config.engine = svm::parse_overlap_engine(o->engine);
+    const auto result = svm::run_qsvm(config);
+    if (o->json) {
+      print_json(svm::to_json(result));
+    } else {
+      std::cout << fmt::format("s'={} distance={:.6g} training_loss={:.6g} test_accuracy={:.6g}",
+                               dlp::to_string(result.s_prime), result.distance,
+                               result.training_loss, result.test_accuracy)
+                << '\n';
+    }
+  });
 }
 
 const CommandRegistration theorem2_registration{50, add_theorem2_command};

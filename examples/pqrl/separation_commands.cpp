@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,10 @@ namespace experiment = learners::experiment;
 
 struct SeparationOptions {
   std::string config_file;
-  std::string bits, envs, agents;
-  int seeds = 0;
-  std::string master_seed;
+  std::vector<long> bits;
+  std::vector<std::string> envs, agents;
+  std::optional<int> seeds;
+  std::optional<std::uint64_t> master_seed;
   std::string out = "results/separation";
   int jobs = 1;
   std::string shard;
@@ -42,56 +44,24 @@ struct SeparationOptions {
   std::string merge_out;
 };
 
-std::vector<std::string> split_names(const std::string& text, const std::string& what) {
-  std::vector<std::string> names;
-  std::string item;
-  for (char c : text + ",") {
-    if (c == ',') {
-      if (item.empty()) throw UsageError(fmt::format("{}: empty item in '{}'", what, text));
-      names.push_back(item);
-      item.clear();
-    } else {
-      item += c;
-    }
-  }
-  return names;
-}
-
 experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
   experiment::ExperimentConfig config = experiment::default_config();
   if (!o.config_file.empty()) {
-    nlohmann::json json;
-    try {
-      json = nlohmann::json::parse(pqrl::read_file(o.config_file));
-    } catch (const nlohmann::json::exception& e) {
-      throw UsageError(fmt::format("--config: '{}' is not JSON ({})", o.config_file, e.what()));
-    } catch (const std::runtime_error& e) {
-      throw UsageError(fmt::format("--config: {}", e.what()));
-    }
-    config = experiment::config_from_json(json);
+    const auto json = read_json_file(o.config_file, "config");
+    config =
+        interpret_file(o.config_file, "config", [&] { return experiment::config_from_json(json); });
   }
-  if (!o.bits.empty()) {
-    config.bits.clear();
-    for (long long b : parse_int_list(o.bits, "--bits"))
-      config.bits.push_back(static_cast<long>(b));
-  }
+  if (!o.bits.empty()) config.bits = o.bits;
   if (!o.envs.empty()) {
     config.envs.clear();
-    for (const auto& name : split_names(o.envs, "--envs"))
-      config.envs.push_back(learners::agents::parse_env_kind(name));
+    for (const auto& name : o.envs) config.envs.push_back(learners::agents::parse_env_kind(name));
   }
-  if (!o.agents.empty()) config.agents = split_names(o.agents, "--agents");
-  if (o.seeds != 0) config.seeds = o.seeds;
-  if (!o.master_seed.empty()) {
-    try {
-      std::size_t used = 0;
-      config.master_seed = std::stoull(o.master_seed, &used);
-      if (used != o.master_seed.size()) throw std::invalid_argument("trailing text");
-    } catch (const std::logic_error&) {
-      throw UsageError(
-          fmt::format("--master-seed: '{}' is not a non-negative integer", o.master_seed));
-    }
+  if (!o.agents.empty()) config.agents = o.agents;
+  if (o.seeds) {
+    if (*o.seeds < 1) throw UsageError(fmt::format("--seeds {} must be at least 1", *o.seeds));
+    config.seeds = *o.seeds;
   }
+  if (o.master_seed) config.master_seed = *o.master_seed;
   experiment::validate(config);
   return config;
 }
@@ -147,18 +117,28 @@ void add_separation_commands(CLI::App& app) {
       "(bits x env x agent x seed), with an embedded default config");
   sep->add_option("--config", o->config_file,
                   "JSON config file (fields left out take the defaults)");
-  sep->add_option("--bits", o->bits, "bit sizes of p, e.g. 8,16,32,64,128");
-  sep->add_option("--envs", o->envs, "environments: sl,cliffwalk,deterministic");
+  const auto defaults = experiment::default_config();
+  add_integer(sep, "--bits", o->bits, "bit sizes of p")
+      ->default_str(CLI::detail::join(defaults.bits, ","));
+  sep->add_option("--envs", o->envs, "environments: sl,cliffwalk,deterministic")
+      ->delimiter(',')
+      ->default_str("sl,cliffwalk,deterministic");
   sep->add_option("--agents", o->agents,
-                  "agents: quantum,dlp-solver,random,tabular,nearest-neighbour,linear,dnn");
-  sep->add_option("--seeds", o->seeds, "seeds (instances) per bits x env x agent");
-  sep->add_option("--master-seed", o->master_seed, "master seed every child seed derives from");
-  sep->add_option("--out", o->out, "output directory (default results/separation)");
-  sep->add_option("--jobs", o->jobs, "cells run in parallel (results do not depend on it)");
+                  "agents: quantum,dlp-solver,random,tabular,nearest-neighbour,linear,dnn")
+      ->delimiter(',')
+      ->default_str(CLI::detail::join(defaults.agents, ","));
+  add_integer(sep, "--seeds", o->seeds, "seeds (instances) per bits x env x agent, >= 1")
+      ->default_str(std::to_string(defaults.seeds));
+  add_integer(sep, "--master-seed", o->master_seed, "master seed every child seed derives from")
+      ->default_str(std::to_string(defaults.master_seed));
+  sep->add_option("--out", o->out, "output directory")->capture_default_str();
+  add_integer(sep, "--jobs", o->jobs, "cells run in parallel (results do not depend on it)")
+      ->capture_default_str();
   sep->add_option("--shard", o->shard,
                   "run shard i/N of the grid (0 <= i < N: cells with index = i mod N)");
-  sep->add_option("--max-new-cells", o->max_new_cells,
-                  "stop after running this many new cells (0: all)");
+  add_integer(sep, "--max-new-cells", o->max_new_cells,
+              "stop after running this many new cells (0: all)")
+      ->capture_default_str();
   sep->add_flag("--print-config", o->print_config, "print the effective config as JSON and exit");
   sep->add_flag("--json", o->json,
                 "print one JSON object (files and summary) instead of the table");

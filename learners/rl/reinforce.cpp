@@ -105,6 +105,15 @@ std::vector<double> discounted_returns(const std::vector<double>& rewards, doubl
   return g;
 }
 
+std::string curve_csv(const std::vector<EpisodeRecord>& curve) {
+  std::string out = "episode,return,length,mean_last_10,beta,wall_seconds\n";
+  for (const auto& r : curve) {
+    out += fmt::format("{},{},{},{},{},{}\n", r.episode, r.episode_return, r.length, r.mean_last_10,
+                       r.beta, r.wall_seconds);
+  }
+  return out;
+}
+
 nlohmann::json read_checkpoint(const std::filesystem::path& file) {
   const std::string text = pqrl::read_file(file);
   try {
@@ -309,6 +318,8 @@ void ReinforceTrainer::run(const RunOptions& options) {
     if (checkpointing && (batches_done_ % options.checkpoint_every_batches == 0 || finished())) {
       pqrl::write_file_atomically(options.checkpoint_file,
                                   checkpoint_json(options.run_description).dump());
+      if (!options.curve_file.empty())
+        pqrl::write_file_atomically(options.curve_file, curve_csv(curve_));
     }
     if (options.on_batch) options.on_batch(report);
   }

@@ -111,9 +111,12 @@ struct RunOptions {
   int checkpoint_every_batches = 0;
   /// ... to this file (atomically).
   std::filesystem::path checkpoint_file;
+  /// With every checkpoint, the learning curve as curve_csv() to this file (empty: none).
+  std::filesystem::path curve_file;
   /// Extra JSON stored under "run" in every checkpoint (e.g. the command line).
   nlohmann::json run_description;
-  /// Called after every batch.
+  /// Called after every batch (after its checkpoint, if one is due): progress lines,
+  /// custom logging, early stopping by throwing.
   std::function<void(const BatchReport&)> on_batch;
   /// Stop after this many batches of this call (≤ 0: run to the end).
   long max_batches = 0;
@@ -184,6 +187,10 @@ class ReinforceTrainer {
 
 /// Discounted returns G_t = Σ_{k ≥ t} γ^{k−t} r_k of one episode's rewards.
 std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma);
+
+/// The learning curve as CSV: a header "episode,return,length,mean_last_10,beta,wall_seconds"
+/// and one row per episode (numbers in their shortest round-trip form).
+std::string curve_csv(const std::vector<EpisodeRecord>& curve);
 
 /// Reads a checkpoint file; throws std::runtime_error when unreadable,
 /// std::invalid_argument when not JSON.

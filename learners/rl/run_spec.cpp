@@ -1,0 +1,265 @@
+#include "pqrl/learners/rl/run_spec.hpp"
+
+#include <fmt/format.h>
+
+#include <numbers>
+#include <stdexcept>
+
+#include "pqrl/core/random.hpp"
+#include "pqrl/envs/registry.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/presets.hpp"
+
+namespace pqrl::learners::rl {
+
+namespace {
+
+namespace policies = learners::policies;
+constexpr const char* run_format = "pqrl-train-run-1";
+
+[[noreturn]] void bad_run(const std::string& what) {
+  throw std::invalid_argument("training run: " + what);
+}
+
+}  // namespace
+
+const std::vector<PaperSettings>& paper_settings() {
+  constexpr double pi = std::numbers::pi;
+  // Tables 2–3 (learning rates [φ, w, λ], γ, final β, batch size, baseline) and our
+  // observation scaling of the classic-control environments.
+  static const std::vector<PaperSettings> table = {
+      {"CartPole-v1", "cartpole-softmax", "cartpole-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, false,
+       {2.4, 2.5, 0.21, 2.5}},
+      {"MountainCar-v0", "mountaincar-softmax", "mountaincar-raw", 0.01, 0.1, 0.01, 1.0, 1.5, 10,
+       true, {1.2, 0.07}},
+      {"Acrobot-v1", "acrobot-softmax", "acrobot-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, true,
+       {1, 1, 1, 1, 4 * pi, 9 * pi}},
+      {"SL-PQC", "sl-pqc-softmax", "", 0.01, 0.1, 0.01, 0.9, 1.0, 10, false, {}},
+      {"Cliffwalk-PQC", "cliffwalk-pqc-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 10, false, {}},
+      {"CognitiveRadio", "cognitive-radio-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 1, false, {}},
+  };
+  return table;
+}
+
+const PaperSettings& paper_settings(const std::string& env) {
+  for (const auto& row : paper_settings()) {
+    if (row.env == env) return row;
+  }
+  std::string ids;
+  for (const auto& row : paper_settings()) ids += (ids.empty() ? "" : ", ") + row.env;
+  throw std::invalid_argument(fmt::format("train: unknown environment '{}' (one of {})", env, ids));
+}
+
+RunSpec paper_run_spec(const RunRequest& r) {
+  const PaperSettings& d = paper_settings(r.env);
+  RunSpec spec;
+  spec.env.id = r.env;
+  if (r.env == "MountainCar-v0") {
+    const std::string reward = r.reward.value_or(default_mountain_car_reward);
+    envs::parse_mountain_car_reward(reward);  // validates
+    spec.env.reward = reward;
+  } else if (r.reward) {
+    bad_run(fmt::format("the reward option applies to MountainCar-v0 only, not {}", r.env));
+  }
+  spec.env.max_steps = r.max_steps;
+  if (r.env == "SL-PQC" || r.env == "Cliffwalk-PQC") {
+    spec.env.pqc_seed = r.pqc_seed;
+    spec.env.margin = r.margin;
+  }
+  if (r.env == "CognitiveRadio") {
+    spec.env.channels = r.channels.value_or(default_radio_channels);
+  } else if (r.channels) {
+    bad_run(fmt::format("channels apply to CognitiveRadio only, not {}", r.env));
+  }
+
+  std::map<std::string, double> rates;
+  bool has_beta = true;
+  if (!r.pqc_model && r.model == "dnn") {
+    policies::parse_activation(r.activation);  // validates
+    spec.model.dnn = true;
+    spec.model.hidden = r.hidden;
+    spec.model.activation = r.activation;
+    rates = {{"weights", 0.01}};
+  } else {
+    if (r.pqc_model) {
+      if (r.depth != 0) bad_run("a depth applies to presets, not to an explicit model");
+      spec.model.pqc = *r.pqc_model;
+    } else {
+      std::string preset;
+      if (r.model == "softmax") {
+        preset = d.softmax_preset;
+      } else if (r.model == "raw") {
+        if (d.raw_preset.empty())
+          throw std::invalid_argument(
+              fmt::format("train: the paper has no RAW-PQC preset for {}", r.env));
+        preset = d.raw_preset;
+      } else {
+        for (const auto& name : policies::preset_names()) {
+          if (name == r.model) preset = name;
+        }
+        if (preset.empty()) {
+          std::string names = "dnn, softmax, raw";
+          for (const auto& name : policies::preset_names()) names += ", " + name;
+          bad_run(fmt::format("model '{}' is not one of {}", r.model, names));
+        }
+      }
+      const int qubits = preset == "cognitive-radio-softmax" && spec.env.channels
+                             ? *spec.env.channels
+                             : 0;
+      spec.model.pqc = policies::preset_model(preset, r.depth, qubits);
+      spec.model.preset = preset;
+    }
+    has_beta = spec.model.pqc.kind == policies::PolicyKind::softmax;
+    // Table 2 gives [α_φ, α_w, α_λ]; trainable entangling angles θ share α_φ (our reading).
+    for (const auto& g : policies::parameter_groups(policies::layout_of(spec.model.pqc))) {
+      if (g.name == "phi" || g.name == "theta") rates[g.name] = d.lr_phi;
+      if (g.name == "lambda") rates[g.name] = d.lr_lambda;
+      if (g.name == "w") rates[g.name] = d.lr_w;
+    }
+  }
+  for (const auto& [group, rate] : r.learning_rates) rates[group] = rate;
+
+  TrainerConfig& config = spec.trainer;
+  config.episodes = r.episodes;
+  config.batch_size = r.batch_size.value_or(d.batch_size);
+  config.gamma = r.gamma.value_or(d.gamma);
+  config.final_beta = has_beta ? r.final_beta.value_or(d.final_beta) : 1.0;
+  config.baseline = r.baseline.value_or(d.baseline);
+  config.standardize_returns = r.standardize_returns;
+  config.default_learning_rate = 0.01;
+  config.learning_rates = rates;
+  config.adam.amsgrad = r.amsgrad;
+  const std::vector<double>& scale = r.observation_scale ? *r.observation_scale
+                                                         : d.observation_scale;
+  config.observation_scale =
+      Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size()));
+  // Child seeds of the run's seed: 0 initialises the policy, 1 drives the trainer.
+  spec.seed = r.seed;
+  spec.init_seed = derive_seed(r.seed, 0);
+  config.seed = derive_seed(r.seed, 1);
+  validate(config);
+  if (r.checkpoint_every_batches < 1)
+    bad_run(fmt::format("checkpoint every {} batches: must be at least 1",
+                        r.checkpoint_every_batches));
+  spec.checkpoint_every_batches = r.checkpoint_every_batches;
+  return spec;
+}
+
+nlohmann::json to_json(const RunSpec& spec) {
+  // Key by key as run.json has always been written (nlohmann sorts object keys).
+  nlohmann::json env = {{"id", spec.env.id}};
+  if (spec.env.reward) env["reward"] = *spec.env.reward;
+  if (spec.env.max_steps) env["max_steps"] = *spec.env.max_steps;
+  if (spec.env.pqc_seed) env["pqc_seed"] = *spec.env.pqc_seed;
+  if (spec.env.margin) env["margin"] = *spec.env.margin;
+  if (spec.env.channels) env["channels"] = *spec.env.channels;
+  nlohmann::json model;
+  if (spec.model.dnn) {
+    model = {{"type", "dnn"}, {"hidden", spec.model.hidden}, {"activation", spec.model.activation}};
+  } else {
+    model = {{"type", "pqc"},
+             {"preset", spec.model.preset ? nlohmann::json(*spec.model.preset)
+                                          : nlohmann::json(nullptr)},
+             {"model", policies::to_json(spec.model.pqc)}};
+  }
+  TrainerConfig trainer = spec.trainer;
+  trainer.threads = 1;  // not part of a run's identity
+  return {{"format", run_format},
+          {"env", env},
+          {"model", model},
+          {"trainer", to_json(trainer)},
+          {"seeds", {{"seed", spec.seed}, {"init", spec.init_seed}, {"trainer", trainer.seed}}},
+          {"checkpoint_every_batches", spec.checkpoint_every_batches}};
+}
+
+namespace {
+
+// The field `key` of the object `j` at `path` ("env", "seeds", …), named when missing.
+const nlohmann::json& field(const nlohmann::json& j, const std::string& path, const char* key) {
+  if (!j.is_object() || !j.contains(key)) bad_run(fmt::format("'{}{}' is missing", path, key));
+  return j.at(key);
+}
+
+// The field converted to T, named when it has another type.
+template <typename T>
+T value_of(const nlohmann::json& j, const std::string& path, const char* key) {
+  const nlohmann::json& v = field(j, path, key);
+  try {
+    return v.get<T>();
+  } catch (const nlohmann::json::exception&) {
+    bad_run(fmt::format("'{}{}' = {} has the wrong type", path, key, v.dump()));
+  }
+}
+
+}  // namespace
+
+RunSpec run_spec_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) bad_run("the run description is not a JSON object");
+  if (!j.contains("format") || j.at("format") != run_format) {
+    bad_run(fmt::format("format {} is not {}",
+                        j.contains("format") ? j.at("format").dump() : "missing", run_format));
+  }
+  RunSpec spec;
+  const auto& e = field(j, "", "env");
+  spec.env.id = value_of<std::string>(e, "env.", "id");
+  if (e.contains("reward")) spec.env.reward = value_of<std::string>(e, "env.", "reward");
+  if (e.contains("max_steps")) spec.env.max_steps = value_of<int>(e, "env.", "max_steps");
+  if (e.contains("pqc_seed")) spec.env.pqc_seed = value_of<std::uint64_t>(e, "env.", "pqc_seed");
+  if (e.contains("margin")) spec.env.margin = value_of<double>(e, "env.", "margin");
+  if (e.contains("channels")) spec.env.channels = value_of<int>(e, "env.", "channels");
+  const auto& m = field(j, "", "model");
+  const auto type = value_of<std::string>(m, "model.", "type");
+  if (type == "dnn") {
+    spec.model.dnn = true;
+    spec.model.hidden = value_of<std::vector<int>>(m, "model.", "hidden");
+    spec.model.activation = value_of<std::string>(m, "model.", "activation");
+    policies::parse_activation(spec.model.activation);
+  } else if (type == "pqc") {
+    if (m.contains("preset") && !m.at("preset").is_null())
+      spec.model.preset = value_of<std::string>(m, "model.", "preset");
+    spec.model.pqc = policies::model_from_json(field(m, "model.", "model"));
+  } else {
+    bad_run(fmt::format("model type '{}' is neither pqc nor dnn", type));
+  }
+  spec.trainer = trainer_config_from_json(field(j, "", "trainer"));
+  const auto& seeds = field(j, "", "seeds");
+  spec.seed = value_of<std::uint64_t>(seeds, "seeds.", "seed");
+  spec.init_seed = value_of<std::uint64_t>(seeds, "seeds.", "init");
+  spec.checkpoint_every_batches = value_of<int>(j, "", "checkpoint_every_batches");
+  if (spec.checkpoint_every_batches < 1)
+    bad_run(fmt::format("checkpoint_every_batches {} must be at least 1",
+                        spec.checkpoint_every_batches));
+  return spec;
+}
+
+std::unique_ptr<envs::Env> make_env(const RunSpec& spec) {
+  envs::EnvOptions options;
+  if (spec.env.reward)
+    options.mountain_car_reward = envs::parse_mountain_car_reward(*spec.env.reward);
+  options.max_steps = spec.env.max_steps;
+  if (spec.env.pqc_seed) options.pqc_seed = *spec.env.pqc_seed;
+  if (spec.env.margin) options.margin = *spec.env.margin;
+  if (spec.env.channels) options.num_channels = *spec.env.channels;
+  return envs::make(spec.env.id, options);
+}
+
+std::unique_ptr<Policy> make_policy(const RunSpec& spec, const envs::Env& env) {
+  Rng rng(spec.init_seed);
+  if (spec.model.dnn) {
+    policies::DnnConfig config;
+    config.input_dim = env.observation_space().dim();
+    config.hidden = spec.model.hidden;
+    config.num_actions = env.num_actions();
+    config.activation = policies::parse_activation(spec.model.activation);
+    return std::make_unique<policies::DnnPolicy>(config, rng);
+  }
+  return policies::make_pqc_policy(spec.model.pqc, rng);
+}
+
+nlohmann::json parameters_json(const RunSpec& spec, const Policy& policy) {
+  if (spec.model.dnn) return {{"weights", to_json_array(policy.parameters())}};
+  return policies::parameters_to_json(spec.model.pqc, policy.parameters());
+}
+
+}  // namespace pqrl::learners::rl

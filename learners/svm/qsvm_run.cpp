@@ -1,0 +1,124 @@
+#include "pqrl/learners/svm/qsvm_run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <vector>
+
+#include "pqrl/core/random.hpp"
+#include "pqrl/dlp/group.hpp"
+#include "pqrl/dlp/primes.hpp"
+#include "pqrl/envs/dlp/sl_dlp.hpp"
+#include "pqrl/learners/svm/geometry.hpp"
+#include "pqrl/learners/svm/simulation_oracle.hpp"
+#include "pqrl/learners/svm/theorem2.hpp"
+
+namespace pqrl::learners::svm {
+
+QsvmRunResult run_qsvm(const QsvmRunConfig& o) {
+  if (o.bits < 3) throw std::invalid_argument(fmt::format("qsvm train: bits {} < 3", o.bits));
+  if (o.test_size < 1)
+    throw std::invalid_argument(fmt::format("qsvm train: test size {} < 1", o.test_size));
+  if (o.train_size && *o.train_size < 1)
+    throw std::invalid_argument(fmt::format("qsvm train: train size {} < 1", *o.train_size));
+  const auto start = std::chrono::steady_clock::now();
+
+  // A fresh concept: safe prime of `bits` bits, random generator and secret, all from the seed.
+  Rng prime_rng(derive_seed(o.seed, 0));
+  const auto prime = dlp::random_safe_prime(o.bits, prime_rng);
+  const dlp::Group group(prime.p, prime.p_minus_1);
+  Rng concept_rng(derive_seed(o.seed, 1));
+  const dlp::BigInt g = group.random_generator(concept_rng);
+  const dlp::BigInt s = dlp::random_below(concept_rng, group.order());
+
+  const long n = bits_of_order(group.order());
+  const auto proposal = proposed({n, 0.05, 0.1});
+  if (!o.t && !proposal.valid_k) {
+    throw std::invalid_argument(fmt::format(
+        "qsvm train: no proposed k for n = {} bits (k = {} < 1); give t", n, proposal.k));
+  }
+  const long k = o.t ? k_from_t(n, *o.t) : proposal.k;
+  const long m = o.train_size ? *o.train_size : static_cast<long>(proposal.train_size);
+  const std::uint64_t shots = o.shots ? *o.shots : static_cast<std::uint64_t>(proposal.shots);
+  const NoiseModel noise{o.noise, o.noise == NoiseKind::none ? 0 : shots};
+
+  // The agent interacts with SL-DLP: action +1 on each state, label inferred from the
+  // reward. Its simulated circuits read logs from the environment through the oracle.
+  envs::SlDlp env(group, g, s);
+  SimulationOracle oracle(group, g);
+  oracle.attach_environment(env);
+  std::vector<TrainingPoint> points;
+  points.reserve(static_cast<std::size_t>(m));
+  for (long i = 0; i < m; ++i) {
+    const auto obs = i == 0 ? env.reset(derive_seed(o.seed, 2)) : env.reset();
+    const auto step = env.step(envs::action_plus_one);
+    points.push_back({obs.x, step.reward > 0 ? +1 : -1});
+  }
+  ArgminConfig config;
+  config.k = k;
+  config.noise = noise;
+  config.engine = o.engine;
+  config.seed = derive_seed(o.seed, 3);
+  const auto trained = train_argmin(oracle, points, config);
+
+  // Test: fresh states, each answered once by the noisy classifier; the reward says
+  // whether it was right.
+  const QuantumSvmClassifier classifier(oracle, k, trained.s_prime, noise);
+  Rng test_noise(derive_seed(o.seed, 4));
+  long correct = 0;
+  for (long i = 0; i < o.test_size; ++i) {
+    const auto obs = env.reset();
+    const int label = classifier.predict(obs.x, test_noise);
+    correct += env.step(envs::action_of_label(label)).reward > 0 ? 1 : 0;
+  }
+  const QsvmGeometry geometry(group.order(), k);
+  QsvmRunResult r;
+  r.config = o;
+  r.p = group.p();
+  r.g = g;
+  r.s = s;
+  r.s_prime = trained.s_prime;
+  r.n = n;
+  r.k = k;
+  r.train_size = m;
+  r.shots = noise.shots;
+  r.delta = geometry.delta();
+  r.distance = cyclic_distance(trained.s_prime, s, group.order());
+  r.training_loss = trained.loss;
+  r.test_accuracy = static_cast<double>(correct) / static_cast<double>(o.test_size);
+  r.noiseless_accuracy = geometry.noiseless_accuracy(trained.s_prime, s);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+nlohmann::json to_json(const QsvmRunResult& r) {
+  const std::uint64_t seed = r.config.seed;
+  return {{"bits", r.config.bits},
+          {"seed", seed},
+          {"child_seeds",
+           {{"prime", derive_seed(seed, 0)},
+            {"concept", derive_seed(seed, 1)},
+            {"environment", derive_seed(seed, 2)},
+            {"training_noise", derive_seed(seed, 3)},
+            {"test_noise", derive_seed(seed, 4)}}},
+          {"p", dlp::to_string(r.p)},
+          {"g", dlp::to_string(r.g)},
+          {"n", r.n},
+          {"k", r.k},
+          {"Delta", r.delta},
+          {"train_size", r.train_size},
+          {"noise", to_string(r.config.noise)},
+          {"shots", r.shots},
+          {"engine", to_string(r.config.engine)},
+          {"s", dlp::to_string(r.s)},
+          {"s_prime", dlp::to_string(r.s_prime)},
+          {"distance", r.distance},
+          {"training_loss", r.training_loss},
+          {"test_size", r.config.test_size},
+          {"test_accuracy", r.test_accuracy},
+          {"noiseless_accuracy", r.noiseless_accuracy},
+          {"seconds", r.seconds}};
+}
+
+}  // namespace pqrl::learners::svm
