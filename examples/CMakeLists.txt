@@ -8,6 +8,11 @@ target_include_directories(pqrl PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pqrl PRIVATE PQRL_VERSION="${PROJECT_VERSION}")
 install(TARGETS pqrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# The library alone trains the paper's CartPole agent (see the file's comment).
+add_executable(train_cartpole train_cartpole.cpp)
+target_link_libraries(train_cartpole PRIVATE pqrl::learners fmt::fmt)
+pqrl_apply_build_flags(train_cartpole)
+
 # Benchmarks: one executable per examples/benchmarks/<name>_benchmark.cpp, named bench_<name>.
 if(PQRL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -50,8 +50,9 @@ if(PQRL_BUILD_EXAMPLES)
   foreach(target ${pqrl_examples_test_targets})
     target_compile_definitions(${target} PRIVATE
       PQRL_CLI_PATH="$<TARGET_FILE:pqrl>"
+      PQRL_TRAIN_CARTPOLE_PATH="$<TARGET_FILE:train_cartpole>"
       PQRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(${target} pqrl)
+    add_dependencies(${target} pqrl train_cartpole)
   endforeach()
 endif()
 

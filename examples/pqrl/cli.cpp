@@ -47,7 +47,12 @@ CLI::Validator finite_number(bool allow_non_finite) {
           return "'" + text + "' is not a finite number";
         return {};
       },
-      "NUMBER", "finite");
+      "", "finite");
+}
+
+std::string cannot_read(const std::filesystem::path& path, const std::string& what) {
+  if (what.rfind("--", 0) == 0) return fmt::format("{}: cannot read '{}'", what, path.string());
+  return fmt::format("cannot read {} '{}'", what, path.string());
 }
 
 void require_finite(const std::vector<double>& values, const std::string& what) {
@@ -58,7 +63,7 @@ void require_finite(const std::vector<double>& values, const std::string& what) 
 }
 
 nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what) {
-  const std::string where = fmt::format("cannot read {} '{}'", what, path.string());
+  const std::string where = cannot_read(path, what);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw UsageError(where + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw UsageError(where + ": it is a directory");

@@ -73,7 +73,7 @@ CLI::Validator decimal() {
         text = std::to_string(value);  // canonical form for CLI11's own conversion
         return {};
       },
-      "INT", "decimal");
+      "", "decimal");
 }
 
 /// A number (int, double), rejecting text that is not one and, unless
@@ -108,25 +108,28 @@ CLI::Option* add_number(CLI::App* app, const std::string& name, Target& target,
   return option;
 }
 
-/// Reads and parses a JSON file; throws UsageError "cannot read <what> '<path>': …"
-/// (no such file, not valid JSON (line L, column C)).
+/// "cannot read <what> '<path>'" (what: "checkpoint", "model file", …), or for a file
+/// given by a flag (what = "--model") "--model: cannot read '<path>'".
+std::string cannot_read(const std::filesystem::path& path, const std::string& what);
+
+/// Reads and parses a JSON file; throws UsageError "cannot_read(path, what): …"
+/// (no such file, not valid JSON (line L, column C), …).
 nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what);
 
 /// Runs `read` (which interprets the JSON of `path`); a bad-input exception becomes a
-/// UsageError "cannot read <what> '<path>': <message>".
+/// UsageError "cannot_read(path, what): <message>".
 template <typename F>
 auto interpret_file(const std::filesystem::path& path, const std::string& what, F&& read) {
   try {
     return read();
   } catch (const nlohmann::json::exception&) {
-    throw UsageError("cannot read " + what + " '" + path.string() +
-                     "': unexpected structure or field types");
+    throw UsageError(cannot_read(path, what) + ": unexpected structure or field types");
   } catch (const std::invalid_argument& e) {
-    throw UsageError("cannot read " + what + " '" + path.string() + "': " + e.what());
+    throw UsageError(cannot_read(path, what) + ": " + e.what());
   } catch (const std::out_of_range& e) {
-    throw UsageError("cannot read " + what + " '" + path.string() + "': " + e.what());
+    throw UsageError(cannot_read(path, what) + ": " + e.what());
   } catch (const std::domain_error& e) {
-    throw UsageError("cannot read " + what + " '" + path.string() + "': " + e.what());
+    throw UsageError(cannot_read(path, what) + ": " + e.what());
   }
 }
 

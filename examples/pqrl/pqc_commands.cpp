@@ -51,8 +51,8 @@ pol::PqcModel load_model(const ModelOptions& o) {
     return pol::preset_model(o.preset, o.depth.value_or(0), o.qubits.value_or(0));
   if (o.depth || o.qubits)
     throw UsageError("pqc: --depth and --qubits apply to presets, not to --model");
-  const auto json = read_json_file(o.model_file, "model file");
-  return interpret_file(o.model_file, "model file", [&] { return pol::model_from_json(json); });
+  const auto json = read_json_file(o.model_file, "--model");
+  return interpret_file(o.model_file, "--model", [&] { return pol::model_from_json(json); });
 }
 
 // "ry q1 lambda[2]*s[1]": the flat parameter index named by its group.
@@ -111,8 +111,8 @@ void add_eval(CLI::App* pqc) {
     }
     Eigen::VectorXd params;
     if (!params_file->empty()) {
-      const auto json = read_json_file(*params_file, "parameters file");
-      params = interpret_file(*params_file, "parameters file",
+      const auto json = read_json_file(*params_file, "--params");
+      params = interpret_file(*params_file, "--params",
                               [&] { return pol::parameters_from_json(model, json); });
     } else {
       Rng init(*init_seed);

@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "examples/pqrl/cli.hpp"
-#include "pqrl/core/atomic_file.hpp"
 #include "pqrl/learners/experiment/config.hpp"
 #include "pqrl/learners/experiment/factory.hpp"
 #include "pqrl/learners/experiment/runner.hpp"
@@ -47,9 +46,9 @@ struct SeparationOptions {
 experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
   experiment::ExperimentConfig config = experiment::default_config();
   if (!o.config_file.empty()) {
-    const auto json = read_json_file(o.config_file, "config");
-    config =
-        interpret_file(o.config_file, "config", [&] { return experiment::config_from_json(json); });
+    const auto json = read_json_file(o.config_file, "--config");
+    config = interpret_file(o.config_file, "--config",
+                            [&] { return experiment::config_from_json(json); });
   }
   if (!o.bits.empty()) config.bits = o.bits;
   if (!o.envs.empty()) {
@@ -181,7 +180,7 @@ void add_separation_commands(CLI::App& app) {
                               double s, bool r) { progress->update(done, total, key, s, r); };
     const auto summary =
         experiment::run_experiment(config, experiment::default_instance_factory(), run);
-    const auto document = nlohmann::json::parse(pqrl::read_file(run.out / "results.json"));
+    const auto& document = summary.document;
     if (!summary.complete && !o->quiet) {
       std::cerr << fmt::format(
           "separation: stopped with {} of {} cells of this shard done; run again to resume\n",

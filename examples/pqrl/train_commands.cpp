@@ -71,9 +71,9 @@ rl::RunSpec resolve_run(TrainArgs& a, const CLI::App& cmd) {
                                    a.model, names));
     }
     if (r.depth != 0) throw UsageError("train: --depth applies to presets, not to a model file");
-    const auto json = read_json_file(a.model, "model file");
+    const auto json = read_json_file(a.model, "--model");
     r.pqc_model =
-        interpret_file(a.model, "model file", [&] { return policies::model_from_json(json); });
+        interpret_file(a.model, "--model", [&] { return policies::model_from_json(json); });
   }
   for (const auto& item : a.learning_rates) {
     const auto eq = item.find('=');
@@ -233,7 +233,7 @@ void add_train_commands(CLI::App& app) {
               return "'" + item + "' is not group=rate with a finite rate";
             return {};
           },
-          "GROUP=RATE", "group=rate"));
+          "", "group=rate"));
   add_integer(cmd, "--threads", args->threads,
               "worker threads for the episodes of a batch (results do not depend on it)")
       ->capture_default_str()
@@ -258,7 +258,7 @@ void add_train_commands(CLI::App& app) {
       ->type_name("A,B,...|none")
       ->check(CLI::Validator(
           [](std::string& item) { return item == "none" ? std::string() : finite_number()(item); },
-          "NUMBER|none", "scale"));
+          "", "scale"));
   cmd->add_flag("--amsgrad", r.amsgrad, "use AMSGrad");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");

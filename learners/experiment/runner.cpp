@@ -337,7 +337,8 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
     if (auto cell = load_cell(cell_path(options.out, key), hash)) cells.push_back(std::move(*cell));
   }
   summary.complete = cells.size() == mine.size();
-  write_tables(results_document(config, std::move(cells)), options.out);
+  summary.document = results_document(config, std::move(cells));
+  write_tables(summary.document, options.out);
   return summary;
 }
 

@@ -118,11 +118,14 @@ struct RunSummary {
   std::size_t ran = 0;
   /// True when every cell of the shard has a result.
   bool complete = false;
+  /// The results document of the shard's cells (what results.json holds; see tables.hpp).
+  nlohmann::json document;
 };
 
 /// Runs (or resumes) the shard of the grid, then writes the tables of all cells of
-/// the shard found in `options.out`. Throws std::invalid_argument for a bad shard or
-/// jobs, and when out/config.json holds a different config (different settings hash).
+/// the shard found in `options.out` and returns them in RunSummary::document. Throws
+/// std::invalid_argument for a bad shard or jobs, and when out/config.json holds a different config
+/// (different settings hash).
 RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory,
                           const RunOptions& options);
 

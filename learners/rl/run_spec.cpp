@@ -29,11 +29,38 @@ const std::vector<PaperSettings>& paper_settings() {
   // Tables 2–3 (learning rates [φ, w, λ], γ, final β, batch size, baseline) and our
   // observation scaling of the classic-control environments.
   static const std::vector<PaperSettings> table = {
-      {"CartPole-v1", "cartpole-softmax", "cartpole-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, false,
+      {"CartPole-v1",
+       "cartpole-softmax",
+       "cartpole-raw",
+       0.01,
+       0.1,
+       0.1,
+       1.0,
+       1.0,
+       10,
+       false,
        {2.4, 2.5, 0.21, 2.5}},
-      {"MountainCar-v0", "mountaincar-softmax", "mountaincar-raw", 0.01, 0.1, 0.01, 1.0, 1.5, 10,
-       true, {1.2, 0.07}},
-      {"Acrobot-v1", "acrobot-softmax", "acrobot-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, true,
+      {"MountainCar-v0",
+       "mountaincar-softmax",
+       "mountaincar-raw",
+       0.01,
+       0.1,
+       0.01,
+       1.0,
+       1.5,
+       10,
+       true,
+       {1.2, 0.07}},
+      {"Acrobot-v1",
+       "acrobot-softmax",
+       "acrobot-raw",
+       0.01,
+       0.1,
+       0.1,
+       1.0,
+       1.0,
+       10,
+       true,
        {1, 1, 1, 1, 4 * pi, 9 * pi}},
       {"SL-PQC", "sl-pqc-softmax", "", 0.01, 0.1, 0.01, 0.9, 1.0, 10, false, {}},
       {"Cliffwalk-PQC", "cliffwalk-pqc-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 10, false, {}},
@@ -104,9 +131,8 @@ RunSpec paper_run_spec(const RunRequest& r) {
           bad_run(fmt::format("model '{}' is not one of {}", r.model, names));
         }
       }
-      const int qubits = preset == "cognitive-radio-softmax" && spec.env.channels
-                             ? *spec.env.channels
-                             : 0;
+      const int qubits =
+          preset == "cognitive-radio-softmax" && spec.env.channels ? *spec.env.channels : 0;
       spec.model.pqc = policies::preset_model(preset, r.depth, qubits);
       spec.model.preset = preset;
     }
@@ -130,8 +156,8 @@ RunSpec paper_run_spec(const RunRequest& r) {
   config.default_learning_rate = 0.01;
   config.learning_rates = rates;
   config.adam.amsgrad = r.amsgrad;
-  const std::vector<double>& scale = r.observation_scale ? *r.observation_scale
-                                                         : d.observation_scale;
+  const std::vector<double>& scale =
+      r.observation_scale ? *r.observation_scale : d.observation_scale;
   config.observation_scale =
       Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size()));
   // Child seeds of the run's seed: 0 initialises the policy, 1 drives the trainer.
@@ -140,8 +166,8 @@ RunSpec paper_run_spec(const RunRequest& r) {
   config.seed = derive_seed(r.seed, 1);
   validate(config);
   if (r.checkpoint_every_batches < 1)
-    bad_run(fmt::format("checkpoint every {} batches: must be at least 1",
-                        r.checkpoint_every_batches));
+    bad_run(
+        fmt::format("checkpoint every {} batches: must be at least 1", r.checkpoint_every_batches));
   spec.checkpoint_every_batches = r.checkpoint_every_batches;
   return spec;
 }
@@ -159,8 +185,8 @@ nlohmann::json to_json(const RunSpec& spec) {
     model = {{"type", "dnn"}, {"hidden", spec.model.hidden}, {"activation", spec.model.activation}};
   } else {
     model = {{"type", "pqc"},
-             {"preset", spec.model.preset ? nlohmann::json(*spec.model.preset)
-                                          : nlohmann::json(nullptr)},
+             {"preset",
+              spec.model.preset ? nlohmann::json(*spec.model.preset) : nlohmann::json(nullptr)},
              {"model", policies::to_json(spec.model.pqc)}};
   }
   TrainerConfig trainer = spec.trainer;

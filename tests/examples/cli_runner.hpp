@@ -1,7 +1,9 @@
 #pragma once
 // Runs the built pqrl binary and captures exit code, stdout and stderr, for the
 // command-line contract tests.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +44,26 @@ inline CliResult run_pqrl(const std::string& arguments) {
   std::filesystem::remove(out_path);
   std::filesystem::remove(err_path);
   return result;
+}
+
+/// Starts `pqrl <arguments>` (through the shell, output discarded) without waiting;
+/// returns its process id. The shell execs pqrl, so the id is pqrl's own.
+inline pid_t spawn_pqrl(const std::string& arguments) {
+  const std::string command =
+      "exec " + std::string(PQRL_CLI_PATH) + " " + arguments + " >/dev/null 2>&1 </dev/null";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits for `pid`; returns its raw wait status.
+inline int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
 }
 
 }  // namespace pqrl::testing

@@ -103,28 +103,41 @@ TEST(TrainCommand, WritesCurveParamsAndProgress) {
 
 TEST(TrainCommand, ResumeAfterKillEqualsTheUninterruptedRun) {
   Scratch s("resume");
+  // 60 batches: long enough (about a second) that a kill right after the first
+  // checkpoint lands mid-run.
   const std::string common =
-      "train --env CartPole-v1 --model softmax --episodes 60 --seed 9 --checkpoint-every 2 --quiet";
+      "train --env CartPole-v1 --model softmax --episodes 600 --seed 9 --checkpoint-every 1 "
+      "--quiet";
   ASSERT_EQ(run_pqrl(common + " --out " + s / "whole").exit_code, 0);
 
-  // SIGKILL after batch 3: the checkpoint on disk is the one of batch 2.
-  const auto killed = run_pqrl(common + " --out " + s / "killed" + " --kill-after-batches 3");
-  EXPECT_NE(killed.exit_code, 0);
+  // A real SIGKILL as soon as the first checkpoint is on disk.
+  const pid_t pid = pqrl::testing::spawn_pqrl(common + " --out " + s / "killed");
+  ASSERT_GT(pid, 0);
+  while (!fs::exists(s / "killed/checkpoint.json")) {
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "pqrl ended before its first checkpoint";
+    ::usleep(200);
+  }
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  const int status = pqrl::testing::wait_for(pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run finished first";
   EXPECT_FALSE(fs::exists(s / "killed/params.json"));
-  EXPECT_EQ(read_json(s / "killed/checkpoint.json").at("batches_done"), 2);
+  const long batches = read_json(s / "killed/checkpoint.json").at("batches_done").get<long>();
+  EXPECT_GE(batches, 1);
+  EXPECT_LT(batches, 60);
 
   const auto resumed = run_pqrl("train --quiet --threads 2 --resume " + s / "killed");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(curve_without_wall(s / "killed/curve.csv"), curve_without_wall(s / "whole/curve.csv"));
   EXPECT_EQ(slurp(s / "killed/params.json"), slurp(s / "whole/params.json"));
-  EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 61u);
+  EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 601u);
 
   // Resuming a finished run trains nothing and rewrites the same results.
   const std::string params = slurp(s / "whole/params.json");
   const auto again = run_pqrl("train --quiet --resume " + s / "whole");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(slurp(s / "whole/params.json"), params);
-  EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 61u);
+  EXPECT_EQ(read_csv(s / "whole/curve.csv").size(), 601u);
 }
 
 TEST(TrainCommand, SameSeedSameCurveForAnyThreadCount) {
