@@ -95,6 +95,11 @@ int main(int argc, char** argv) {
   } catch (const std::out_of_range& e) {
     print_error(e.what());
     return 2;
+  } catch (const nlohmann::json::exception&) {
+    // Every file a user names is read and checked by the commands (exit 2); JSON that
+    // still fails here is data we wrote ourselves.
+    print_error("internal error: unexpected JSON data");
+    return 1;
   } catch (const std::bad_alloc&) {
     print_error("out of memory");
     return 1;

@@ -65,6 +65,17 @@ experiment::ExperimentConfig effective_config(const SeparationOptions& o) {
   return config;
 }
 
+// A run directory's config.json: valid JSON holding a readable config, else exit 2
+// naming the file.
+void check_run_config(const std::filesystem::path& file) {
+  const auto json = read_json_file(file, "run config");
+  interpret_file(file, "run config", [&] {
+    if (!json.is_object() || !json.contains("config"))
+      throw std::invalid_argument("not a pqrl separation run config (no \"config\")");
+    return experiment::config_from_json(json.at("config"));
+  });
+}
+
 // One progress line on stderr: rewritten in place on a terminal, else one line every few seconds.
 class Progress {
  public:
@@ -151,6 +162,11 @@ void add_separation_commands(CLI::App& app) {
     std::vector<std::filesystem::path> dirs(o->merge_dirs.begin(), o->merge_dirs.end());
     const std::filesystem::path out =
         o->merge_out.empty() ? dirs.front() : std::filesystem::path(o->merge_out);
+    // Name a torn or foreign config.json here, before the library reads it.
+    for (const auto& dir : dirs) {
+      const auto file = dir / "config.json";
+      if (std::filesystem::exists(file)) check_run_config(file);
+    }
     const auto document = experiment::merge_results(dirs, out);
     const std::size_t expected =
         experiment::grid(experiment::config_from_json(document.at("config"))).size();
@@ -170,6 +186,7 @@ void add_separation_commands(CLI::App& app) {
     if (o->jobs < 1) throw UsageError(fmt::format("--jobs: {} < 1", o->jobs));
     experiment::RunOptions run;
     run.out = o->out;
+    if (std::filesystem::exists(run.out / "config.json")) check_run_config(run.out / "config.json");
     run.jobs = o->jobs;
     if (!o->shard.empty())
       std::tie(run.shard_index, run.shard_count) = experiment::parse_shard(o->shard);

@@ -49,9 +49,10 @@ TEST(CliIntegers, LeadingZerosAreDecimal) {
   EXPECT_EQ(run_pqrl("prime --bits 64 --seed 010").out, run_pqrl("prime --bits 64 --seed 10").out);
   EXPECT_NE(run_pqrl("prime --bits 64 --seed 010").out, run_pqrl("prime --bits 64 --seed 8").out);
   Scratch s("zeros");
-  const auto r = run_pqrl("train --env CartPole-v1 --model softmax --episodes 0100 --quiet --json "
-                          "--out " +
-                          s / "run");
+  const auto r = run_pqrl(
+      "train --env CartPole-v1 --model softmax --episodes 0100 --quiet --json "
+      "--out " +
+      s / "run");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out).at("episodes"), 100);
 }
@@ -110,12 +111,22 @@ TEST(CliInput, FilesThatCannotBeReadNameTheFile) {
              fmt::format("--config: cannot read '{}': not valid JSON (line 3, column 1)", config));
 }
 
+TEST(CliInput, TornRunConfigOfASeparationDirectoryNamesTheFile) {
+  Scratch s("sepconfig");
+  fs::create_directories(s.dir / "run");
+  s.write("run/config.json", "{\"config\": {\"bits\": [8");
+  expect_bad(fmt::format("separation merge {}", s / "run"),
+             fmt::format("cannot read run config '{}': not valid JSON", s / "run/config.json"));
+  expect_bad(fmt::format("separation --bits 8 --out {}", s / "run"),
+             fmt::format("cannot read run config '{}'", s / "run/config.json"));
+}
+
 TEST(CliInput, TruncatedCheckpointOfARealRunIsExitTwo) {
   Scratch s("truncated");
-  ASSERT_EQ(run_pqrl("train --env CartPole-v1 --model softmax --episodes 20 --quiet --out " +
-                     s / "run")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_pqrl("train --env CartPole-v1 --model softmax --episodes 20 --quiet --out " + s / "run")
+          .exit_code,
+      0);
   const std::string text = slurp(s / "run/checkpoint.json");
   s.write("run/checkpoint.json", text.substr(0, text.size() / 2));
   expect_bad(fmt::format("train --resume {}", s / "run"),
@@ -127,7 +138,8 @@ TEST(CliVocabulary, SameDefaultsAndDocumentedDefaults) {
   const auto qsvm = run_pqrl("qsvm train --bits 14 --test-size 50 --json");
   ASSERT_EQ(qsvm.exit_code, 0) << qsvm.err;
   EXPECT_EQ(nlohmann::json::parse(qsvm.out).at("seed"), 0);
-  EXPECT_EQ(run_pqrl("theorem2 --n 32").out, run_pqrl("theorem2 --n 32 --epsilon 0.05 --delta 0.1").out);
+  EXPECT_EQ(run_pqrl("theorem2 --n 32").out,
+            run_pqrl("theorem2 --n 32 --epsilon 0.05 --delta 0.1").out);
   // CognitiveRadio's size: --channels (default 2) in train and env replay alike.
   const auto replay = run_pqrl("env replay --env CognitiveRadio --state 0,0 --actions 1");
   ASSERT_EQ(replay.exit_code, 0) << replay.err;
@@ -136,8 +148,8 @@ TEST(CliVocabulary, SameDefaultsAndDocumentedDefaults) {
   const auto mc = run_pqrl("env replay --env MountainCar-v0 --state=-0.5,0 --actions 1");
   ASSERT_EQ(mc.exit_code, 0) << mc.err;
   EXPECT_NE(nlohmann::json::parse(mc.out).at("reward"), -1.0);
-  for (const char* help : {"train --help", "env replay --help", "qsvm train --help",
-                           "prime --help", "separation --help"}) {
+  for (const char* help : {"train --help", "env replay --help", "qsvm train --help", "prime --help",
+                           "separation --help"}) {
     const auto r = run_pqrl(help);
     EXPECT_EQ(r.exit_code, 0) << help;
     EXPECT_THAT(r.out, HasSubstr("=0 ")) << help << "\n" << r.out;  // a seed or count default
@@ -148,7 +160,8 @@ TEST(CliVocabulary, SameDefaultsAndDocumentedDefaults) {
 }
 
 TEST(CliTraining, KillAfterBatchesIsNotInTheProductionBinary) {
-  expect_bad("train --env CartPole-v1 --model softmax --kill-after-batches 1", "--kill-after-batches");
+  expect_bad("train --env CartPole-v1 --model softmax --kill-after-batches 1",
+             "--kill-after-batches");
 }
 
 TEST(TrainCartpoleExample, PrintsWhatTheCommandLinePrints) {

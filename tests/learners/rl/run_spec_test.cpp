@@ -28,9 +28,9 @@ TEST(RunSpec, FollowsTables2And3) {
   // Table 2 (CartPole SOFTMAX-PQC): α_φ 0.01, α_w 0.1, α_λ 0.1, γ 1, β final 1, batch 10;
   // the trainable entangling angles θ share α_φ (our reading).
   const auto cp = spec_of("CartPole-v1", "softmax");
-  EXPECT_EQ(cp.trainer.learning_rates,
-            (std::map<std::string, double>{
-                {"phi", 0.01}, {"theta", 0.01}, {"w", 0.1}, {"lambda", 0.1}}));
+  EXPECT_EQ(
+      cp.trainer.learning_rates,
+      (std::map<std::string, double>{{"phi", 0.01}, {"theta", 0.01}, {"w", 0.1}, {"lambda", 0.1}}));
   EXPECT_EQ(cp.trainer.gamma, 1.0);
   EXPECT_EQ(cp.trainer.batch_size, 10);
   EXPECT_FALSE(cp.trainer.baseline);
