@@ -10,15 +10,16 @@
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/dlp/bigint.hpp"
 #include "pqrl/envs/registry.hpp"
+#include "pqrl/learners/rl/run_spec.hpp"
 
 namespace pqrl::cli {
 
 namespace {
 
 struct EnvFlags {
-  std::string reward = "standard";
+  std::string reward = learners::rl::default_mountain_car_reward;
   std::optional<int> max_steps;
-  int channels = 4;
+  int channels = learners::rl::default_radio_channels;
   int max_collisions = 0;
   double margin = 0.1;
   std::uint64_t pqc_seed = 0;
@@ -50,26 +51,38 @@ struct EnvFlags {
 };
 
 void add_env_flags(CLI::App* command, EnvFlags& flags) {
-  command->add_option("--reward", flags.reward,
-                      "MountainCar-v0 reward: standard (-1) or height (-1 + height)");
-  command->add_option("--max-steps", flags.max_steps,
-                      "time limit (default: the environment's standard one)");
-  command->add_option("--channels", flags.channels, "CognitiveRadio: number of channels n");
-  command->add_option("--max-collisions", flags.max_collisions,
-                      "CognitiveRadio: end after this many collisions (0: never)");
-  command->add_option("--margin", flags.margin,
-                      "SL-PQC / Cliffwalk-PQC: margin of the shown states");
-  command->add_option("--pqc-seed", flags.pqc_seed,
-                      "SL-PQC / Cliffwalk-PQC: seed of the generating PQC");
-  command->add_option("--path-length", flags.path_length, "Cliffwalk-PQC: states on the path");
-  command->add_option("--bits", flags.bits, "DLP environments: bit length of p");
+  command
+      ->add_option("--reward", flags.reward,
+                   "MountainCar-v0 reward: height (the paper's, -1 + height) or standard (-1)")
+      ->capture_default_str();
+  add_integer(command, "--max-steps", flags.max_steps,
+              "time limit (default: the environment's standard one)");
+  add_integer(command, "--channels,--qubits", flags.channels,
+              "CognitiveRadio: number of channels n = qubits")
+      ->capture_default_str();
+  add_integer(command, "--max-collisions", flags.max_collisions,
+              "CognitiveRadio: end after this many collisions (0: never)")
+      ->capture_default_str();
+  add_number(command, "--margin", flags.margin,
+             "SL-PQC / Cliffwalk-PQC: margin of the shown states")
+      ->capture_default_str();
+  add_integer(command, "--pqc-seed", flags.pqc_seed,
+              "SL-PQC / Cliffwalk-PQC: seed of the generating PQC")
+      ->capture_default_str();
+  add_integer(command, "--path-length", flags.path_length, "Cliffwalk-PQC: states on the path")
+      ->capture_default_str();
+  add_integer(command, "--bits", flags.bits, "DLP environments: bit length of p")
+      ->capture_default_str();
   command->add_option("--prime", flags.prime,
                       "DLP environments: prime family safe, smooth or any (default: safe, "
                       "Cliffwalk-DLP-v0 smooth)");
-  command->add_option("--gamma", flags.gamma, "SL-DLP-v0 / Cliffwalk-DLP-v0: discount");
-  command->add_option("--delta", flags.delta, "Cliffwalk-DLP-v0: slip probability");
-  command->add_option("--horizon", flags.horizon, "SL-DLP-v0: episode length H");
-  command->add_option("--k", flags.k, "Deterministic-DLP-v0: training states on the chain");
+  add_number(command, "--gamma", flags.gamma, "SL-DLP-v0 / Cliffwalk-DLP-v0: discount");
+  add_number(command, "--delta", flags.delta, "Cliffwalk-DLP-v0: slip probability")
+      ->capture_default_str();
+  add_integer(command, "--horizon", flags.horizon, "SL-DLP-v0: episode length H")
+      ->capture_default_str();
+  add_integer(command, "--k", flags.k, "Deterministic-DLP-v0: training states on the chain")
+      ->capture_default_str();
 }
 
 bool is_dlp_id(const std::string& id) {
@@ -171,23 +184,22 @@ void add_env_commands(CLI::App& app) {
       "\"truncated\"} per action (x in decimal, label only where shown)");
   struct ReplayArgs {
     std::string id;
-    std::string state;
-    std::string actions;
+    std::vector<double> state;
+    std::vector<long long> actions;
     std::optional<std::uint64_t> seed;
     EnvFlags flags;
   };
   auto args = std::make_shared<ReplayArgs>();
   replay->add_option("--env", args->id, "environment id (see pqrl env list)")->required();
-  replay->add_option(
-      "--state", args->state,
-      "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
-  replay->add_option("--seed", args->seed,
-                     "without --state: start from reset(seed); DLP environments: also the "
-                     "instance seed (default 0)");
-  replay->add_option("--actions", args->actions, "comma-separated actions a0,a1,...")->required();
+  add_number(replay, "--state", args->state,
+             "comma-separated float64 state v0,v1,... (write --state=-0.5,0 for a leading minus)");
+  add_integer(replay, "--seed", args->seed,
+              "without --state: start from reset(seed); DLP environments: also the instance "
+              "seed (default 0)");
+  add_integer(replay, "--actions", args->actions, "comma-separated actions a0,a1,...")->required();
   add_env_flags(replay, args->flags);
   replay->callback([args] {
-    const auto raw_actions = parse_int_list(args->actions, "--actions");
+    const auto& raw_actions = args->actions;
     if (is_dlp_id(args->id)) {
       if (!args->state.empty()) {
         throw UsageError(fmt::format(
@@ -207,7 +219,8 @@ void add_env_commands(CLI::App& app) {
       actions.push_back(static_cast<int>(raw_actions[i]));
     }
     if (!args->state.empty()) {
-      const auto values = parse_double_list(args->state, "--state");
+      const auto& values = args->state;
+      require_finite(values, "--state");
       environment->set_state(Eigen::Map<const Eigen::VectorXd>(
           values.data(), static_cast<Eigen::Index>(values.size())));
     } else if (args->seed) {
