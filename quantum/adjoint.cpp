@@ -82,6 +82,27 @@ double AdjointDifferentiator::backward(const Simulator& simulator, std::span<con
     value += m * (r * r + im * im);
   }
   const auto& ops = simulator.circuit().ops();
+  if (const FusedProgram* fused = simulator.fused()) {
+    std::span<double> per_op = out;
+    if (per_parameter) {
+      per_op_.assign(ops.size(), 0.0);  // allocates on the first call only
+      per_op = per_op_;
+    }
+    fused->backward(simulator.circuit(), phi, lam, per_op);
+    if (per_parameter) {
+      const auto input = simulator.input();
+      for (std::size_t k = ops.size(); k-- > 0;) {
+        const Angle& a = ops[k].angle;
+        if (a.source == AngleSource::parameter) {
+          out[static_cast<std::size_t>(a.parameter)] += per_op_[k];
+        } else if (a.source == AngleSource::scaled_input) {
+          out[static_cast<std::size_t>(a.parameter)] +=
+              per_op_[k] * input[static_cast<std::size_t>(a.input)];
+        }
+      }
+    }
+    return value;
+  }
   const auto& steps = simulator.steps();
   const auto trainable = [&](std::size_t k) {
     const AngleSource src = ops[k].angle.source;

@@ -9,10 +9,13 @@
 /// The chain rule maps angle derivatives to parameters: ∂θ_k/∂p = 1 for θ = p,
 /// s_j for θ = p·s_j (the scaling parameters λ). A parameter used by several ops
 /// accumulates every contribution. The pass stops at the first trainable op.
+/// A Simulator running a fused program is differentiated block by block
+/// (FusedProgram::backward), with the same two work vectors.
 
 #include <Eigen/Core>
 
 #include <span>
+#include <vector>
 
 #include "pqrl/quantum/observable.hpp"
 #include "pqrl/quantum/simulator.hpp"
@@ -53,6 +56,7 @@ class AdjointDifferentiator {
   double backward(const Simulator& simulator, std::span<const double> diagonal,
                   std::span<double> out, bool per_parameter);
   StateVector phi_, lambda_;
+  std::vector<double> per_op_;  // angle derivatives of a fused backward pass
 };
 
 }  // namespace pqrl::quantum

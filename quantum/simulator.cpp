@@ -57,6 +57,17 @@ Simulator::Simulator(Circuit circuit)
   }
 }
 
+Simulator::Simulator(Circuit circuit, SimulatorOptions options) : Simulator(std::move(circuit)) {
+  if (options.fusion_qubits != 0) {
+    if (options.fusion_qubits < 2 || options.fusion_qubits > max_fusion_qubits) {
+      throw std::invalid_argument(
+          fmt::format("simulator: fusion into blocks of {} qubits outside [2, {}]",
+                      options.fusion_qubits, max_fusion_qubits));
+    }
+    fused_.emplace(circuit_, options.fusion_qubits, options.execution);
+  }
+}
+
 void Simulator::bind_parameters(std::span<const double> parameters) {
   if (parameters.size() != parameters_.size()) {
     throw std::invalid_argument(fmt::format("simulator: {} parameters, the circuit has {}",
@@ -142,6 +153,11 @@ void Simulator::apply_op(std::size_t k, double* a, bool inverse) const noexcept 
 
 void Simulator::run_steps() {
   state_.set_zero_state();
+  if (fused_) {
+    fused_->prepare(circuit_, cos_, sin_);
+    fused_->apply(state_.real_data());
+    return;
+  }
   double* a = state_.real_data();
   const int n = circuit_.num_qubits();
   const std::uint64_t dim = std::uint64_t{1} << n;

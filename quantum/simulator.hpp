@@ -10,13 +10,26 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "pqrl/quantum/circuit.hpp"
+#include "pqrl/quantum/fusion.hpp"
 #include "pqrl/quantum/state_vector.hpp"
 
 namespace pqrl::quantum {
+
+/// How a Simulator runs its circuit. The default is op by op (the bit-for-bit path
+/// every promised result uses); fusion_qubits = k in [2, max_fusion_qubits] runs the
+/// circuit as a FusionPlan of dense k-qubit blocks and diagonal runs instead (equal to
+/// rounding, fewer passes; worth it from about 8 qubits, see quantum/README.md).
+struct SimulatorOptions {
+  /// 0: op by op; k ≥ 2: fused into blocks of at most k qubits.
+  int fusion_qubits = 0;
+  /// Threads, threshold and kernels of the fused path.
+  FusedExecution execution;
+};
 
 /// Runs a circuit on |0…0> with bound parameters and input.
 class Simulator {
@@ -32,6 +45,9 @@ class Simulator {
   /// Takes the circuit and allocates every workspace. A circuit without
   /// trainable angles (or without encoding gates) counts as bound for them.
   explicit Simulator(Circuit circuit);
+  /// As above, run as `options` say; throws std::invalid_argument for a fusion size
+  /// outside {0} ∪ [2, max_fusion_qubits] or threads < 1.
+  Simulator(Circuit circuit, SimulatorOptions options);
 
   /// The circuit being simulated.
   const Circuit& circuit() const noexcept { return circuit_; }
@@ -65,8 +81,10 @@ class Simulator {
   /// sin(θ_k / 2); unchecked.
   double sin_half(std::size_t k) const noexcept { return sin_[k]; }
 
-  /// The passes of run(), in order (built once from the circuit).
+  /// The passes of run() op by op, in order (built once from the circuit).
   const std::vector<Step>& steps() const noexcept { return steps_; }
+  /// The fused program run() uses, or nullptr when running op by op.
+  const FusedProgram* fused() const noexcept { return fused_ ? &*fused_ : nullptr; }
 
   /// Applies op k of the circuit to `amplitudes` (forward) or its inverse (inverse =
   /// true), with the bound angle; unchecked: 2^(n+1) interleaved doubles, 16-byte
@@ -84,6 +102,7 @@ class Simulator {
   std::vector<std::uint32_t> parameter_ops_, scaled_ops_;
   std::vector<double> parameters_, input_;
   bool parameters_bound_, input_bound_;
+  std::optional<FusedProgram> fused_;
 };
 
 }  // namespace pqrl::quantum

@@ -1,0 +1,770 @@
+#include "pqrl/quantum/fusion.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "pqrl/core/parallel.hpp"
+#include "pqrl/quantum/kernels.hpp"
+#include "pqrl/quantum/state_vector.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define PQRL_FUSION_AVX2 1
+#endif
+
+namespace pqrl::quantum {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// Complex product without the NaN-checking library call (the operands are finite).
+inline cd cmul(cd a, cd b) noexcept {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
+bool trainable(const Op& op) noexcept {
+  return op.angle.source == AngleSource::parameter || op.angle.source == AngleSource::scaled_input;
+}
+
+// Bits of an op (second = -1 for one-qubit gates).
+std::pair<unsigned, int> op_bits(int n, const Op& op) noexcept {
+  return {bit_of(n, op.qubit0), is_two_qubit(op.gate) ? static_cast<int>(bit_of(n, op.qubit1)) : -1};
+}
+
+// One gate on local bits of a small vector (dim 2^k), as Simulator::apply_op does on the state.
+void apply_gate(double* a, std::uint64_t dim, Gate gate, unsigned b0, unsigned b1, double c,
+                double s) noexcept {
+  switch (gate) {
+    case Gate::h:
+      kernels::h(a, dim, b0);
+      break;
+    case Gate::x:
+      kernels::x(a, dim, b0);
+      break;
+    case Gate::y:
+      kernels::y(a, dim, b0);
+      break;
+    case Gate::z:
+      kernels::z(a, dim, b0);
+      break;
+    case Gate::rx:
+      kernels::rx(a, dim, b0, c, s);
+      break;
+    case Gate::ry:
+      kernels::ry(a, dim, b0, c, s);
+      break;
+    case Gate::rz:
+      kernels::rz(a, dim, b0, c, s);
+      break;
+    case Gate::cz:
+      kernels::cz(a, dim, b0, b1);
+      break;
+    case Gate::cnot:
+      kernels::cnot(a, dim, b0, b1);
+      break;
+    case Gate::rzz:
+      kernels::rzz(a, dim, b0, b1, c, s);
+      break;
+  }
+}
+
+// The phase a diagonal op multiplies basis state i by.
+cd diagonal_factor(const Op& op, int n, std::uint64_t i, double c, double s) noexcept {
+  const auto [b0, b1] = op_bits(n, op);
+  const unsigned x0 = static_cast<unsigned>((i >> b0) & 1);
+  const unsigned x1 = b1 < 0 ? 0u : static_cast<unsigned>((i >> b1) & 1);
+  switch (op.gate) {
+    case Gate::rz:
+      return x0 ? cd(c, s) : cd(c, -s);
+    case Gate::z:
+      return x0 ? cd(-1.0, 0.0) : cd(1.0, 0.0);
+    case Gate::cz:
+      return (x0 & x1) ? cd(-1.0, 0.0) : cd(1.0, 0.0);
+    case Gate::rzz:
+      return (x0 ^ x1) ? cd(c, s) : cd(c, -s);
+    default:
+      return {1.0, 0.0};
+  }
+}
+
+// Eigenvalue (±1) of the generator of a diagonal rotation (rz: Z, rzz: Z⊗Z) on basis state i.
+double generator_sign(const Op& op, int n, std::uint64_t i) noexcept {
+  const auto [b0, b1] = op_bits(n, op);
+  unsigned parity = static_cast<unsigned>((i >> b0) & 1);
+  if (b1 >= 0) parity ^= static_cast<unsigned>((i >> b1) & 1);
+  return parity ? -1.0 : 1.0;
+}
+
+// Index with zero bits inserted at the ascending positions `bits`.
+inline std::uint64_t insert_zeros(std::uint64_t t, const unsigned* bits, int count) noexcept {
+  for (int j = 0; j < count; ++j) {
+    const unsigned p = bits[j];
+    t = ((t >> p) << (p + 1)) | (t & ((std::uint64_t{1} << p) - 1));
+  }
+  return t;
+}
+
+// Scatters the ascending bit positions of `bits` into the positions given by σ's bits.
+inline std::uint64_t spread(std::uint64_t sigma, const std::vector<unsigned>& bits) noexcept {
+  std::uint64_t out = 0;
+  for (std::size_t j = 0; j < bits.size(); ++j) out |= ((sigma >> j) & 1) << bits[j];
+  return out;
+}
+inline std::uint64_t gather(std::uint64_t i, const std::vector<unsigned>& bits) noexcept {
+  std::uint64_t out = 0;
+  for (std::size_t j = 0; j < bits.size(); ++j) out |= ((i >> bits[j]) & 1) << j;
+  return out;
+}
+
+// ---- dense blocks ---------------------------------------------------------------
+// y = M x per tile of 2^K amplitudes (M column-major, interleaved complex).
+
+template <int K>
+void dense_portable(double* a, const std::uint64_t* off, const double* m, const unsigned* zeros,
+                    std::uint64_t t0, std::uint64_t t1) noexcept {
+  constexpr int d = 1 << K;
+  for (std::uint64_t t = t0; t < t1; ++t) {
+    const std::uint64_t base = insert_zeros(t, zeros, K);
+    double xr[d], xi[d];
+    for (int c = 0; c < d; ++c) {
+      xr[c] = a[2 * (base + off[c])];
+      xi[c] = a[2 * (base + off[c]) + 1];
+    }
+    for (int r = 0; r < d; ++r) {
+      double yr = 0.0, yi = 0.0;
+      for (int c = 0; c < d; ++c) {
+        const double mr = m[2 * (r + c * d)], mi = m[2 * (r + c * d) + 1];
+        yr += mr * xr[c] - mi * xi[c];
+        yi += mr * xi[c] + mi * xr[c];
+      }
+      a[2 * (base + off[r])] = yr;
+      a[2 * (base + off[r]) + 1] = yi;
+    }
+  }
+}
+
+#ifdef PQRL_FUSION_AVX2
+// Two tiles at once: the tile at base and the one at base + 2^f, f the lowest bit outside
+// the block (contiguous when f = 0), one amplitude of each in a 256-bit lane pair.
+template <int K, bool Contiguous>
+__attribute__((target("avx2,fma"))) void dense_avx2(double* a, const std::uint64_t* off,
+                                                    std::uint64_t pair, const double* m,
+                                                    const unsigned* zeros, std::uint64_t t0,
+                                                    std::uint64_t t1) noexcept {
+  constexpr int d = 1 << K;
+  for (std::uint64_t t = t0; t < t1; ++t) {
+    const std::uint64_t base = insert_zeros(t, zeros, K + 1);
+    __m256d x[d], xs[d];
+    for (int c = 0; c < d; ++c) {
+      double* p = a + 2 * (base + off[c]);
+      if constexpr (Contiguous) {
+        x[c] = _mm256_loadu_pd(p);
+      } else {
+        x[c] = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(p)),
+                                    _mm_load_pd(p + 2 * pair), 1);
+      }
+      xs[c] = _mm256_permute_pd(x[c], 0x5);
+    }
+    for (int r = 0; r < d; ++r) {
+      __m256d re = _mm256_setzero_pd(), im = _mm256_setzero_pd();
+      for (int c = 0; c < d; ++c) {
+        re = _mm256_fmadd_pd(_mm256_broadcast_sd(m + 2 * (r + c * d)), x[c], re);
+        im = _mm256_fmadd_pd(_mm256_broadcast_sd(m + 2 * (r + c * d) + 1), xs[c], im);
+      }
+      const __m256d y = _mm256_addsub_pd(re, im);
+      double* p = a + 2 * (base + off[r]);
+      if constexpr (Contiguous) {
+        _mm256_storeu_pd(p, y);
+      } else {
+        _mm_store_pd(p, _mm256_castpd256_pd128(y));
+        _mm_store_pd(p + 2 * pair, _mm256_extractf128_pd(y, 1));
+      }
+    }
+  }
+}
+
+// (a·b) for two complex numbers per register, and a·conj(b).
+__attribute__((target("avx2,fma"))) inline __m256d cmul_avx2(__m256d a, __m256d b) noexcept {
+  return _mm256_fmaddsub_pd(_mm256_movedup_pd(a), b,
+                            _mm256_mul_pd(_mm256_permute_pd(a, 0xF), _mm256_permute_pd(b, 0x5)));
+}
+
+__attribute__((target("avx2,fma"))) void diagonal_avx2(double* a, unsigned low_bits,
+                                                       const double* high, const double* low,
+                                                       const std::vector<unsigned>& cross,
+                                                       bool conjugate, std::uint64_t h0,
+                                                       std::uint64_t h1) noexcept {
+  const std::uint64_t width = std::uint64_t{1} << low_bits;
+  const __m256d flip = conjugate ? _mm256_set_pd(-0.0, 0.0, -0.0, 0.0) : _mm256_setzero_pd();
+  for (std::uint64_t h = h0; h < h1; ++h) {
+    const __m256d t = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(high + 2 * h));
+    const double* row = low + 2 * width * gather(h << low_bits, cross);
+    double* p = a + 2 * (h << low_bits);
+    for (std::uint64_t l = 0; l < width; l += 2) {
+      const __m256d dl = _mm256_xor_pd(cmul_avx2(t, _mm256_loadu_pd(row + 2 * l)), flip);
+      _mm256_storeu_pd(p + 2 * l, cmul_avx2(_mm256_loadu_pd(p + 2 * l), dl));
+    }
+  }
+}
+#endif
+
+void diagonal_portable(double* a, unsigned low_bits, const double* high, const double* low,
+                       const std::vector<unsigned>& cross, bool conjugate, std::uint64_t h0,
+                       std::uint64_t h1) noexcept {
+  const std::uint64_t width = std::uint64_t{1} << low_bits;
+  for (std::uint64_t h = h0; h < h1; ++h) {
+    const cd t(high[2 * h], high[2 * h + 1]);
+    const double* row = low + 2 * width * gather(h << low_bits, cross);
+    double* p = a + 2 * (h << low_bits);
+    for (std::uint64_t l = 0; l < width; ++l) {
+      cd d = cmul(t, cd(row[2 * l], row[2 * l + 1]));
+      if (conjugate) d = std::conj(d);
+      const cd y = cmul(cd(p[2 * l], p[2 * l + 1]), d);
+      p[2 * l] = y.real();
+      p[2 * l + 1] = y.imag();
+    }
+  }
+}
+
+bool has_avx2() noexcept {
+#ifdef PQRL_FUSION_AVX2
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
+bool contains(const std::vector<unsigned>& bits, unsigned b) {
+  return std::find(bits.begin(), bits.end(), b) != bits.end();
+}
+
+void add_bit(std::vector<unsigned>& bits, unsigned b) {
+  if (!contains(bits, b)) {
+    bits.push_back(b);
+    std::sort(bits.begin(), bits.end());
+  }
+}
+
+}  // namespace
+
+// ---- the plan -----------------------------------------------------------------------
+
+FusionPlan::FusionPlan(const Circuit& circuit, int max_block_qubits)
+    : num_qubits_(circuit.num_qubits()),
+      max_block_qubits_(max_block_qubits),
+      low_bits_(static_cast<unsigned>((circuit.num_qubits() + 1) / 2)) {
+  if (max_block_qubits < 2 || max_block_qubits > max_fusion_qubits) {
+    throw std::invalid_argument(fmt::format("fusion: blocks of {} qubits outside [2, {}]",
+                                            max_block_qubits, max_fusion_qubits));
+  }
+  const int n = num_qubits_;
+  const auto k = static_cast<std::size_t>(max_block_qubits);
+  std::vector<int> last(static_cast<std::size_t>(n), -1);  // latest block touching each bit
+  const auto& ops = circuit.ops();
+  for (std::size_t g = 0; g < ops.size(); ++g) {
+    const auto [b0, b1] = op_bits(n, ops[g]);
+    std::vector<unsigned> q{b0};
+    if (b1 >= 0) q.push_back(static_cast<unsigned>(b1));
+    int from = 0;
+    for (const unsigned b : q) from = std::max(from, last[b]);
+    const auto holds_all = [&](const FusedBlock& blk) {
+      return std::all_of(q.begin(), q.end(), [&](unsigned b) { return contains(blk.bits, b); });
+    };
+    const auto cross_after = [&](const FusedBlock& blk) {
+      std::vector<unsigned> cross = blk.cross_bits;
+      if (b1 >= 0 && ((b0 < low_bits_) != (static_cast<unsigned>(b1) < low_bits_))) {
+        add_bit(cross, std::max(b0, static_cast<unsigned>(b1)));
+      }
+      return cross;
+    };
+    const bool diagonal = is_diagonal(ops[g].gate);
+    int chosen = -1;
+    // An op may join any block at or after the latest one touching its qubits: it
+    // commutes with the blocks in between. Prefer a dense block that already holds its
+    // qubits (free), then a diagonal run, then a dense block with room.
+    for (std::size_t j = static_cast<std::size_t>(from); j < blocks_.size() && chosen < 0; ++j) {
+      if (blocks_[j].kind == FusedBlock::Kind::dense && holds_all(blocks_[j]))
+        chosen = static_cast<int>(j);
+    }
+    for (std::size_t j = static_cast<std::size_t>(from); j < blocks_.size() && chosen < 0; ++j) {
+      const FusedBlock& blk = blocks_[j];
+      if (diagonal && blk.kind == FusedBlock::Kind::diagonal &&
+          cross_after(blk).size() <= static_cast<std::size_t>(max_cross_bits)) {
+        chosen = static_cast<int>(j);
+      }
+      if (!diagonal && blk.kind == FusedBlock::Kind::dense) {
+        std::size_t grown = blk.bits.size();
+        for (const unsigned b : q) grown += contains(blk.bits, b) ? 0 : 1;
+        if (grown <= k) chosen = static_cast<int>(j);
+      }
+    }
+    if (chosen < 0) {
+      FusedBlock blk;
+      blk.kind = diagonal ? FusedBlock::Kind::diagonal : FusedBlock::Kind::dense;
+      blocks_.push_back(std::move(blk));
+      chosen = static_cast<int>(blocks_.size() - 1);
+    }
+    FusedBlock& blk = blocks_[static_cast<std::size_t>(chosen)];
+    if (blk.kind == FusedBlock::Kind::diagonal) blk.cross_bits = cross_after(blk);
+    for (const unsigned b : q) {
+      add_bit(blk.bits, b);
+      last[b] = chosen;
+    }
+    blk.ops.push_back(static_cast<std::uint32_t>(g));
+  }
+}
+
+// ---- the program --------------------------------------------------------------------
+
+FusedProgram::FusedProgram(const Circuit& circuit, int max_block_qubits, FusedExecution execution)
+    : plan_(circuit, max_block_qubits), execution_(execution), avx2_(execution.simd && has_avx2()) {
+  if (execution.threads < 1) {
+    throw std::invalid_argument(fmt::format("fusion: threads {} must be at least 1", execution.threads));
+  }
+  const int n = plan_.num_qubits();
+  const unsigned low = plan_.low_bits();
+  std::size_t matrices = 0, tables = 0, reduce = 0;
+  constexpr std::size_t chunks = 8;
+  for (const FusedBlock& blk : plan_.blocks()) {
+    DenseData dd{0, {}};
+    DiagonalData dg{0, 0};
+    if (blk.kind == FusedBlock::Kind::dense) {
+      const std::size_t d = std::size_t{1} << blk.bits.size();
+      dd.matrix = matrices;
+      matrices += 4 * d * d;  // M and M†
+      for (std::size_t r = 0; r < d; ++r) {
+        std::uint64_t o = 0;
+        for (std::size_t j = 0; j < blk.bits.size(); ++j)
+          o |= static_cast<std::uint64_t>((r >> j) & 1) << blk.bits[j];
+        dd.offsets.push_back(o);
+      }
+      reduce = std::max(reduce, chunks * 2 * d * d);
+    } else {
+      dg.high = tables;
+      tables += 2 * (std::size_t{1} << (static_cast<unsigned>(n) - low));
+      dg.low = tables;
+      const std::size_t lows = (std::size_t{1} << blk.cross_bits.size()) << low;
+      tables += 2 * lows;
+      reduce = std::max(reduce, chunks * lows + (std::size_t{1} << (static_cast<unsigned>(n) - low)));
+    }
+    dense_.push_back(std::move(dd));
+    diagonal_.push_back(dg);
+  }
+  matrices_.assign(matrices, 0.0);
+  tables_.assign(tables, 0.0);
+  reduce_.assign(reduce, 0.0);
+  cos_.assign(circuit.size(), 1.0);
+  sin_.assign(circuit.size(), 0.0);
+}
+
+void FusedProgram::prepare(const Circuit& circuit, std::span<const double> cos_half,
+                           std::span<const double> sin_half) {
+  std::copy(cos_half.begin(), cos_half.end(), cos_.begin());
+  std::copy(sin_half.begin(), sin_half.end(), sin_.begin());
+  const int n = plan_.num_qubits();
+  const unsigned low = plan_.low_bits();
+  const auto& ops = circuit.ops();
+  for (std::size_t b = 0; b < plan_.blocks().size(); ++b) {
+    const FusedBlock& blk = plan_.blocks()[b];
+    if (blk.kind == FusedBlock::Kind::dense) {
+      const std::uint64_t d = std::uint64_t{1} << blk.bits.size();
+      double* m = matrices_.data() + dense_[b].matrix;
+      std::fill(m, m + 2 * d * d, 0.0);
+      for (std::uint64_t c = 0; c < d; ++c) m[2 * (c + c * d)] = 1.0;
+      const auto local = [&](int bit) {
+        return static_cast<unsigned>(
+            std::find(blk.bits.begin(), blk.bits.end(), static_cast<unsigned>(bit)) -
+            blk.bits.begin());
+      };
+      for (const std::uint32_t k : blk.ops) {
+        const auto [b0, b1] = op_bits(n, ops[k]);
+        const unsigned l0 = local(static_cast<int>(b0)), l1 = b1 >= 0 ? local(b1) : 0u;
+        for (std::uint64_t c = 0; c < d; ++c)
+          apply_gate(m + 2 * c * d, d, ops[k].gate, l0, l1, cos_[k], sin_[k]);
+      }
+      double* adj = m + 2 * d * d;  // M† for the backward pass
+      for (std::uint64_t r = 0; r < d; ++r) {
+        for (std::uint64_t c = 0; c < d; ++c) {
+          adj[2 * (r + c * d)] = m[2 * (c + r * d)];
+          adj[2 * (r + c * d) + 1] = -m[2 * (c + r * d) + 1];
+        }
+      }
+    } else {
+      // High table: the ops on high bits only; low tables: the rest, one per pattern σ of
+      // the crossing high bits.
+      const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(n) - low);
+      const std::uint64_t width = std::uint64_t{1} << low;
+      const auto is_high = [&](const Op& op) {
+        const auto [b0, b1] = op_bits(n, op);
+        return b0 >= low && (b1 < 0 || static_cast<unsigned>(b1) >= low);
+      };
+      double* high = tables_.data() + diagonal_[b].high;
+      for (std::uint64_t h = 0; h < highs; ++h) {
+        cd t(1.0, 0.0);
+        for (const std::uint32_t k : blk.ops)
+          if (is_high(ops[k])) t = cmul(t, diagonal_factor(ops[k], n, h << low, cos_[k], sin_[k]));
+        high[2 * h] = t.real();
+        high[2 * h + 1] = t.imag();
+      }
+      double* lows = tables_.data() + diagonal_[b].low;
+      const std::uint64_t patterns = std::uint64_t{1} << blk.cross_bits.size();
+      for (std::uint64_t sigma = 0; sigma < patterns; ++sigma) {
+        const std::uint64_t hb = spread(sigma, blk.cross_bits);
+        for (std::uint64_t l = 0; l < width; ++l) {
+          cd t(1.0, 0.0);
+          for (const std::uint32_t k : blk.ops)
+            if (!is_high(ops[k])) t = cmul(t, diagonal_factor(ops[k], n, hb | l, cos_[k], sin_[k]));
+          lows[2 * (sigma * width + l)] = t.real();
+          lows[2 * (sigma * width + l) + 1] = t.imag();
+        }
+      }
+    }
+  }
+}
+
+void FusedProgram::threaded(std::uint64_t count,
+                            const std::function<void(std::uint64_t, std::uint64_t)>& body,
+                            int chunks) const {
+  const bool parallel = execution_.threads > 1 && plan_.num_qubits() >= execution_.thread_min_qubits;
+  if (!parallel || count < 2) {
+    body(0, count);
+    return;
+  }
+  const auto c = std::min<std::uint64_t>(static_cast<std::uint64_t>(chunks), count);
+  parallel_for(static_cast<std::size_t>(c), execution_.threads, [&](std::size_t i, int) {
+    body(count * i / c, count * (i + 1) / c);
+  });
+}
+
+void FusedProgram::apply_dense(const FusedBlock& blk, const DenseData& data, const double* m,
+                               double* a) const {
+  const int n = plan_.num_qubits();
+  const int k = static_cast<int>(blk.bits.size());
+  const std::uint64_t dim = std::uint64_t{1} << n;
+  const std::uint64_t* off = data.offsets.data();
+#ifdef PQRL_FUSION_AVX2
+  if (avx2_ && k < n) {
+    // f: the lowest bit outside the block pairs two tiles in one register.
+    unsigned f = 0;
+    while (contains(blk.bits, f)) ++f;
+    std::vector<unsigned> zeros = blk.bits;
+    add_bit(zeros, f);
+    const std::uint64_t pair = std::uint64_t{1} << f;
+    const std::uint64_t tiles = dim >> (k + 1);
+    const unsigned* z = zeros.data();
+    threaded(
+        tiles,
+        [&](std::uint64_t t0, std::uint64_t t1) {
+          const bool contiguous = f == 0;
+          switch (k) {
+            case 1:
+              contiguous ? dense_avx2<1, true>(a, off, pair, m, z, t0, t1)
+                         : dense_avx2<1, false>(a, off, pair, m, z, t0, t1);
+              break;
+            case 2:
+              contiguous ? dense_avx2<2, true>(a, off, pair, m, z, t0, t1)
+                         : dense_avx2<2, false>(a, off, pair, m, z, t0, t1);
+              break;
+            case 3:
+              contiguous ? dense_avx2<3, true>(a, off, pair, m, z, t0, t1)
+                         : dense_avx2<3, false>(a, off, pair, m, z, t0, t1);
+              break;
+            default:
+              contiguous ? dense_avx2<4, true>(a, off, pair, m, z, t0, t1)
+                         : dense_avx2<4, false>(a, off, pair, m, z, t0, t1);
+              break;
+          }
+        },
+        execution_.threads);
+    return;
+  }
+#endif
+  const unsigned* z = blk.bits.data();
+  threaded(
+      dim >> k,
+      [&](std::uint64_t t0, std::uint64_t t1) {
+        switch (k) {
+          case 1:
+            dense_portable<1>(a, off, m, z, t0, t1);
+            break;
+          case 2:
+            dense_portable<2>(a, off, m, z, t0, t1);
+            break;
+          case 3:
+            dense_portable<3>(a, off, m, z, t0, t1);
+            break;
+          default:
+            dense_portable<4>(a, off, m, z, t0, t1);
+            break;
+        }
+      },
+      execution_.threads);
+}
+
+void FusedProgram::apply_diagonal(const FusedBlock& blk, const DiagonalData& data, double* a,
+                                  bool conjugate) const {
+  const unsigned low = plan_.low_bits();
+  const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(plan_.num_qubits()) - low);
+  const double* high = tables_.data() + data.high;
+  const double* lows = tables_.data() + data.low;
+  threaded(
+      highs,
+      [&](std::uint64_t h0, std::uint64_t h1) {
+#ifdef PQRL_FUSION_AVX2
+        if (avx2_) {
+          diagonal_avx2(a, low, high, lows, blk.cross_bits, conjugate, h0, h1);
+          return;
+        }
+#endif
+        diagonal_portable(a, low, high, lows, blk.cross_bits, conjugate, h0, h1);
+      },
+      execution_.threads);
+}
+
+void FusedProgram::apply(double* amplitudes) const {
+  for (std::size_t b = 0; b < plan_.blocks().size(); ++b) {
+    const FusedBlock& blk = plan_.blocks()[b];
+    if (blk.kind == FusedBlock::Kind::dense) {
+      apply_dense(blk, dense_[b], matrices_.data() + dense_[b].matrix, amplitudes);
+    } else {
+      apply_diagonal(blk, diagonal_[b], amplitudes, false);
+    }
+  }
+}
+
+void FusedProgram::backward(const Circuit& circuit, double* phi, double* lambda,
+                            std::span<double> per_op) const {
+  const auto& blocks = plan_.blocks();
+  const auto& ops = circuit.ops();
+  const auto any_trainable = [&](const FusedBlock& blk) {
+    return std::any_of(blk.ops.begin(), blk.ops.end(), [&](std::uint32_t k) { return trainable(ops[k]); });
+  };
+  // Nothing before the block holding the first trainable op needs un-applying.
+  std::size_t first = blocks.size();
+  for (std::size_t b = 0; b < blocks.size() && first == blocks.size(); ++b)
+    if (any_trainable(blocks[b])) first = b;
+  for (std::size_t b = blocks.size(); b-- > first;) {
+    const FusedBlock& blk = blocks[b];
+    const bool trains = any_trainable(blk);
+    if (blk.kind == FusedBlock::Kind::dense) {
+      if (trains) {
+        backward_dense(circuit, b, phi, lambda, per_op);
+      } else {
+        const std::size_t d = std::size_t{1} << blk.bits.size();
+        const double* adj = matrices_.data() + dense_[b].matrix + 2 * d * d;
+        apply_dense(blk, dense_[b], adj, phi);
+        apply_dense(blk, dense_[b], adj, lambda);
+      }
+    } else if (trains) {
+      backward_diagonal(circuit, b, phi, lambda, per_op);
+    } else {
+      apply_diagonal(blk, diagonal_[b], phi, true);
+      apply_diagonal(blk, diagonal_[b], lambda, true);
+    }
+  }
+}
+
+namespace {
+
+// Runs body(chunk, begin, end) over `chunks` fixed slices of [0, count): the slices do
+// not depend on the thread count, and reductions add the per-chunk sums in chunk order,
+// so the result is the same whatever the threads.
+void for_chunks(std::uint64_t count, std::size_t chunks, int threads,
+                const std::function<void(std::size_t, std::uint64_t, std::uint64_t)>& body) {
+  const auto c = static_cast<std::uint64_t>(chunks);
+  const auto run = [&](std::size_t i, int) { body(i, count * i / c, count * (i + 1) / c); };
+  if (threads > 1) {
+    parallel_for(chunks, threads, run);
+  } else {
+    for (std::size_t i = 0; i < chunks; ++i) run(i, 0);
+  }
+}
+
+constexpr std::size_t reduce_chunks = 8;
+
+}  // namespace
+
+void FusedProgram::backward_dense(const Circuit& circuit, std::size_t b, double* phi,
+                                  double* lambda, std::span<double> per_op) const {
+  const FusedBlock& blk = plan_.blocks()[b];
+  const int n = plan_.num_qubits();
+  const int k = static_cast<int>(blk.bits.size());
+  const std::uint64_t d = std::uint64_t{1} << k;
+  const std::uint64_t tiles = (std::uint64_t{1} << n) >> k;
+  const double* m = matrices_.data() + dense_[b].matrix;
+  const double* adj = m + 2 * d * d;
+  const std::uint64_t* off = dense_[b].offsets.data();
+  const unsigned* zeros = blk.bits.data();
+  const std::size_t chunks = static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, tiles));
+  std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * 2 * d * d), 0.0);
+  const bool parallel = execution_.threads > 1 && n >= execution_.thread_min_qubits;
+  // One sweep: φ_in = M†φ and λ_in = M†λ, and R(c, r) = Σ_tiles φ_in[c]·conj(λ[r]) (λ
+  // after the block), the block's reduced cross term.
+  for_chunks(tiles, chunks, parallel ? execution_.threads : 1,
+             [&](std::size_t chunk, std::uint64_t t0, std::uint64_t t1) {
+               double* r = reduce_.data() + chunk * 2 * d * d;
+               double pr[16], pi[16], lr[16], li[16];
+               for (std::uint64_t t = t0; t < t1; ++t) {
+                 const std::uint64_t base = insert_zeros(t, zeros, k);
+                 for (std::uint64_t c = 0; c < d; ++c) {
+                   const double* p = phi + 2 * (base + off[c]);
+                   const double* l = lambda + 2 * (base + off[c]);
+                   pr[c] = p[0];
+                   pi[c] = p[1];
+                   lr[c] = l[0];
+                   li[c] = l[1];
+                 }
+                 for (std::uint64_t row = 0; row < d; ++row) {
+                   double yr = 0.0, yi = 0.0, zr = 0.0, zi = 0.0;
+                   for (std::uint64_t c = 0; c < d; ++c) {
+                     const double ar = adj[2 * (row + c * d)], ai = adj[2 * (row + c * d) + 1];
+                     yr += ar * pr[c] - ai * pi[c];
+                     yi += ar * pi[c] + ai * pr[c];
+                     zr += ar * lr[c] - ai * li[c];
+                     zi += ar * li[c] + ai * lr[c];
+                   }
+                   for (std::uint64_t col = 0; col < d; ++col) {
+                     // φ_in[row] · conj(λ[col]) into R(row, col)
+                     r[2 * (row + col * d)] += yr * lr[col] + yi * li[col];
+                     r[2 * (row + col * d) + 1] += yi * lr[col] - yr * li[col];
+                   }
+                   double* p = phi + 2 * (base + off[row]);
+                   double* l = lambda + 2 * (base + off[row]);
+                   p[0] = yr;
+                   p[1] = yi;
+                   l[0] = zr;
+                   l[1] = zi;
+                 }
+               }
+             });
+  for (std::size_t c = 1; c < chunks; ++c)
+    for (std::size_t i = 0; i < 2 * d * d; ++i) reduce_[i] += reduce_[c * 2 * d * d + i];
+  const auto dd = static_cast<Eigen::Index>(d);
+  Small bm(dd, dd), rm(dd, dd);
+  for (Eigen::Index c = 0; c < dd; ++c) {
+    for (Eigen::Index r = 0; r < dd; ++r) {
+      bm(r, c) = cd(m[2 * (r + c * dd)], m[2 * (r + c * dd) + 1]);
+      rm(r, c) = cd(reduce_[static_cast<std::size_t>(2 * (r + c * dd))],
+                    reduce_[static_cast<std::size_t>(2 * (r + c * dd) + 1)]);
+    }
+  }
+  // Y_t = (G_t…G_1) R (G_m…G_{t+1})^{-1}…: starting from Y = B R at the last op, the
+  // derivative of op t is Im tr(P_t Y_t), and Y_{t-1} = G_t† Y_t G_t.
+  y_.noalias() = bm * rm;
+  const auto& ops = circuit.ops();
+  const auto local = [&](int bit) {
+    return static_cast<unsigned>(
+        std::find(blk.bits.begin(), blk.bits.end(), static_cast<unsigned>(bit)) - blk.bits.begin());
+  };
+  std::size_t first = blk.ops.size();
+  for (std::size_t t = 0; t < blk.ops.size() && first == blk.ops.size(); ++t)
+    if (trainable(ops[blk.ops[t]])) first = t;
+  for (std::size_t t = blk.ops.size(); t-- > first;) {
+    const std::uint32_t k_op = blk.ops[t];
+    const Op& op = ops[k_op];
+    const auto [b0, b1] = op_bits(n, op);
+    const unsigned l0 = local(static_cast<int>(b0)), l1 = b1 >= 0 ? local(b1) : 0u;
+    if (trainable(op)) {
+      pauli_.setIdentity(dd, dd);
+      for (Eigen::Index c = 0; c < dd; ++c) {
+        double* col = reinterpret_cast<double*>(pauli_.data() + c * dd);
+        switch (op.gate) {
+          case Gate::rx:
+            kernels::x(col, d, l0);
+            break;
+          case Gate::ry:
+            kernels::y(col, d, l0);
+            break;
+          case Gate::rz:
+            kernels::z(col, d, l0);
+            break;
+          default:  // rzz
+            kernels::z(col, d, l0);
+            kernels::z(col, d, l1);
+            break;
+        }
+      }
+      double im = 0.0;
+      for (Eigen::Index c = 0; c < dd; ++c)
+        for (Eigen::Index r = 0; r < dd; ++r) im += cmul(pauli_(r, c), y_(c, r)).imag();
+      per_op[k_op] = im;
+    }
+    if (t == first) break;
+    gate_.setIdentity(dd, dd);
+    for (Eigen::Index c = 0; c < dd; ++c)
+      apply_gate(reinterpret_cast<double*>(gate_.data() + c * dd), d, op.gate, l0, l1, cos_[k_op],
+                 sin_[k_op]);
+    tmp_.noalias() = gate_.adjoint() * y_;
+    y_.noalias() = tmp_ * gate_;
+  }
+}
+
+void FusedProgram::backward_diagonal(const Circuit& circuit, std::size_t b, double* phi,
+                                     double* lambda, std::span<double> per_op) const {
+  const FusedBlock& blk = plan_.blocks()[b];
+  const int n = plan_.num_qubits();
+  const unsigned low = plan_.low_bits();
+  const std::uint64_t width = std::uint64_t{1} << low;
+  const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(n) - low);
+  const std::uint64_t patterns = std::uint64_t{1} << blk.cross_bits.size();
+  const std::size_t slot = static_cast<std::size_t>(patterns * width);
+  const std::size_t chunks = static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, highs));
+  double* wh = reduce_.data() + chunks * slot;  // Σ_l w(h, l) per row
+  std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * slot + highs), 0.0);
+  const double* high = tables_.data() + diagonal_[b].high;
+  const double* lows = tables_.data() + diagonal_[b].low;
+  const bool parallel = execution_.threads > 1 && n >= execution_.thread_min_qubits;
+  // One sweep: w = Im(conj(λ)·φ) after the block, summed per (σ, l) and per row, then
+  // φ and λ times conj(D). Every op of the block sees the same φ, λ (diagonals commute).
+  for_chunks(highs, chunks, parallel ? execution_.threads : 1,
+             [&](std::size_t chunk, std::uint64_t h0, std::uint64_t h1) {
+               double* wl = reduce_.data() + chunk * slot;
+               for (std::uint64_t h = h0; h < h1; ++h) {
+                 const cd t(high[2 * h], high[2 * h + 1]);
+                 const std::uint64_t sigma = gather(h << low, blk.cross_bits);
+                 const double* row = lows + 2 * width * sigma;
+                 double* w = wl + sigma * width;
+                 double* p = phi + 2 * (h << low);
+                 double* l = lambda + 2 * (h << low);
+                 double sum = 0.0;
+                 for (std::uint64_t j = 0; j < width; ++j) {
+                   const cd dc = std::conj(cmul(t, cd(row[2 * j], row[2 * j + 1])));
+                   const cd x(p[2 * j], p[2 * j + 1]), y(l[2 * j], l[2 * j + 1]);
+                   const double v = y.real() * x.imag() - y.imag() * x.real();
+                   w[j] += v;
+                   sum += v;
+                   const cd xn = cmul(x, dc), yn = cmul(y, dc);
+                   p[2 * j] = xn.real();
+                   p[2 * j + 1] = xn.imag();
+                   l[2 * j] = yn.real();
+                   l[2 * j + 1] = yn.imag();
+                 }
+                 wh[h] = sum;
+               }
+             });
+  for (std::size_t c = 1; c < chunks; ++c)
+    for (std::size_t i = 0; i < slot; ++i) reduce_[i] += reduce_[c * slot + i];
+  const auto& ops = circuit.ops();
+  for (const std::uint32_t k : blk.ops) {
+    const Op& op = ops[k];
+    if (!trainable(op)) continue;
+    const auto [b0, b1] = op_bits(n, op);
+    const bool is_high = b0 >= low && (b1 < 0 || static_cast<unsigned>(b1) >= low);
+    double d = 0.0;
+    if (is_high) {
+      for (std::uint64_t h = 0; h < highs; ++h) d += generator_sign(op, n, h << low) * wh[h];
+    } else {
+      for (std::uint64_t sigma = 0; sigma < patterns; ++sigma) {
+        const std::uint64_t hb = spread(sigma, blk.cross_bits);
+        for (std::uint64_t j = 0; j < width; ++j)
+          d += generator_sign(op, n, hb | j) * reduce_[sigma * width + j];
+      }
+    }
+    per_op[k] = d;
+  }
+}
+
+}  // namespace pqrl::quantum
