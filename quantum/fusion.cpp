@@ -31,7 +31,8 @@ bool trainable(const Op& op) noexcept {
 
 // Bits of an op (second = -1 for one-qubit gates).
 std::pair<unsigned, int> op_bits(int n, const Op& op) noexcept {
-  return {bit_of(n, op.qubit0), is_two_qubit(op.gate) ? static_cast<int>(bit_of(n, op.qubit1)) : -1};
+  return {bit_of(n, op.qubit0),
+          is_two_qubit(op.gate) ? static_cast<int>(bit_of(n, op.qubit1)) : -1};
 }
 
 // One gate on local bits of a small vector (dim 2^k), as Simulator::apply_op does on the state.
@@ -322,7 +323,8 @@ FusionPlan::FusionPlan(const Circuit& circuit, int max_block_qubits)
 FusedProgram::FusedProgram(const Circuit& circuit, int max_block_qubits, FusedExecution execution)
     : plan_(circuit, max_block_qubits), execution_(execution), avx2_(execution.simd && has_avx2()) {
   if (execution.threads < 1) {
-    throw std::invalid_argument(fmt::format("fusion: threads {} must be at least 1", execution.threads));
+    throw std::invalid_argument(
+        fmt::format("fusion: threads {} must be at least 1", execution.threads));
   }
   const int n = plan_.num_qubits();
   const unsigned low = plan_.low_bits();
@@ -348,7 +350,8 @@ FusedProgram::FusedProgram(const Circuit& circuit, int max_block_qubits, FusedEx
       dg.low = tables;
       const std::size_t lows = (std::size_t{1} << blk.cross_bits.size()) << low;
       tables += 2 * lows;
-      reduce = std::max(reduce, chunks * lows + (std::size_t{1} << (static_cast<unsigned>(n) - low)));
+      reduce =
+          std::max(reduce, chunks * lows + (std::size_t{1} << (static_cast<unsigned>(n) - low)));
     }
     dense_.push_back(std::move(dd));
     diagonal_.push_back(dg);
@@ -428,15 +431,15 @@ void FusedProgram::prepare(const Circuit& circuit, std::span<const double> cos_h
 void FusedProgram::threaded(std::uint64_t count,
                             const std::function<void(std::uint64_t, std::uint64_t)>& body,
                             int chunks) const {
-  const bool parallel = execution_.threads > 1 && plan_.num_qubits() >= execution_.thread_min_qubits;
+  const bool parallel =
+      execution_.threads > 1 && plan_.num_qubits() >= execution_.thread_min_qubits;
   if (!parallel || count < 2) {
     body(0, count);
     return;
   }
   const auto c = std::min<std::uint64_t>(static_cast<std::uint64_t>(chunks), count);
-  parallel_for(static_cast<std::size_t>(c), execution_.threads, [&](std::size_t i, int) {
-    body(count * i / c, count * (i + 1) / c);
-  });
+  parallel_for(static_cast<std::size_t>(c), execution_.threads,
+               [&](std::size_t i, int) { body(count * i / c, count * (i + 1) / c); });
 }
 
 void FusedProgram::apply_dense(const FusedBlock& blk, const DenseData& data, const double* m,
@@ -540,7 +543,8 @@ void FusedProgram::backward(const Circuit& circuit, double* phi, double* lambda,
   const auto& blocks = plan_.blocks();
   const auto& ops = circuit.ops();
   const auto any_trainable = [&](const FusedBlock& blk) {
-    return std::any_of(blk.ops.begin(), blk.ops.end(), [&](std::uint32_t k) { return trainable(ops[k]); });
+    return std::any_of(blk.ops.begin(), blk.ops.end(),
+                       [&](std::uint32_t k) { return trainable(ops[k]); });
   };
   // Nothing before the block holding the first trainable op needs un-applying.
   std::size_t first = blocks.size();
@@ -598,8 +602,10 @@ void FusedProgram::backward_dense(const Circuit& circuit, std::size_t b, double*
   const double* adj = m + 2 * d * d;
   const std::uint64_t* off = dense_[b].offsets.data();
   const unsigned* zeros = blk.bits.data();
-  const std::size_t chunks = static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, tiles));
-  std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * 2 * d * d), 0.0);
+  const std::size_t chunks =
+      static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, tiles));
+  std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * 2 * d * d),
+            0.0);
   const bool parallel = execution_.threads > 1 && n >= execution_.thread_min_qubits;
   // One sweep: φ_in = M†φ and λ_in = M†λ, and R(c, r) = Σ_tiles φ_in[c]·conj(λ[r]) (λ
   // after the block), the block's reduced cross term.
@@ -711,9 +717,11 @@ void FusedProgram::backward_diagonal(const Circuit& circuit, std::size_t b, doub
   const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(n) - low);
   const std::uint64_t patterns = std::uint64_t{1} << blk.cross_bits.size();
   const std::size_t slot = static_cast<std::size_t>(patterns * width);
-  const std::size_t chunks = static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, highs));
+  const std::size_t chunks =
+      static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, highs));
   double* wh = reduce_.data() + chunks * slot;  // Σ_l w(h, l) per row
-  std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * slot + highs), 0.0);
+  std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * slot + highs),
+            0.0);
   const double* high = tables_.data() + diagonal_[b].high;
   const double* lows = tables_.data() + diagonal_[b].low;
   const bool parallel = execution_.threads > 1 && n >= execution_.thread_min_qubits;

@@ -113,7 +113,7 @@ class FusedProgram {
 
  private:
   struct DenseData {
-    std::size_t matrix;  // offset into matrices_ (2 · 4^k doubles, column-major)
+    std::size_t matrix;                  // offset into matrices_ (2 · 4^k doubles, column-major)
     std::vector<std::uint64_t> offsets;  // amplitude offset of each local index
   };
   struct DiagonalData {
@@ -137,8 +137,8 @@ class FusedProgram {
   std::vector<DiagonalData> diagonal_;  // per block
   std::vector<double> matrices_, tables_;
   // Backward workspace: per-chunk reduction buffers and small matrices.
-  using Small = Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic,
-                              Eigen::ColMajor, 16, 16>;
+  using Small =
+      Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 16, 16>;
   mutable std::vector<double> reduce_;
   mutable Small y_, gate_, tmp_, pauli_;
   std::vector<double> cos_, sin_;  // the angles of the last prepare(), for the backward pass

@@ -11,6 +11,7 @@
 
 #include "pqrl/learners/policies/pqc_policy.hpp"
 #include "pqrl/quantum/adjoint.hpp"
+#include "pqrl/quantum/batch.hpp"
 #include "pqrl/quantum/observable.hpp"
 #include "pqrl/quantum/parameter_shift.hpp"
 #include "pqrl/quantum/simulator.hpp"
@@ -134,6 +135,100 @@ void BM_PolicyGradLogProb(benchmark::State& state) {
   }
 }
 
+// ---- fused circuits (issue 16): the same circuits and observables, run as a FusionPlan
+// of dense k-qubit blocks and diagonal runs; args = (qubits, k, threads).
+quantum::SimulatorOptions fused_options(const benchmark::State& state) {
+  quantum::SimulatorOptions o;
+  o.fusion_qubits = static_cast<int>(state.range(1));
+  o.execution.threads = static_cast<int>(state.range(2));
+  o.execution.thread_min_qubits = 1;  // the args choose the threads
+  return o;
+}
+
+struct FusedFixture : Fixture {
+  explicit FusedFixture(const benchmark::State& state)
+      : Fixture(static_cast<int>(state.range(0))),
+        fused(simulator.circuit(), fused_options(state)) {
+    fused.bind_parameters(simulator.parameters());
+  }
+  quantum::Simulator fused;
+};
+
+void BM_FusedForwardExpectation(benchmark::State& state) {
+  FusedFixture f(state);
+  for (auto _ : state) {
+    next_input(f.input);
+    f.fused.bind_input(f.input);
+    f.fused.run();
+    benchmark::DoNotOptimize(f.observable.expectation(f.fused.state()));
+  }
+  state.counters["gates"] = static_cast<double>(f.fused.circuit().size());
+  state.counters["passes"] = static_cast<double>(f.fused.fused()->plan().blocks().size());
+}
+
+void BM_FusedAdjointGradient(benchmark::State& state) {
+  FusedFixture f(state);
+  for (auto _ : state) {
+    next_input(f.input);
+    f.fused.bind_input(f.input);
+    f.fused.run();
+    benchmark::DoNotOptimize(f.adjoint.gradient(f.fused, f.observable.span(), f.gradient));
+    benchmark::ClobberMemory();
+  }
+  state.counters["passes"] = static_cast<double>(f.fused.fused()->plan().blocks().size());
+}
+
+void fused_args(benchmark::internal::Benchmark* b) {
+  for (const int n : {4, 8, 12, 16, 20})
+    for (const int k : {2, 3, 4}) b->Args({n, k, 1});
+  for (const int n : {12, 16, 20}) b->Args({n, 3, 2});
+  b->ArgNames({"n", "k", "threads"});
+}
+
+// ---- batches: 1,000 CartPole inputs (the 4-qubit preset) in one call against 1,000
+// single calls on the same inputs; the counter is the time per input.
+std::vector<double> cartpole_inputs(std::size_t count) {
+  std::vector<double> x(4 * count);
+  pqrl::Rng rng(11);
+  for (auto& v : x) v = pqrl::uniform(rng, -1.0, 1.0);
+  return x;
+}
+
+void BM_BatchForwardExpectation(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  Fixture f(4);
+  quantum::BatchSimulator batch(f.simulator.circuit());
+  batch.bind_parameters(f.simulator.parameters());
+  const auto inputs = cartpole_inputs(count);
+  std::vector<double> values(count);
+  for (auto _ : state) {
+    batch.run(inputs, count);
+    batch.expectations(f.observable.span(), values);
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["per_input"] =
+      benchmark::Counter(static_cast<double>(count) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_SingleForwardExpectations(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  Fixture f(4);
+  const auto inputs = cartpole_inputs(count);
+  std::vector<double> values(count);
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < count; ++b) {
+      f.simulator.bind_input(std::span<const double>(inputs).subspan(4 * b, 4));
+      f.simulator.run();
+      values[b] = f.observable.expectation(f.simulator.state());
+    }
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["per_input"] =
+      benchmark::Counter(static_cast<double>(count) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 BENCHMARK(BM_ForwardExpectation)
     ->Arg(4)
     ->Arg(2)
@@ -159,6 +254,15 @@ BENCHMARK(BM_ForwardExpectation)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PolicyProbabilities)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PolicyGradLogProb)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamStatePerGate)
+    ->Name("BM_StreamStatePerGateAt")
+    ->Arg(12)
+    ->Arg(16)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FusedForwardExpectation)->Apply(fused_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FusedAdjointGradient)->Apply(fused_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SingleForwardExpectations)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

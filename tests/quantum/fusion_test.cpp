@@ -15,8 +15,8 @@
 namespace {
 
 using namespace pqrl::quantum;
-using ::testing::HasSubstr;
 using pqrl::testing::random_circuit;
+using ::testing::HasSubstr;
 
 // The paper's layered ansatz (as learners/policies builds it): H, then per layer Ry·Rz
 // per qubit, a ring of trainable Rzz, encoding Ry(λ s_q)·Rz(λ s_q); a last Ry·Rz layer.
@@ -206,7 +206,8 @@ TEST(FusedAdjoint, GradientsMatchTheOpByOpAdjointPass) {
         for (std::size_t i = 0; i < p.size(); ++i)
           EXPECT_NEAR(got[i], expected[i], 1e-10) << n << " qubits, k = " << k << ", p" << i;
         for (std::size_t i = 0; i < c.size(); ++i)
-          EXPECT_NEAR(per_op[i], per_op_expected[i], 1e-10) << "op " << i << ": " << describe(c.ops()[i]);
+          EXPECT_NEAR(per_op[i], per_op_expected[i], 1e-10)
+              << "op " << i << ": " << describe(c.ops()[i]);
       }
     }
   }
