@@ -13,7 +13,6 @@ namespace {
 
 constexpr std::size_t w = BatchSimulator::lanes;
 
-
 // The same kernels twice: the baseline target and, where the compiler and processor
 // have it, AVX2 (no FMA: lane-wise IEEE arithmetic, so both give the same bits).
 #define PQRL_BATCH_VECTOR_BYTES 16
@@ -142,8 +141,9 @@ void BatchSimulator::state(std::size_t b, StateVector& out) const {
     throw std::out_of_range(fmt::format("batch simulator: state {} outside [0, {})", b, batch_));
   }
   if (out.num_qubits() != circuit_.num_qubits()) {
-    throw std::invalid_argument(fmt::format("batch simulator: {}-qubit output state, circuit has {}",
-                                            out.num_qubits(), circuit_.num_qubits()));
+    throw std::invalid_argument(
+        fmt::format("batch simulator: {}-qubit output state, circuit has {}", out.num_qubits(),
+                    circuit_.num_qubits()));
   }
   auto amps = out.span();
   for (std::uint64_t i = 0; i < dim_; ++i) amps[i] = amplitude(b, i);

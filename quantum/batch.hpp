@@ -65,7 +65,7 @@ class BatchSimulator {
 
   Circuit circuit_;
   std::uint64_t dim_;
-  std::vector<double> cos_, sin_;          // per op (parameter and constant angles)
+  std::vector<double> cos_, sin_;            // per op (parameter and constant angles)
   std::vector<double> lane_cos_, lane_sin_;  // per op × lane (encoding angles of one block)
   std::vector<double> parameters_, inputs_;
   std::vector<double> re_, im_;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 
 #include "pqrl/core/parallel.hpp"
@@ -187,7 +188,74 @@ __attribute__((target("avx2,fma"))) void dense_avx2(double* a, const std::uint64
   }
 }
 
-// (a·b) for two complex numbers per register, and a·conj(b).
+// The amplitudes at p and p + 2^f (f = log2 pair) as one register, and back.
+template <bool Contiguous>
+__attribute__((target("avx2,fma"))) inline __m256d load2(const double* p,
+                                                         std::uint64_t pair) noexcept {
+  if constexpr (Contiguous) {
+    return _mm256_loadu_pd(p);
+  } else {
+    return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(p)), _mm_load_pd(p + 2 * pair),
+                                1);
+  }
+}
+template <bool Contiguous>
+__attribute__((target("avx2,fma"))) inline void store2(double* p, std::uint64_t pair,
+                                                       __m256d y) noexcept {
+  if constexpr (Contiguous) {
+    _mm256_storeu_pd(p, y);
+  } else {
+    _mm_store_pd(p, _mm256_castpd256_pd128(y));
+    _mm_store_pd(p + 2 * pair, _mm256_extractf128_pd(y, 1));
+  }
+}
+
+// Backward sweep of a dense block on two tiles per register: φ_in = M†φ and λ_in = M†λ
+// stored back, and R(row, col) += φ_in[row]·conj(λ[col]) accumulated as two sums
+// A = Σ φ_in·(λ.re, λ.re) and B = Σ swap(φ_in)·(λ.im, λ.im), per register half
+// (R = (A.re + B.re, A.im − B.im) summed over both halves, by the caller).
+template <int K, bool Contiguous>
+__attribute__((target("avx2,fma"))) void dense_backward_avx2(
+    double* phi, double* lam, const std::uint64_t* off, std::uint64_t pair, const double* adj,
+    const unsigned* zeros, std::uint64_t t0, std::uint64_t t1, double* acc) noexcept {
+  constexpr int d = 1 << K;
+  for (std::uint64_t t = t0; t < t1; ++t) {
+    const std::uint64_t base = insert_zeros(t, zeros, K + 1);
+    __m256d x[d], xs[d], y[d], ys[d], lre[d], lim[d];
+    for (int c = 0; c < d; ++c) {
+      x[c] = load2<Contiguous>(phi + 2 * (base + off[c]), pair);
+      y[c] = load2<Contiguous>(lam + 2 * (base + off[c]), pair);
+      xs[c] = _mm256_permute_pd(x[c], 0x5);
+      ys[c] = _mm256_permute_pd(y[c], 0x5);
+      lre[c] = _mm256_movedup_pd(y[c]);
+      lim[c] = _mm256_permute_pd(y[c], 0xF);
+    }
+    for (int r = 0; r < d; ++r) {
+      __m256d pre = _mm256_setzero_pd(), pim = _mm256_setzero_pd();
+      __m256d lr = _mm256_setzero_pd(), li = _mm256_setzero_pd();
+      for (int c = 0; c < d; ++c) {
+        const __m256d mr = _mm256_broadcast_sd(adj + 2 * (r + c * d));
+        const __m256d mi = _mm256_broadcast_sd(adj + 2 * (r + c * d) + 1);
+        pre = _mm256_fmadd_pd(mr, x[c], pre);
+        pim = _mm256_fmadd_pd(mi, xs[c], pim);
+        lr = _mm256_fmadd_pd(mr, y[c], lr);
+        li = _mm256_fmadd_pd(mi, ys[c], li);
+      }
+      const __m256d pin = _mm256_addsub_pd(pre, pim);
+      const __m256d pins = _mm256_permute_pd(pin, 0x5);
+      for (int c = 0; c < d; ++c) {
+        double* av = acc + 4 * (r * d + c);  // [row][col] A, then [row][col] B
+        double* bv = acc + 4 * (d * d + r * d + c);
+        _mm256_storeu_pd(av, _mm256_fmadd_pd(pin, lre[c], _mm256_loadu_pd(av)));
+        _mm256_storeu_pd(bv, _mm256_fmadd_pd(pins, lim[c], _mm256_loadu_pd(bv)));
+      }
+      store2<Contiguous>(phi + 2 * (base + off[r]), pair, pin);
+      store2<Contiguous>(lam + 2 * (base + off[r]), pair, _mm256_addsub_pd(lr, li));
+    }
+  }
+}
+
+// (a·b) for two complex numbers per register.
 __attribute__((target("avx2,fma"))) inline __m256d cmul_avx2(__m256d a, __m256d b) noexcept {
   return _mm256_fmaddsub_pd(_mm256_movedup_pd(a), b,
                             _mm256_mul_pd(_mm256_permute_pd(a, 0xF), _mm256_permute_pd(b, 0x5)));
@@ -343,7 +411,7 @@ FusedProgram::FusedProgram(const Circuit& circuit, int max_block_qubits, FusedEx
           o |= static_cast<std::uint64_t>((r >> j) & 1) << blk.bits[j];
         dd.offsets.push_back(o);
       }
-      reduce = std::max(reduce, chunks * 2 * d * d);
+      reduce = std::max(reduce, chunks * 8 * d * d);
     } else {
       dg.high = tables;
       tables += 2 * (std::size_t{1} << (static_cast<unsigned>(n) - low));
@@ -607,47 +675,102 @@ void FusedProgram::backward_dense(const Circuit& circuit, std::size_t b, double*
   std::fill(reduce_.begin(), reduce_.begin() + static_cast<std::ptrdiff_t>(chunks * 2 * d * d),
             0.0);
   const bool parallel = execution_.threads > 1 && n >= execution_.thread_min_qubits;
-  // One sweep: φ_in = M†φ and λ_in = M†λ, and R(c, r) = Σ_tiles φ_in[c]·conj(λ[r]) (λ
-  // after the block), the block's reduced cross term.
-  for_chunks(tiles, chunks, parallel ? execution_.threads : 1,
-             [&](std::size_t chunk, std::uint64_t t0, std::uint64_t t1) {
-               double* r = reduce_.data() + chunk * 2 * d * d;
-               double pr[16], pi[16], lr[16], li[16];
-               for (std::uint64_t t = t0; t < t1; ++t) {
-                 const std::uint64_t base = insert_zeros(t, zeros, k);
-                 for (std::uint64_t c = 0; c < d; ++c) {
-                   const double* p = phi + 2 * (base + off[c]);
-                   const double* l = lambda + 2 * (base + off[c]);
-                   pr[c] = p[0];
-                   pi[c] = p[1];
-                   lr[c] = l[0];
-                   li[c] = l[1];
+#ifdef PQRL_FUSION_AVX2
+  if (avx2_ && k < n) {
+    // Two tiles per register (see apply_dense); 4·d² doubles of A and B per chunk.
+    unsigned f = 0;
+    while (contains(blk.bits, f)) ++f;
+    std::vector<unsigned> zs = blk.bits;
+    add_bit(zs, f);
+    const std::uint64_t pair = std::uint64_t{1} << f;
+    const std::uint64_t pairs = tiles >> 1;
+    const std::size_t avx_chunks =
+        static_cast<std::size_t>(std::min<std::uint64_t>(reduce_chunks, pairs));
+    std::fill(reduce_.begin(),
+              reduce_.begin() + static_cast<std::ptrdiff_t>(avx_chunks * 8 * d * d), 0.0);
+    for_chunks(pairs, avx_chunks, parallel ? execution_.threads : 1,
+               [&](std::size_t chunk, std::uint64_t t0, std::uint64_t t1) {
+                 double* acc = reduce_.data() + chunk * 8 * d * d;
+                 const unsigned* z = zs.data();
+                 const bool contiguous = f == 0;
+#define PQRL_BACKWARD_CASE(K)                                                            \
+  contiguous ? dense_backward_avx2<K, true>(phi, lambda, off, pair, adj, z, t0, t1, acc) \
+             : dense_backward_avx2<K, false>(phi, lambda, off, pair, adj, z, t0, t1, acc)
+                 switch (k) {
+                   case 1:
+                     PQRL_BACKWARD_CASE(1);
+                     break;
+                   case 2:
+                     PQRL_BACKWARD_CASE(2);
+                     break;
+                   case 3:
+                     PQRL_BACKWARD_CASE(3);
+                     break;
+                   default:
+                     PQRL_BACKWARD_CASE(4);
+                     break;
                  }
-                 for (std::uint64_t row = 0; row < d; ++row) {
-                   double yr = 0.0, yi = 0.0, zr = 0.0, zi = 0.0;
+#undef PQRL_BACKWARD_CASE
+               });
+    // R(row, col) = Σ over chunks (in order) and register halves of (A.re + B.re, A.im − B.im).
+    std::array<double, 2 * 16 * 16> r{};
+    for (std::size_t c = 0; c < avx_chunks; ++c) {
+      const double* acc = reduce_.data() + c * 8 * d * d;
+      for (std::uint64_t row = 0; row < d; ++row) {
+        for (std::uint64_t col = 0; col < d; ++col) {
+          const double* av = acc + 4 * (row * d + col);
+          const double* bv = acc + 4 * (d * d + row * d + col);
+          r[2 * (row + col * d)] += (av[0] + bv[0]) + (av[2] + bv[2]);
+          r[2 * (row + col * d) + 1] += (av[1] - bv[1]) + (av[3] - bv[3]);
+        }
+      }
+    }
+    std::copy(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(2 * d * d), reduce_.begin());
+  } else
+#endif
+  {
+    // One sweep: φ_in = M†φ and λ_in = M†λ, and R(c, r) = Σ_tiles φ_in[c]·conj(λ[r]) (λ
+    // after the block), the block's reduced cross term.
+    for_chunks(tiles, chunks, parallel ? execution_.threads : 1,
+               [&](std::size_t chunk, std::uint64_t t0, std::uint64_t t1) {
+                 double* r = reduce_.data() + chunk * 2 * d * d;
+                 double pr[16], pi[16], lr[16], li[16];
+                 for (std::uint64_t t = t0; t < t1; ++t) {
+                   const std::uint64_t base = insert_zeros(t, zeros, k);
                    for (std::uint64_t c = 0; c < d; ++c) {
-                     const double ar = adj[2 * (row + c * d)], ai = adj[2 * (row + c * d) + 1];
-                     yr += ar * pr[c] - ai * pi[c];
-                     yi += ar * pi[c] + ai * pr[c];
-                     zr += ar * lr[c] - ai * li[c];
-                     zi += ar * li[c] + ai * lr[c];
+                     const double* p = phi + 2 * (base + off[c]);
+                     const double* l = lambda + 2 * (base + off[c]);
+                     pr[c] = p[0];
+                     pi[c] = p[1];
+                     lr[c] = l[0];
+                     li[c] = l[1];
                    }
-                   for (std::uint64_t col = 0; col < d; ++col) {
-                     // φ_in[row] · conj(λ[col]) into R(row, col)
-                     r[2 * (row + col * d)] += yr * lr[col] + yi * li[col];
-                     r[2 * (row + col * d) + 1] += yi * lr[col] - yr * li[col];
+                   for (std::uint64_t row = 0; row < d; ++row) {
+                     double yr = 0.0, yi = 0.0, zr = 0.0, zi = 0.0;
+                     for (std::uint64_t c = 0; c < d; ++c) {
+                       const double ar = adj[2 * (row + c * d)], ai = adj[2 * (row + c * d) + 1];
+                       yr += ar * pr[c] - ai * pi[c];
+                       yi += ar * pi[c] + ai * pr[c];
+                       zr += ar * lr[c] - ai * li[c];
+                       zi += ar * li[c] + ai * lr[c];
+                     }
+                     for (std::uint64_t col = 0; col < d; ++col) {
+                       // φ_in[row] · conj(λ[col]) into R(row, col)
+                       r[2 * (row + col * d)] += yr * lr[col] + yi * li[col];
+                       r[2 * (row + col * d) + 1] += yi * lr[col] - yr * li[col];
+                     }
+                     double* p = phi + 2 * (base + off[row]);
+                     double* l = lambda + 2 * (base + off[row]);
+                     p[0] = yr;
+                     p[1] = yi;
+                     l[0] = zr;
+                     l[1] = zi;
                    }
-                   double* p = phi + 2 * (base + off[row]);
-                   double* l = lambda + 2 * (base + off[row]);
-                   p[0] = yr;
-                   p[1] = yi;
-                   l[0] = zr;
-                   l[1] = zi;
                  }
-               }
-             });
-  for (std::size_t c = 1; c < chunks; ++c)
-    for (std::size_t i = 0; i < 2 * d * d; ++i) reduce_[i] += reduce_[c * 2 * d * d + i];
+               });
+    for (std::size_t c = 1; c < chunks; ++c)
+      for (std::size_t i = 0; i < 2 * d * d; ++i) reduce_[i] += reduce_[c * 2 * d * d + i];
+  }
   const auto dd = static_cast<Eigen::Index>(d);
   Small bm(dd, dd), rm(dd, dd);
   for (Eigen::Index c = 0; c < dd; ++c) {
