@@ -82,7 +82,7 @@ struct FusedExecution {
   /// Threads (the core pool) for circuits of at least `thread_min_qubits` qubits.
   int threads = 1;
   /// Below this size one thread is faster than starting workers for every pass.
-  int thread_min_qubits = 14;
+  int thread_min_qubits = 16;
   /// Use the AVX2/FMA kernels when the processor has them (false: the portable kernels).
   bool simd = true;
 };

@@ -1,7 +1,12 @@
 // Speed of the learners/quantum simulator on the paper's ansatz (learners/policies):
 // forward + expectation and forward + full adjoint gradient, for the CartPole
 // SOFTMAX-PQC preset at depth 5 and the same ansatz (circular Rzz, depth 5) on
-// 2 … 24 qubits; plus the policy calls a REINFORCE trainer makes.
+// 2 … 24 qubits; plus the policy calls a REINFORCE trainer makes. Issue 16 adds, beside
+// these (unchanged, so old and new figures compare): the fused circuits
+// (BM_FusedForwardExpectation / BM_FusedAdjointGradient, args n, k, threads), the stream
+// baseline at 12 and 16 qubits (BM_StreamStatePerGateAt), and 1,000 CartPole inputs in
+// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations).
+// Peers on the same circuits: examples/benchmarks/peers/run_peers.sh.
 // Run: build/examples/bench_quantum --benchmark_min_time=0.2 --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -181,7 +186,8 @@ void BM_FusedAdjointGradient(benchmark::State& state) {
 void fused_args(benchmark::internal::Benchmark* b) {
   for (const int n : {4, 8, 12, 16, 20})
     for (const int k : {2, 3, 4}) b->Args({n, k, 1});
-  for (const int n : {12, 16, 20}) b->Args({n, 3, 2});
+  for (const int n : {10, 14}) b->Args({n, 2, 1});
+  for (const int n : {10, 12, 14, 16, 20}) b->Args({n, 2, 2});
   b->ArgNames({"n", "k", "threads"});
 }
 

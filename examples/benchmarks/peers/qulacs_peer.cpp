@@ -1,0 +1,55 @@
+// Qulacs on the bench_quantum layered circuit: gate by gate, with the light optimiser and
+// with the block optimiser (max block 2 and 3), re-optimised for every new input as a
+// user binding new encoding angles must. Built only by run_peers.sh from QULACS_SRC.
+#include <benchmark/benchmark.h>
+#include <cppsim/circuit.hpp>
+#include <cppsim/circuit_optimizer.hpp>
+#include <cppsim/gate_factory.hpp>
+#include <cppsim/state.hpp>
+
+#include "circuits.hpp"
+
+namespace {
+
+// Qulacs rotations are exp(+iθP/2): negate the angles.
+QuantumCircuit* build(int n, double shift) {
+  auto* c = new QuantumCircuit(static_cast<UINT>(n));
+  for (const auto& g : peers::layered(n, shift)) {
+    if (g.name == "h") c->add_H_gate(g.q0);
+    if (g.name == "ry") c->add_RY_gate(g.q0, -g.angle);
+    if (g.name == "rz") c->add_RZ_gate(g.q0, -g.angle);
+    if (g.name == "rzz")
+      c->add_gate(gate::PauliRotation({static_cast<UINT>(g.q0), static_cast<UINT>(g.q1)}, {3, 3},
+                                      -g.angle));
+  }
+  return c;
+}
+
+// mode 0: gate by gate; 1: optimize_light; k ≥ 2: optimize(circuit, k).
+void BM_QulacsForward(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int mode = static_cast<int>(state.range(1));
+  QuantumState psi(static_cast<UINT>(n));
+  double shift = 0.0;
+  for (auto _ : state) {
+    shift += 0.013;
+    QuantumCircuit* c = build(n, shift);
+    QuantumCircuitOptimizer opt;
+    if (mode == 1) opt.optimize_light(c);
+    if (mode >= 2) opt.optimize(c, static_cast<UINT>(mode));
+    psi.set_zero_state();
+    c->update_quantum_state(&psi);
+    benchmark::DoNotOptimize(psi.data_c());
+    state.counters["passes"] = static_cast<double>(c->gate_list.size());
+    delete c;
+  }
+}
+
+BENCHMARK(BM_QulacsForward)
+    ->ArgsProduct({{4, 12, 16, 20}, {0, 1, 2, 3}})
+    ->ArgNames({"n", "mode"})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
