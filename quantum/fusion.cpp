@@ -278,6 +278,36 @@ __attribute__((target("avx2,fma"))) void diagonal_avx2(double* a, unsigned low_b
     }
   }
 }
+// Backward sweep of one row range of a diagonal run (see backward_diagonal): two
+// amplitudes per register; w = Im(conj(λ)φ) into wl[σ(h)][l] and wh[h], then φ, λ times conj(D).
+__attribute__((target("avx2,fma"))) void diagonal_backward_avx2(
+    double* phi, double* lam, unsigned low_bits, const double* high, const double* low,
+    const std::vector<unsigned>& cross, double* wl, double* wh, std::uint64_t h0,
+    std::uint64_t h1) noexcept {
+  const std::uint64_t width = std::uint64_t{1} << low_bits;
+  const __m256d flip = _mm256_set_pd(-0.0, 0.0, -0.0, 0.0);
+  for (std::uint64_t h = h0; h < h1; ++h) {
+    const __m256d t = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(high + 2 * h));
+    const std::uint64_t sigma = gather(h << low_bits, cross);
+    const double* row = low + 2 * width * sigma;
+    double* w = wl + sigma * width;
+    double* p = phi + 2 * (h << low_bits);
+    double* l = lam + 2 * (h << low_bits);
+    __m128d sum = _mm_setzero_pd();
+    for (std::uint64_t j = 0; j < width; j += 2) {
+      const __m256d dc = _mm256_xor_pd(cmul_avx2(t, _mm256_loadu_pd(row + 2 * j)), flip);
+      const __m256d x = _mm256_loadu_pd(p + 2 * j), y = _mm256_loadu_pd(l + 2 * j);
+      const __m256d v = _mm256_mul_pd(y, _mm256_permute_pd(x, 0x5));  // (y.re·x.im, y.im·x.re)
+      const __m256d hs = _mm256_hsub_pd(v, v);
+      const __m128d pair = _mm256_castpd256_pd128(_mm256_permute4x64_pd(hs, 0x8));
+      _mm_storeu_pd(w + j, _mm_add_pd(_mm_loadu_pd(w + j), pair));
+      sum = _mm_add_pd(sum, pair);
+      _mm256_storeu_pd(p + 2 * j, cmul_avx2(x, dc));
+      _mm256_storeu_pd(l + 2 * j, cmul_avx2(y, dc));
+    }
+    wh[h] = _mm_cvtsd_f64(sum) + _mm_cvtsd_f64(_mm_unpackhi_pd(sum, sum));
+  }
+}
 #endif
 
 void diagonal_portable(double* a, unsigned low_bits, const double* high, const double* low,
@@ -853,6 +883,13 @@ void FusedProgram::backward_diagonal(const Circuit& circuit, std::size_t b, doub
   for_chunks(highs, chunks, parallel ? execution_.threads : 1,
              [&](std::size_t chunk, std::uint64_t h0, std::uint64_t h1) {
                double* wl = reduce_.data() + chunk * slot;
+#ifdef PQRL_FUSION_AVX2
+               if (avx2_ && width >= 2) {
+                 diagonal_backward_avx2(phi, lambda, low, high, lows, blk.cross_bits, wl, wh, h0,
+                                        h1);
+                 return;
+               }
+#endif
                for (std::uint64_t h = h0; h < h1; ++h) {
                  const cd t(high[2 * h], high[2 * h + 1]);
                  const std::uint64_t sigma = gather(h << low, blk.cross_bits);
