@@ -13,6 +13,16 @@ option(PQRL_BUILD_EXAMPLES "Build the pqrl command line and examples" ${PROJECT_
 option(PQRL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(PQRL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PQRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
+# The Python package's extension module (python/): ON by default when Python 3's
+# development files and pybind11 (Debian's python3-dev, pybind11-dev) are found.
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(pqrl_python_default ON)
+else()
+  set(pqrl_python_default OFF)
+endif()
+option(PQRL_BUILD_PYTHON "Build the Python extension module pqrl._pqrl (python/)" ${pqrl_python_default})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -86,6 +96,10 @@ add_subdirectory(learners)
 if(PQRL_BUILD_EXAMPLES)
   find_package(CLI11 REQUIRED)
   add_subdirectory(examples)
+endif()
+
+if(PQRL_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(PQRL_BUILD_TESTS)
