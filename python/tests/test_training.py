@@ -49,7 +49,7 @@ def test_keyboard_interrupt_keeps_the_checkpoint_and_resume_finishes_the_run(tmp
 def strip_times(cells):
     out = []
     for c in cells:
-        c = {k: v for k, v in c.items() if "seconds" not in k and k not in ("wall", "cpu")}
+        c = {k: v for k, v in c.items() if k != "timing"}  # wall-clock seconds differ run to run
         out.append(json.dumps(c, sort_keys=True))
     return sorted(out)
 
