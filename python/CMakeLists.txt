@@ -20,3 +20,7 @@ add_custom_target(pqrl_python_files ALL
   COMMENT "Copying the pure-Python files of pqrl")
 add_dependencies(_pqrl pqrl_python_files)
 target_compile_definitions(_pqrl PRIVATE PQRL_VERSION="${PROJECT_VERSION}")
+# The static libraries inside the module are compiled with default visibility; hiding their
+# symbols lets the linker bind every call inside the module directly (no PLT indirection in
+# the simulator's hot loops) and keeps the module's exported symbols to PyInit__pqrl.
+target_link_options(_pqrl PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic)
