@@ -63,3 +63,24 @@ def test_separation_gives_the_cli_results(cli, tmp_path):
     got = pqrl.separation(config, out=tmp_path / "py", callback=progress.append)
     assert progress[-1]["done"] == progress[-1]["cells"] == 6
     assert strip_times(got["cells"]) == strip_times(want["cells"])
+
+
+def test_ctrl_c_interrupts_training_between_batches(tmp_path):
+    import os
+    import signal
+    import threading
+
+    checkpoint = tmp_path / "checkpoint.json"
+    seen = []
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            pqrl.train("CartPole-v1", "softmax", episodes=100000, seed=2, depth=1, checkpoint=checkpoint,
+                       callback=seen.append)
+    finally:
+        timer.cancel()
+    assert seen and checkpoint.exists()
+    # The interrupt lands after a batch: at most one batch past the last report.
+    done = json.loads(checkpoint.read_text())["episodes_done"]
+    assert seen[-1]["episodes_done"] <= done <= seen[-1]["episodes_done"] + 10 and done < 100000
