@@ -23,6 +23,8 @@ def _cli_path():
 def cli():
     """Runs `pqrl ARGS...` and returns its stdout; skips when the CLI is not built."""
     path = _cli_path()
+    if path is None and os.environ.get("PQRL_CLI"):  # scripts/test.sh names it: never skip there
+        pytest.fail(f"PQRL_CLI={os.environ['PQRL_CLI']} is not an executable")
     if path is None:
         pytest.skip("the pqrl command line is not built (build/examples/pqrl or $PQRL_CLI)")
 
