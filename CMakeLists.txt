@@ -14,6 +14,16 @@ option(PQRL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_
 option(PQRL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PQRL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang++ only; see scripts/fuzz.sh)" OFF)
 option(PQRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
+# The Python package's extension module (python/): ON by default when Python 3's
+# development files and pybind11 (Debian's python3-dev, pybind11-dev) are found.
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(pqrl_python_default ON)
+else()
+  set(pqrl_python_default OFF)
+endif()
+option(PQRL_BUILD_PYTHON "Build the Python extension module pqrl._pqrl (python/)" ${pqrl_python_default})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -100,6 +110,10 @@ endif()
 
 if(PQRL_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+
+if(PQRL_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(PQRL_BUILD_TESTS)
