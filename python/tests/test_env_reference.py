@@ -32,7 +32,12 @@ def test_trajectory_is_bit_identical_to_the_cli(cli, env_id, seed):
     n = int(env.action_space.n)
     actions = [lcg_action(t, n) for t in range(600)]
     obs0, _ = env.reset(seed=seed)
-    lines = cli.json_lines("env", "replay", "--env", env_id, "--seed", seed, "--actions", ",".join(map(str, actions)))
+    # pqrl.make takes the library's defaults (Gymnasium's standard MountainCar reward, the
+    # registry's channel count); the CLI's defaults follow `pqrl train`, so say them explicitly.
+    extra = {"MountainCar-v0": ["--reward", "standard"],
+             "CognitiveRadio": ["--channels", int(env.action_space.n)]}.get(env_id, [])
+    lines = cli.json_lines("env", "replay", "--env", env_id, "--seed", seed, *extra,
+                           "--actions", ",".join(map(str, actions)))
     assert lines
     for line, a in zip(lines, actions):
         obs, reward, terminated, truncated, _ = env.step(a)
