@@ -8,7 +8,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <regex>
 #include <string>
 #include <system_error>
 
@@ -70,14 +69,25 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the last descriptor releases the flock
 }
 
+namespace {
+// "NAME.tmp.DIGITS": what write_file_atomically writes before its rename.
+bool is_temporary(const std::string& name) {
+  const auto at = name.rfind(".tmp.");
+  if (at == std::string::npos || at == 0 || at + 5 == name.size()) return false;
+  for (std::size_t i = at + 5; i < name.size(); ++i) {
+    if (name[i] < '0' || name[i] > '9') return false;
+  }
+  return true;
+}
+}  // namespace
+
 std::size_t remove_stale_temporaries(const FolderLock& lock) {
-  static const std::regex temporary(R"(.*\.tmp\.[0-9]+)");
   std::size_t removed = 0;
   std::error_code ec;
   std::filesystem::recursive_directory_iterator it(lock.folder(), ec), end;
   for (; !ec && it != end; it.increment(ec)) {
     if (!it->is_regular_file(ec)) continue;
-    if (std::regex_match(it->path().filename().string(), temporary)) {
+    if (is_temporary(it->path().filename().string())) {
       if (std::filesystem::remove(it->path(), ec)) ++removed;
     }
   }
