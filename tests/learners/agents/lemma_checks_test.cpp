@@ -53,7 +53,9 @@ TEST(LemmaChecks, ClassicalBoundOnlyOnceItCannotMemorise) {
   in.coverage = 0.5;
   EXPECT_EQ(find(agents::lemma_checks(in), "lemma5.classical"), nullptr);
   in.coverage = 0.001;
-  const auto* c = find(agents::lemma_checks(in), "lemma5.classical");
+  // Keep the checks alive: find() points into the vector.
+  const auto checks = agents::lemma_checks(in);
+  const auto* c = find(checks, "lemma5.classical");
   ASSERT_NE(c, nullptr);
   EXPECT_NEAR(c->bound, -1.0 / 1.1 + 0.1, 1e-15);
   EXPECT_TRUE(c->violated);
