@@ -364,7 +364,10 @@ FusionPlan::FusionPlan(const Circuit& circuit, int max_block_qubits)
   std::vector<int> last(static_cast<std::size_t>(n), -1);  // latest block touching each bit
   const auto& ops = circuit.ops();
   for (std::size_t g = 0; g < ops.size(); ++g) {
-    const auto [b0, b1] = op_bits(n, ops[g]);
+    // Plain copies, not a structured binding: the lambdas below capture them (Clang 14).
+    const auto bits_g = op_bits(n, ops[g]);
+    const auto b0 = bits_g.first;
+    const auto b1 = bits_g.second;
     std::vector<unsigned> q{b0};
     if (b1 >= 0) q.push_back(static_cast<unsigned>(b1));
     int from = 0;
