@@ -3,11 +3,14 @@
 # into ${PQRL_FUZZ_BUILD_DIR:-build-fuzz} and runs each for ${PQRL_FUZZ_SECONDS:-30} s from
 # its committed seed corpus tests/fuzz/corpus/<target>/ (new inputs go to a scratch copy,
 # the committed corpus stays as it is). Any crash, sanitizer report, leak or timeout fails.
+# libFuzzer's mutations follow -seed=${PQRL_FUZZ_SEED:-1}, so a CI run is reproducible; set
+# PQRL_FUZZ_SEED=0 (libFuzzer: seed from the clock) to explore further.
 # Arguments: target names (without fuzz_) to run only those.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${PQRL_FUZZ_BUILD_DIR:-build-fuzz}
 seconds=${PQRL_FUZZ_SECONDS:-30}
+seed=${PQRL_FUZZ_SEED:-1}
 jobs=${PQRL_JOBS:-$(nproc)}
 targets=("$@")
 if ((${#targets[@]} == 0)); then
@@ -29,7 +32,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$scratch/$t/corpus" "$scratch/$t/artifacts"
   cp tests/fuzz/corpus/"$t"/* "$scratch/$t/corpus/"
   if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build_dir/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    "$build_dir/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -seed="$seed" -timeout=10 -rss_limit_mb=2048 \
     -max_len=8192 -print_final_stats=1 -artifact_prefix="$scratch/$t/artifacts/" \
     "$scratch/$t/corpus" >"$scratch/$t/log" 2>&1; then
     status=1

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pqrl/dlp/dlog.hpp"
+#include "pqrl/envs/dlp/dlp_env.hpp"
 #include "pqrl/envs/registry.hpp"
 #include "pqrl/learners/agents/agent.hpp"
 #include "pqrl/learners/experiment/runner.hpp"
@@ -38,8 +39,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)pqrl::dlp::parse_dlog_method(text);
         break;
       case 2: {
+        // Both spellings are accepted: the id (SL-DLP-v0) and the short name (sl).
         const auto kind = pqrl::learners::agents::parse_env_kind(text);
-        check(pqrl::learners::agents::env_kind_name(kind) == text);
+        check(pqrl::learners::agents::env_kind_name(kind) == text ||
+              pqrl::envs::dlp_kind_id(kind) == text);
         break;
       }
       case 3:
