@@ -36,42 +36,7 @@ std::pair<unsigned, int> op_bits(int n, const Op& op) noexcept {
           is_two_qubit(op.gate) ? static_cast<int>(bit_of(n, op.qubit1)) : -1};
 }
 
-// One gate on local bits of a small vector (dim 2^k), as Simulator::apply_op does on the state.
-void apply_gate(double* a, std::uint64_t dim, Gate gate, unsigned b0, unsigned b1, double c,
-                double s) noexcept {
-  switch (gate) {
-    case Gate::h:
-      kernels::h(a, dim, b0);
-      break;
-    case Gate::x:
-      kernels::x(a, dim, b0);
-      break;
-    case Gate::y:
-      kernels::y(a, dim, b0);
-      break;
-    case Gate::z:
-      kernels::z(a, dim, b0);
-      break;
-    case Gate::rx:
-      kernels::rx(a, dim, b0, c, s);
-      break;
-    case Gate::ry:
-      kernels::ry(a, dim, b0, c, s);
-      break;
-    case Gate::rz:
-      kernels::rz(a, dim, b0, c, s);
-      break;
-    case Gate::cz:
-      kernels::cz(a, dim, b0, b1);
-      break;
-    case Gate::cnot:
-      kernels::cnot(a, dim, b0, b1);
-      break;
-    case Gate::rzz:
-      kernels::rzz(a, dim, b0, b1, c, s);
-      break;
-  }
-}
+using kernels::apply_gate;
 
 // The phase a diagonal op multiplies basis state i by.
 cd diagonal_factor(const Op& op, int n, std::uint64_t i, double c, double s) noexcept {

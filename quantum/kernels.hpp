@@ -18,6 +18,8 @@
 
 #include <cstdint>
 
+#include "pqrl/quantum/circuit.hpp"
+
 namespace pqrl::quantum::kernels {
 
 /// One amplitude (re, im) as a 2-lane vector.
@@ -183,6 +185,45 @@ inline void rzz(double* a, std::uint64_t dim, unsigned b0, unsigned b1, double c
     store(o0, c * x01 - times_minus_i(x01, sv));
     store(o1, c * x10 - times_minus_i(x10, sv));
   });
+}
+
+/// One gate of any kind on bits b0 (and b1 for two-qubit gates: control for cnot) of
+/// a vector of dim amplitudes: the one dispatch that the simulator's op-by-op pass and
+/// the fusion's block matrices share, so both apply the same arithmetic.
+inline void apply_gate(double* a, std::uint64_t dim, Gate gate, unsigned b0, unsigned b1, double c,
+                       double s) noexcept {
+  switch (gate) {
+    case Gate::h:
+      h(a, dim, b0);
+      break;
+    case Gate::x:
+      x(a, dim, b0);
+      break;
+    case Gate::y:
+      y(a, dim, b0);
+      break;
+    case Gate::z:
+      z(a, dim, b0);
+      break;
+    case Gate::rx:
+      rx(a, dim, b0, c, s);
+      break;
+    case Gate::ry:
+      ry(a, dim, b0, c, s);
+      break;
+    case Gate::rz:
+      rz(a, dim, b0, c, s);
+      break;
+    case Gate::cz:
+      cz(a, dim, b0, b1);
+      break;
+    case Gate::cnot:
+      cnot(a, dim, b0, b1);
+      break;
+    case Gate::rzz:
+      rzz(a, dim, b0, b1, c, s);
+      break;
+  }
 }
 
 // ---- adjoint steps: derivative Im<l|P|p> and inverse gate on both vectors -------

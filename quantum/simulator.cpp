@@ -117,38 +117,8 @@ void Simulator::apply_op(std::size_t k, double* a, bool inverse) const noexcept 
   const unsigned b0 = bit_of(n, op.qubit0);
   const double c = cos_[k];
   const double s = inverse ? -sin_[k] : sin_[k];
-  switch (op.gate) {
-    case Gate::h:
-      kernels::h(a, dim, b0);
-      break;
-    case Gate::x:
-      kernels::x(a, dim, b0);
-      break;
-    case Gate::y:
-      kernels::y(a, dim, b0);
-      break;
-    case Gate::z:
-      kernels::z(a, dim, b0);
-      break;
-    case Gate::rx:
-      kernels::rx(a, dim, b0, c, s);
-      break;
-    case Gate::ry:
-      kernels::ry(a, dim, b0, c, s);
-      break;
-    case Gate::rz:
-      kernels::rz(a, dim, b0, c, s);
-      break;
-    case Gate::cz:
-      kernels::cz(a, dim, b0, bit_of(n, op.qubit1));
-      break;
-    case Gate::cnot:
-      kernels::cnot(a, dim, b0, bit_of(n, op.qubit1));
-      break;
-    case Gate::rzz:
-      kernels::rzz(a, dim, b0, bit_of(n, op.qubit1), c, s);
-      break;
-  }
+  const unsigned b1 = is_two_qubit(op.gate) ? bit_of(n, op.qubit1) : 0u;
+  kernels::apply_gate(a, dim, op.gate, b0, b1, c, s);
 }
 
 void Simulator::run_steps() {
