@@ -1,9 +1,10 @@
 """Action and observation spaces with Gymnasium's interface.
 
-When the ``gymnasium`` package is importable, :func:`Discrete`, :func:`Box` and :func:`Dict`
-return real ``gymnasium.spaces`` objects; otherwise the small classes below, which have the
-same attributes (``n``, ``start``, ``low``, ``high``, ``shape``, ``dtype``) and methods
-(``sample()``, ``contains()``, ``seed()``, ``in``). :class:`IntegerRange` (an integer of any
+When the ``gymnasium`` package is importable, :func:`Discrete`, :func:`Box`, :func:`Dict`,
+:func:`MultiDiscrete` and :func:`Tuple` return real ``gymnasium.spaces`` objects; otherwise
+the small classes below, which have the same attributes (``n``, ``start``, ``nvec``, ``low``,
+``high``, ``shape``, ``dtype``, ``spaces``) and methods (``sample()``, ``contains()``,
+``seed()``, ``in``). :class:`IntegerRange` (an integer of any
 size in [low, high], the DLP environments' state x) has no Gymnasium counterpart; it derives
 from ``gymnasium.spaces.Space`` when Gymnasium is there.
 """
@@ -21,7 +22,7 @@ except ImportError:  # pragma: no cover - depends on the machine
 
 HAVE_GYMNASIUM = _gym is not None
 
-__all__ = ["Discrete", "Box", "Dict", "IntegerRange", "HAVE_GYMNASIUM"]
+__all__ = ["Discrete", "Box", "Dict", "MultiDiscrete", "Tuple", "IntegerRange", "HAVE_GYMNASIUM"]
 
 
 class _Space:
@@ -175,6 +176,84 @@ class _Dict(_Space):
         return "Dict(" + ", ".join(f"{k!r}: {s}" for k, s in self.spaces.items()) + ")"
 
 
+class _MultiDiscrete(_Space):
+    """Integer arrays with component i in {start[i], ..., start[i] + nvec[i] - 1}, as
+    gymnasium.spaces.MultiDiscrete (a vector environment's actions and DLP labels)."""
+
+    def __init__(self, nvec, dtype=np.int64, seed=None, start=None):
+        self.nvec = np.asarray(nvec, dtype=dtype)
+        self.start = np.zeros_like(self.nvec) if start is None else np.asarray(start, dtype=dtype)
+        if self.start.shape != self.nvec.shape:
+            raise ValueError(f"MultiDiscrete: start shape {self.start.shape} != nvec shape {self.nvec.shape}")
+        if np.any(self.nvec < 1):
+            raise ValueError(f"MultiDiscrete: nvec {self.nvec} (need every entry >= 1)")
+        super().__init__(self.nvec.shape, dtype, seed)
+
+    def sample(self, mask=None):
+        """A uniform element (an array of the space's dtype)."""
+        return (self.start + self._np_random.integers(self.nvec)).astype(self.dtype)
+
+    def contains(self, x):
+        """Whether x is an integer array of the space's shape within the bounds."""
+        if isinstance(x, (list, tuple)):
+            x = np.asarray(x)
+        return bool(
+            isinstance(x, np.ndarray)
+            and x.shape == self.shape
+            and np.issubdtype(x.dtype, np.integer)
+            and np.all(self.start <= x)
+            and np.all(x < self.start + self.nvec)
+        )
+
+    def __repr__(self):
+        if np.any(self.start != 0):
+            return f"MultiDiscrete({self.nvec}, start={self.start})"
+        return f"MultiDiscrete({self.nvec})"
+
+    def __eq__(self, other):
+        return (
+            isinstance(other, _MultiDiscrete)
+            and np.array_equal(self.nvec, other.nvec)
+            and np.array_equal(self.start, other.start)
+        )
+
+
+class _Tuple(_Space):
+    """A tuple of subspaces, as gymnasium.spaces.Tuple (an element is a tuple)."""
+
+    def __init__(self, spaces, seed=None):
+        self.spaces = tuple(spaces)
+        super().__init__(None, None, seed)
+
+    def __getitem__(self, index):
+        return self.spaces[index]
+
+    def __len__(self):
+        return len(self.spaces)
+
+    def seed(self, seed=None):
+        super().seed(seed)
+        for i, s in enumerate(self.spaces):
+            s.seed(None if seed is None else seed + i)
+        return [seed]
+
+    def sample(self, mask=None):
+        return tuple(s.sample() for s in self.spaces)
+
+    def contains(self, x):
+        if isinstance(x, (list, np.ndarray)):
+            x = tuple(x)
+        return isinstance(x, tuple) and len(x) == len(self.spaces) and all(
+            s.contains(v) for s, v in zip(self.spaces, x)
+        )
+
+    def __repr__(self):
+        return "Tuple(" + ", ".join(str(s) for s in self.spaces) + ")"
+
+    def __eq__(self, other):
+        return isinstance(other, _Tuple) and self.spaces == other.spaces
+
+
 _SpaceBase = _gym_spaces.Space if HAVE_GYMNASIUM else _Space
 
 
@@ -229,3 +308,17 @@ def Dict(spaces, seed=None):
     if HAVE_GYMNASIUM:
         return _gym_spaces.Dict(spaces, seed=seed)
     return _Dict(spaces, seed=seed)
+
+
+def MultiDiscrete(nvec, start=None, seed=None):
+    """Integer arrays, component i in {start[i], ..., start[i] + nvec[i] - 1} (start 0 if None)."""
+    if HAVE_GYMNASIUM:
+        return _gym_spaces.MultiDiscrete(nvec, seed=seed, start=start)
+    return _MultiDiscrete(nvec, seed=seed, start=start)
+
+
+def Tuple(spaces, seed=None):
+    """A tuple of subspaces (an element is a tuple)."""
+    if HAVE_GYMNASIUM:
+        return _gym_spaces.Tuple(spaces, seed=seed)
+    return _Tuple(spaces, seed=seed)

@@ -2,25 +2,40 @@
 
 from __future__ import annotations
 
+import secrets
+
 import numpy as np
 
 from . import _pqrl
 from . import spaces as _spaces
-from .envs import _check_seed, registry
+from .envs import _check_seed, _DlpEnv, make, registry
 
 __all__ = ["VectorEnv", "make_vec"]
 
 
 class VectorEnv:
-    """N copies of a classic-control or PQC environment, Gymnasium's vector API.
+    """N copies of one environment (any id of ``pqrl.registry``), Gymnasium's vector API.
 
     ``reset(seed=S)`` seeds copy i with S + i (Gymnasium's convention) and returns
-    (observations (N, d), info); ``step(actions)`` takes N actions and returns
-    (observations (N, d), rewards (N,), terminated (N,), truncated (N,), info), all NumPy
-    arrays. Autoreset is Gymnasium's next-step mode (``metadata['autoreset_mode']``): the
-    step after a copy's episode ended resets that copy, ignores its action and reports
-    reward 0, terminated = truncated = False with the first observation of the new episode.
-    The GIL is released while the copies step.
+    (observations, info); ``step(actions)`` takes N actions (a 1-D integer array) and returns
+    (observations, rewards (N,), terminated (N,), truncated (N,), info), all NumPy arrays.
+    Autoreset is Gymnasium's next-step mode (``metadata['autoreset_mode']``): the step after a
+    copy's episode ended resets that copy, ignores its action and reports reward 0,
+    terminated = truncated = False with the first observation of the new episode. The GIL is
+    released while the copies step; an action outside the action space raises IndexError and
+    moves no copy.
+
+    Observations are what Gymnasium's own vectorisation (``gymnasium.vector.SyncVectorEnv``)
+    makes of the single environment's: an (N, d) float64 array for the real-vector
+    environments; for the DLP environments a dict ``{"x": tuple of N Python ints, "bits": (N,
+    bit_length(p)) float64 array, "label": (N,) int64 array}``. ``x`` stays a tuple of Python
+    ints because x is an integer of any size (the single environment's ``IntegerRange``
+    space, which Gymnasium batches as a ``Tuple``). ``observation_space`` is that batched
+    space, ``single_observation_space`` the single one; ``action_space`` is
+    ``MultiDiscrete([n] * N)``.
+
+    A vector environment pickles: the copy continues bit for bit (each copy's journal since
+    its last seeded reset is replayed, so it grows with the steps taken since then).
     """
 
     metadata = {"autoreset_mode": "NextStep", "render_modes": []}
@@ -29,51 +44,106 @@ class VectorEnv:
     def __init__(self, env_id, num_envs, **options):
         if env_id not in registry:
             raise ValueError(f"make_vec: unknown environment '{env_id}' (one of {', '.join(registry)})")
-        if env_id.endswith("-DLP-v0"):
-            raise ValueError(f"make_vec: {env_id} observes integers of any size; use a list of pqrl.make() copies")
-        self._core = _pqrl.CoreVecEnv(env_id, dict(options), int(num_envs))
+        n = int(num_envs)
+        if n < 1:
+            raise ValueError(f"make_vec: num_envs {num_envs} (need >= 1)")
         self.env_id = env_id
-        self.num_envs = int(num_envs)
-        self._options = dict(options)
+        self.num_envs = n
         self._seeded = False
-        self.single_action_space = _spaces.Discrete(self._core._num_actions)
-        self.single_observation_space = _spaces.Box(self._core._low, self._core._high, dtype=np.float64)
-        n = self.num_envs
-        self.observation_space = _spaces.Box(
-            np.tile(self._core._low, (n, 1)), np.tile(self._core._high, (n, 1)), dtype=np.float64
-        )
-        if _spaces.HAVE_GYMNASIUM:  # pragma: no cover
-            import gymnasium.spaces as gs
-
-            self.action_space = gs.MultiDiscrete(np.full(n, self._core._num_actions))
+        self._closed = False
+        single = make(env_id, **options)  # checks the options; gives the spaces (and a DLP instance)
+        self._options = dict(single.spec.kwargs) if isinstance(single, _DlpEnv) else dict(options)
+        self.single_observation_space = single.observation_space
+        self.single_action_space = single.action_space
+        self.action_space = _spaces.MultiDiscrete(np.full(n, int(single.action_space.n)))
+        self._dlp = isinstance(single, _DlpEnv)
+        if self._dlp:
+            core = single._core
+            self._core = _pqrl.CoreDlpVecEnv(core._kind, core.p, core.g, core._s, dict(core._config), n)
+            bits = core._bits
+            x_space = single.observation_space["x"]
+            self.observation_space = _spaces.Dict(
+                {
+                    "x": _spaces.Tuple([_spaces.IntegerRange(x_space.low, x_space.high) for _ in range(n)]),
+                    "bits": _spaces.Box(0.0, 1.0, shape=(n, bits), dtype=np.float64),
+                    "label": _spaces.MultiDiscrete(np.full(n, 3), start=np.full(n, -1)),
+                }
+            )
         else:
-            self.action_space = None  # no MultiDiscrete fallback; use single_action_space
+            self._core = _pqrl.CoreVecEnv(env_id, dict(options), n)
+            low, high = self._core._low, self._core._high
+            self.observation_space = _spaces.Box(np.tile(low, (n, 1)), np.tile(high, (n, 1)), dtype=np.float64)
+
+    @property
+    def unwrapped(self):
+        """The vector environment itself."""
+        return self
+
+    def _obs(self, raw):
+        if self._dlp:
+            return {"x": raw[0], "bits": raw[1], "label": raw[2]}
+        return raw
 
     def reset(self, *, seed=None, options=None):
-        """Resets every copy; returns (observations, info)."""
+        """Resets every copy; returns (observations, info). Without a seed each copy
+        continues its own stream (the first reset then takes a seed from the operating system)."""
         seed = _check_seed(seed)
         if seed is None and not self._seeded:
-            import secrets
-
             seed = secrets.randbits(63)
         if seed is not None:
+            if seed + self.num_envs > 1 << 64:
+                raise ValueError(f"reset: seed {seed} + {self.num_envs} copies exceeds 2**64")
             self._seeded = True
-        return self._core._reset(seed), {}
+        return self._obs(self._core._reset(seed)), {}
 
     def step(self, actions):
         """Steps every copy; see the class docstring."""
+        if self._dlp:
+            obs, rewards, terminated, truncated, info = self._core._step(actions)
+            return self._obs(obs), rewards, terminated, truncated, info
         return self._core.step(actions)
+
+    def render(self):
+        """No rendering (render_mode is None)."""
+        return None
 
     def close(self):
         """Nothing to release; may be called any number of times."""
+        self._closed = True
 
-    def __getstate__(self):
-        raise TypeError("VectorEnv does not pickle; pickle the single environments (pqrl.make) instead")
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def __reduce__(self):
+        return (_rebuild_vec, (self.env_id, self.num_envs, self._options, self._core._journal(), self._seeded))
+
+    def __deepcopy__(self, memo):
+        return _rebuild_vec(self.env_id, self.num_envs, self._options, self._core._journal(), self._seeded)
+
+    def __repr__(self):
+        return f"VectorEnv({self.env_id}, num_envs={self.num_envs})"
+
+
+def _rebuild_vec(env_id, num_envs, options, journals, seeded):
+    env = VectorEnv(env_id, num_envs, **options)
+    env._core._replay(journals)
+    env._seeded = seeded
+    return env
 
 
 def make_vec(env_id, num_envs, seed=None, **options):
-    """N copies of ``env_id`` stepped in one C++ call (see :class:`VectorEnv`); with ``seed``,
-    the copies are reset with seeds seed, seed + 1, ... before the first step."""
+    """N copies of ``env_id`` stepped in one C++ call (see :class:`VectorEnv`), with the
+    options of :func:`pqrl.make`; with ``seed``, the copies are reset with seeds seed,
+    seed + 1, ... before the first step. The DLP environments' copies share one instance
+    (p, g, s), drawn once from the options as :func:`pqrl.make` draws it.
+
+    >>> vec = make_vec("CartPole-v1", 8, seed=0)
+    >>> obs, rewards, terminated, truncated, info = vec.step(vec.action_space.sample())
+    """
     env = VectorEnv(env_id, num_envs, **options)
     if seed is not None:
         env.reset(seed=seed)

@@ -16,6 +16,7 @@
 #include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 #include "pqrl/envs/dlp/deterministic_dlp.hpp"
 #include "pqrl/envs/dlp/sl_dlp.hpp"
+#include "vector_core.hpp"
 
 namespace pqrl::python {
 
@@ -124,6 +125,83 @@ class CoreDlpEnv {
   std::vector<int> journal_;
 };
 
+// (x's, their bits, labels) of N observations: x as a tuple of Python ints (what
+// Gymnasium's batching of the single environment's IntegerRange gives), the bits as one
+// (N, bit_length(p)) float64 array, most significant first, the labels as an int64 array.
+py::tuple observe_batch(const std::vector<envs::DlpObservation>& obs, long bits) {
+  const auto n = static_cast<py::ssize_t>(obs.size());
+  py::tuple xs(n);
+  py::array_t<double> bit_rows({n, static_cast<py::ssize_t>(bits)});
+  py::array_t<long long> labels(n);
+  double* out = bit_rows.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const auto& o = obs[static_cast<std::size_t>(i)];
+    xs[i] = to_python_int(o.x);
+    for (long b = 0; b < bits; ++b) out[i * bits + b] = NTL::bit(o.x, bits - 1 - b);
+    labels.mutable_data()[i] = o.label;
+  }
+  return py::make_tuple(xs, bit_rows, labels);
+}
+
+// N copies of one DLP instance stepped in one call (vector_core.hpp: next-step autoreset,
+// journals for pickling).
+class CoreDlpVecEnv {
+ public:
+  CoreDlpVecEnv(const std::string& kind, const dlp::BigInt& p, const dlp::BigInt& g,
+                const dlp::BigInt& s, const py::dict& config, int num_envs)
+      : core_(make_copies(kind, p, g, s, config, num_envs)), bits_(NTL::NumBits(p)) {}
+
+  int num_envs() const { return static_cast<int>(core_.size()); }
+
+  py::tuple reset(std::optional<std::uint64_t> seed) {
+    std::vector<envs::DlpObservation> obs;
+    {
+      py::gil_scoped_release release;
+      obs = core_.reset(seed);
+    }
+    return observe_batch(obs, bits_);
+  }
+
+  py::tuple step(const py::array_t<long long, py::array::c_style | py::array::forcecast>& actions) {
+    const auto n = static_cast<py::ssize_t>(core_.size());
+    if (actions.ndim() != 1 || actions.shape(0) != n) {
+      throw py::value_error(fmt::format("step: expected {} actions in a 1-D array", n));
+    }
+    VectorCore<envs::DlpObservation>::Batch b;
+    {
+      py::gil_scoped_release release;
+      b = core_.step(actions.data());
+    }
+    py::array_t<double> rewards(n);
+    py::array_t<bool> terminated(n), truncated(n);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      rewards.mutable_data()[i] = b.rewards[k];
+      terminated.mutable_data()[i] = b.terminated[k] != 0;
+      truncated.mutable_data()[i] = b.truncated[k] != 0;
+    }
+    return py::make_tuple(observe_batch(b.observations, bits_), rewards, terminated, truncated,
+                          py::dict());
+  }
+
+  py::list journal() const { return core_.journal(); }
+  void replay(const py::list& journals) { core_.replay(journals); }
+
+ private:
+  static std::vector<std::unique_ptr<envs::DlpEnv>> make_copies(
+      const std::string& kind, const dlp::BigInt& p, const dlp::BigInt& g, const dlp::BigInt& s,
+      const py::dict& config, int num_envs) {
+    if (num_envs < 1)
+      throw py::value_error(fmt::format("make_vec: num_envs {} (need >= 1)", num_envs));
+    std::vector<std::unique_ptr<envs::DlpEnv>> copies;
+    for (int i = 0; i < num_envs; ++i) copies.push_back(make_dlp_env(kind, p, g, s, config));
+    return copies;
+  }
+
+  VectorCore<envs::DlpObservation> core_;
+  long bits_;
+};
+
 }  // namespace
 
 void bind_dlp_envs(py::module_& m) {
@@ -143,6 +221,17 @@ void bind_dlp_envs(py::module_& m) {
       .def("_step", &CoreDlpEnv::step, py::arg("action"))
       .def("_journal", &CoreDlpEnv::journal)
       .def("_replay", &CoreDlpEnv::replay, py::arg("journal"));
+
+  py::class_<CoreDlpVecEnv>(m, "CoreDlpVecEnv",
+                            "N copies of one DLP instance stepped in one call (use pqrl.make_vec).")
+      .def(py::init<std::string, dlp::BigInt, dlp::BigInt, dlp::BigInt, py::dict, int>(),
+           py::arg("kind"), py::arg("p"), py::arg("g"), py::arg("s"), py::arg("config"),
+           py::arg("num_envs"))
+      .def_property_readonly("num_envs", &CoreDlpVecEnv::num_envs)
+      .def("_reset", &CoreDlpVecEnv::reset, py::arg("seed"))
+      .def("_step", &CoreDlpVecEnv::step, py::arg("actions"))
+      .def("_journal", &CoreDlpVecEnv::journal)
+      .def("_replay", &CoreDlpVecEnv::replay, py::arg("journals"));
 }
 
 }  // namespace pqrl::python

@@ -14,6 +14,7 @@
 
 #include "common.hpp"
 #include "pqrl/envs/registry.hpp"
+#include "vector_core.hpp"
 
 namespace pqrl::python {
 
@@ -130,81 +131,74 @@ class CoreEnv {
   std::vector<Event> journal_;
 };
 
-// N copies of one environment stepped in one call, with Gymnasium's next-step autoreset:
-// the step after an episode ended resets that copy (its action is ignored) and returns
-// the first observation with reward 0 and terminated = truncated = false.
+// N copies of one environment stepped in one call (vector_core.hpp: next-step autoreset,
+// journals for pickling); observations come back as one (N, d) array.
 class CoreVecEnv {
  public:
-  CoreVecEnv(const std::string& id, const py::dict& options, int num_envs) {
-    if (num_envs < 1)
-      throw py::value_error(fmt::format("make_vec: num_envs {} (need >= 1)", num_envs));
-    const envs::EnvOptions o = env_options_from_dict(options);
-    for (int i = 0; i < num_envs; ++i) envs_.push_back(envs::make(id, o));
-    dim_ = envs_[0]->observation_space().dim();
-    needs_reset_.assign(static_cast<std::size_t>(num_envs), 1);
-  }
+  CoreVecEnv(const std::string& id, const py::dict& options, int num_envs)
+      : core_(make_copies(id, options, num_envs)), dim_(core_.env(0).observation_space().dim()) {}
 
-  int num_envs() const { return static_cast<int>(envs_.size()); }
-  int num_actions() const { return envs_[0]->num_actions(); }
-  py::array_t<double> low() const { return to_numpy(envs_[0]->observation_space().low); }
-  py::array_t<double> high() const { return to_numpy(envs_[0]->observation_space().high); }
+  int num_envs() const { return static_cast<int>(core_.size()); }
+  int num_actions() const { return core_.env(0).num_actions(); }
+  py::array_t<double> low() const { return to_numpy(core_.env(0).observation_space().low); }
+  py::array_t<double> high() const { return to_numpy(core_.env(0).observation_space().high); }
 
-  // Seeds are seed + i when given (Gymnasium's convention), else each copy continues its stream.
   py::array_t<double> reset(std::optional<std::uint64_t> seed) {
-    py::array_t<double> obs(
-        {static_cast<py::ssize_t>(envs_.size()), static_cast<py::ssize_t>(dim_)});
-    double* out = obs.mutable_data();
+    std::vector<Eigen::VectorXd> obs;
     {
       py::gil_scoped_release release;
-      for (std::size_t i = 0; i < envs_.size(); ++i) {
-        const Eigen::VectorXd o = seed ? envs_[i]->reset(*seed + i) : envs_[i]->reset();
-        std::copy(o.data(), o.data() + dim_, out + i * dim_);
-        needs_reset_[i] = 0;
-      }
+      obs = core_.reset(seed);
     }
-    return obs;
+    return stack(obs);
   }
 
   py::tuple step(const py::array_t<long long, py::array::c_style | py::array::forcecast>& actions) {
-    const auto n = static_cast<py::ssize_t>(envs_.size());
+    const auto n = static_cast<py::ssize_t>(core_.size());
     if (actions.ndim() != 1 || actions.shape(0) != n) {
       throw py::value_error(fmt::format("step: expected {} actions in a 1-D array", n));
     }
-    py::array_t<double> obs({n, static_cast<py::ssize_t>(dim_)});
-    py::array_t<double> rewards(n);
-    py::array_t<bool> terminated(n), truncated(n);
-    double* o = obs.mutable_data();
-    double* r = rewards.mutable_data();
-    bool* te = terminated.mutable_data();
-    bool* tr = truncated.mutable_data();
-    const long long* a = actions.data();
+    VectorCore<Eigen::VectorXd>::Batch b;
     {
       py::gil_scoped_release release;
-      for (py::ssize_t i = 0; i < n; ++i) {
-        auto& env = *envs_[static_cast<std::size_t>(i)];
-        Eigen::VectorXd next;
-        if (needs_reset_[static_cast<std::size_t>(i)]) {
-          next = env.reset();
-          r[i] = 0.0;
-          te[i] = tr[i] = false;
-          needs_reset_[static_cast<std::size_t>(i)] = 0;
-        } else {
-          const envs::StepResult s = env.step(static_cast<int>(a[i]));
-          next = s.observation;
-          r[i] = s.reward;
-          te[i] = s.terminated;
-          tr[i] = s.truncated;
-          needs_reset_[static_cast<std::size_t>(i)] = s.done() ? 1 : 0;
-        }
-        std::copy(next.data(), next.data() + dim_, o + i * dim_);
-      }
+      b = core_.step(actions.data());
     }
-    return py::make_tuple(obs, rewards, terminated, truncated, py::dict());
+    py::array_t<double> rewards(n);
+    py::array_t<bool> terminated(n), truncated(n);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      rewards.mutable_data()[i] = b.rewards[k];
+      terminated.mutable_data()[i] = b.terminated[k] != 0;
+      truncated.mutable_data()[i] = b.truncated[k] != 0;
+    }
+    return py::make_tuple(stack(b.observations), rewards, terminated, truncated, py::dict());
   }
 
+  py::list journal() const { return core_.journal(); }
+  void replay(const py::list& journals) { core_.replay(journals); }
+
  private:
-  std::vector<std::unique_ptr<envs::Env>> envs_;
-  std::vector<char> needs_reset_;
+  static std::vector<std::unique_ptr<envs::Env>> make_copies(const std::string& id,
+                                                             const py::dict& options,
+                                                             int num_envs) {
+    if (num_envs < 1)
+      throw py::value_error(fmt::format("make_vec: num_envs {} (need >= 1)", num_envs));
+    const envs::EnvOptions o = env_options_from_dict(options);
+    std::vector<std::unique_ptr<envs::Env>> copies;
+    for (int i = 0; i < num_envs; ++i) copies.push_back(envs::make(id, o));
+    return copies;
+  }
+
+  py::array_t<double> stack(const std::vector<Eigen::VectorXd>& rows) const {
+    py::array_t<double> out(
+        {static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(dim_)});
+    double* o = out.mutable_data();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      std::copy(rows[i].data(), rows[i].data() + dim_, o + i * static_cast<std::size_t>(dim_));
+    }
+    return out;
+  }
+
+  VectorCore<Eigen::VectorXd> core_;
   Eigen::Index dim_ = 0;
 };
 
@@ -246,7 +240,10 @@ void bind_envs(py::module_& m) {
       .def("step", &CoreVecEnv::step, py::arg("actions"),
            "Step every copy; returns arrays (observations, rewards, terminated, truncated) and "
            "an info dict. Next-step autoreset: a copy whose episode ended is reset by the "
-           "following step (its action ignored; reward 0, terminated = truncated = False).");
+           "following step (its action ignored; reward 0, terminated = truncated = False). "
+           "Raises IndexError (and moves no copy) for an action outside the action space.")
+      .def("_journal", &CoreVecEnv::journal)
+      .def("_replay", &CoreVecEnv::replay, py::arg("journals"));
 }
 
 }  // namespace pqrl::python
