@@ -6,7 +6,8 @@ learning separations (Jerbi et al., NeurIPS 2021), over pqrl's C++ library.
 - PQC policies: :class:`PqcPolicy` (presets of the paper's Tables 2-3 or model files).
 - Number theory with Python ints of any size: :func:`isprime`, :func:`prime`,
   :func:`generator`, :func:`dlog`, :func:`label`, :func:`sample_concept`.
-- Training and experiments: :func:`train`, :func:`separation`.
+- Training and experiments: :func:`run_spec` / :class:`RunSpec` (the paper's settings,
+  shared with `pqrl train`), :func:`paper_settings`, :func:`train`, :func:`separation`.
 """
 
 from ._pqrl import Rng, derive_seed
@@ -27,7 +28,7 @@ from .envs import (
 from .number_theory import dlog, generator, isprime, label, prime, sample_concept
 from .policies import PqcPolicy, preset_info, preset_model, preset_names
 from .spaces import HAVE_GYMNASIUM
-from .training import separation, train
+from .training import RunSpec, paper_settings, run_spec, separation, train
 from .vector import VectorEnv, make_vec
 
 __version__ = "0.1.0"
@@ -44,6 +45,7 @@ __all__ = [
     "MountainCarEnv",
     "PqcPolicy",
     "Rng",
+    "RunSpec",
     "SlDlpEnv",
     "SlPqcEnv",
     "VectorEnv",
@@ -54,11 +56,13 @@ __all__ = [
     "label",
     "make",
     "make_vec",
+    "paper_settings",
     "preset_info",
     "preset_model",
     "preset_names",
     "prime",
     "registry",
+    "run_spec",
     "sample_concept",
     "separation",
     "train",

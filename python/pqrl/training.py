@@ -1,53 +1,187 @@
-"""Training (REINFORCE on a PQC policy) and the separation experiment, from Python.
+"""Training (REINFORCE on a PQC or DNN policy) and the separation experiment, from Python.
 
-Both run in C++ one batch (one cell) per call, so Python gets control between calls: an
-optional callback sees progress, and Ctrl-C raises KeyboardInterrupt after the current
-batch (cell), with the checkpoint (the experiment's finished cells) kept on disk.
+A training run is a :class:`RunSpec`, learners/rl/run_spec.hpp's run specification: the
+paper's settings (Tables 2-3) are defined once, in C++, for `pqrl train`, the C++ library
+and this package. Python gets control between batches (the trainer's batch hook) and between
+cells of the experiment: an optional callback sees progress, and Ctrl-C raises
+KeyboardInterrupt after the current batch (cell), with the checkpoint (the experiment's
+finished cells) kept on disk.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import os
 import tempfile
 
-import numpy as np
-
 from . import _pqrl
 
-__all__ = ["train", "separation", "TRAIN_DEFAULTS"]
+__all__ = ["RunSpec", "paper_settings", "run_spec", "train", "separation"]
 
-_PI = math.pi
 
-# The defaults of `pqrl train` per environment (the paper's Tables 2-3: presets, learning
-# rates [phi, w, lambda], gamma, final beta, batch size, baseline; our input scaling), as in
-# examples/pqrl/train_commands.cpp, so pqrl.train gives the CLI's numbers.
-TRAIN_DEFAULTS = {
-    "CartPole-v1": ("cartpole-softmax", "cartpole-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, False, [2.4, 2.5, 0.21, 2.5]),
-    "MountainCar-v0": ("mountaincar-softmax", "mountaincar-raw", 0.01, 0.1, 0.01, 1.0, 1.5, 10, True, [1.2, 0.07]),
-    "Acrobot-v1": ("acrobot-softmax", "acrobot-raw", 0.01, 0.1, 0.1, 1.0, 1.0, 10, True, [1, 1, 1, 1, 4 * _PI, 9 * _PI]),
-    "SL-PQC": ("sl-pqc-softmax", "", 0.01, 0.1, 0.01, 0.9, 1.0, 10, False, []),
-    "Cliffwalk-PQC": ("cliffwalk-pqc-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 10, False, []),
-    "CognitiveRadio": ("cognitive-radio-softmax", "", 0.01, 0.1, 0.1, 0.9, 1.0, 1, False, []),
+def paper_settings(env=None):
+    """The paper's settings (Tables 2-3) of `env`, or a list of every environment's: presets
+    (softmax_preset, raw_preset or None), learning_rates {phi, w, lambda}, gamma, final_beta,
+    batch_size, baseline, observation_scale. The table is learners/rl/run_spec.hpp's, the one
+    `pqrl train` and the C++ library use. Raises ValueError naming an unknown environment."""
+    rows = json.loads(_pqrl.paper_settings_json())
+    if env is None:
+        return rows
+    for row in rows:
+        if row["env"] == env:
+            return row
+    raise ValueError(f"paper_settings: unknown environment '{env}' (one of {', '.join(r['env'] for r in rows)})")
+
+
+class RunSpec:
+    """Everything that fixes a training run's results (learners/rl/run_spec.hpp's RunSpec):
+    environment, model, trainer configuration, seeds, checkpoint cadence.
+
+    Its dict form (:meth:`to_dict`, :meth:`from_dict`) is the run description of format
+    ``pqrl-train-run-1``: the CLI's ``run.json`` and the ``"run"`` object of every
+    checkpoint, so a spec moves between Python, ``pqrl train`` and C++ unchanged. Build one
+    with :func:`run_spec` (the paper's settings plus overrides); a dict is checked by the C++
+    reader (ValueError naming the bad field).
+    """
+
+    __slots__ = ("_doc",)
+
+    def __init__(self, doc):
+        if isinstance(doc, RunSpec):
+            doc = doc._doc
+        self._doc = json.loads(_pqrl.normalize_run_spec_json(json.dumps(doc)))
+
+    @classmethod
+    def from_dict(cls, doc):
+        """The spec of a run description dict (e.g. a run.json or a checkpoint's "run")."""
+        return cls(doc)
+
+    @classmethod
+    def from_checkpoint(cls, path):
+        """The spec stored in a checkpoint file (Python's or `pqrl train`'s)."""
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+        if not isinstance(doc, dict) or "run" not in doc:
+            raise ValueError(f"{path}: not a pqrl train checkpoint (no \"run\")")
+        return cls(doc["run"])
+
+    def to_dict(self):
+        """The run description (a fresh dict, JSON-ready)."""
+        return json.loads(json.dumps(self._doc))
+
+    @property
+    def env(self):
+        """The environment: {"id", and the options that apply: reward, max_steps, pqc_seed, margin, channels}."""
+        return self.to_dict()["env"]
+
+    @property
+    def model(self):
+        """The policy: {"type": "pqc", "preset", "model"} or {"type": "dnn", "hidden", "activation"}."""
+        return self.to_dict()["model"]
+
+    @property
+    def trainer(self):
+        """The trainer configuration (episodes, batch_size, gamma, final_beta, learning_rates, seed, ...)."""
+        return self.to_dict()["trainer"]
+
+    @property
+    def seed(self):
+        """The run's seed S (policy initialisation from derive_seed(S, 0), trainer from derive_seed(S, 1))."""
+        return self._doc["seeds"]["seed"]
+
+    @property
+    def checkpoint_every_batches(self):
+        """Checkpoint cadence in batches."""
+        return self._doc["checkpoint_every_batches"]
+
+    def __eq__(self, other):
+        return isinstance(other, RunSpec) and self._doc == other._doc
+
+    def __repr__(self):
+        model = self._doc["model"].get("preset") or self._doc["model"]["type"]
+        return f"RunSpec({self._doc['env']['id']}, {model}, episodes={self._doc['trainer']['episodes']}, seed={self.seed})"
+
+
+_ENV_OPTION_NAMES = {
+    "mountain_car_reward": "reward",
+    "max_steps": "max_steps",
+    "pqc_seed": "pqc_seed",
+    "margin": "margin",
+    "num_channels": "channels",
 }
 
 
-def _resolve_model(env_id, model, depth, qubits, d):
-    if model in ("softmax", "raw"):
-        preset = d[0] if model == "softmax" else d[1]
-        if not preset:
-            raise ValueError(f"train: the paper has no RAW-PQC preset for {env_id}")
-    elif model in _pqrl.preset_names():
-        preset = model
-    elif isinstance(model, dict):
-        return json.dumps(model)
-    elif os.path.exists(model):
+def run_spec(
+    env,
+    model="softmax",
+    episodes=1000,
+    seed=0,
+    *,
+    depth=0,
+    channels=None,
+    batch_size=None,
+    gamma=None,
+    final_beta=None,
+    baseline=None,
+    learning_rates=None,
+    observation_scale=None,
+    standardize_returns=False,
+    amsgrad=False,
+    reward=None,
+    max_steps=None,
+    pqc_seed=0,
+    margin=None,
+    hidden=(16, 16, 16, 16),
+    activation="relu",
+    checkpoint_every=10,
+):
+    """The :class:`RunSpec` of the paper's settings for `env` and `model` (learners/rl's
+    paper_run_spec, as `pqrl train` resolves its flags), with these overrides.
+
+    `model`: "softmax" or "raw" (the environment's preset of that kind), "dnn", a preset name
+    (pqrl.preset_names()), a PQC model dict or a model file path. Every override left None
+    takes the paper's value; ``observation_scale=[]`` turns the scaling off. ``channels``
+    (CognitiveRadio, default 2), ``reward`` (MountainCar-v0: "height", the default, or
+    "standard"), ``pqc_seed``/``margin`` (SL-PQC, Cliffwalk-PQC), ``hidden``/``activation``
+    (dnn). Raises ValueError naming a bad value (unknown environment or model, an option for
+    another environment).
+
+    >>> spec = run_spec("CartPole-v1", "softmax", episodes=200, seed=1)
+    >>> spec.trainer["batch_size"], spec.trainer["learning_rates"]["w"]
+    (10, 0.1)
+    """
+    request = {
+        "env": env,
+        "depth": int(depth),
+        "channels": None if channels is None else int(channels),
+        "episodes": int(episodes),
+        "seed": int(seed),
+        "batch_size": None if batch_size is None else int(batch_size),
+        "gamma": None if gamma is None else float(gamma),
+        "final_beta": None if final_beta is None else float(final_beta),
+        "baseline": None if baseline is None else bool(baseline),
+        "learning_rates": {str(k): float(v) for k, v in (learning_rates or {}).items()},
+        "observation_scale": None if observation_scale is None else [float(x) for x in observation_scale],
+        "standardize_returns": bool(standardize_returns),
+        "amsgrad": bool(amsgrad),
+        "reward": reward,
+        "max_steps": None if max_steps is None else int(max_steps),
+        "pqc_seed": int(pqc_seed),
+        "margin": None if margin is None else float(margin),
+        "hidden": [int(h) for h in hidden],
+        "activation": str(activation),
+        "checkpoint_every_batches": int(checkpoint_every),
+    }
+    if isinstance(model, dict):
+        request["pqc_model"] = model
+    elif isinstance(model, (str, os.PathLike)) and (str(model) in ("softmax", "raw", "dnn") or str(model) in _pqrl.preset_names()):
+        request["model"] = str(model)
+    elif isinstance(model, (str, os.PathLike)) and os.path.exists(model):
         with open(model, encoding="utf-8") as f:
-            return f.read()
+            request["pqc_model"] = json.load(f)
     else:
-        raise ValueError(f"train: model '{model}' is neither softmax, raw, a preset nor a model file")
-    return _pqrl.preset_model_json(preset, depth, qubits if preset == "cognitive-radio-softmax" else 0)
+        raise ValueError(f"run_spec: model '{model}' is neither softmax, raw, dnn, a preset nor a model file")
+    return RunSpec(json.loads(_pqrl.paper_run_spec_json(json.dumps(request))))
 
 
 def train(
@@ -56,100 +190,64 @@ def train(
     episodes=1000,
     seed=0,
     *,
-    depth=0,
-    qubits=0,
-    batch_size=None,
-    gamma=None,
-    final_beta=None,
-    baseline=None,
-    standardize_returns=False,
-    learning_rates=None,
-    observation_scale=None,
     threads=1,
     checkpoint=None,
     checkpoint_every=10,
     callback=None,
     env_options=None,
+    qubits=None,
+    **overrides,
 ):
-    """REINFORCE with a PQC policy on `env_id`, with `pqrl train`'s defaults for it.
+    """REINFORCE on a run specification: `pqrl train`'s run, the same numbers for the same seed.
 
-    Seeds as the CLI: the policy is initialised from derive_seed(seed, 0), the trainer driven
-    by derive_seed(seed, 1). ``checkpoint`` (a path) is written every ``checkpoint_every``
-    batches, at the end and on KeyboardInterrupt; if it exists, training resumes from it.
-    ``callback(report)`` is called after each batch with {episodes_done, episodes_total,
-    mean_last_10, wall_seconds}; returning False stops early.
+    ``env_id`` is an environment id, with `model`, `episodes`, `seed` and the keyword
+    overrides of :func:`run_spec` (depth, batch_size, gamma, final_beta, baseline,
+    learning_rates, observation_scale, standardize_returns, channels, reward, ...), or a
+    :class:`RunSpec` (then those are not given). ``env_options`` takes make()'s names
+    (mountain_car_reward, max_steps, pqc_seed, margin, num_channels); ``qubits`` is
+    CognitiveRadio's channels. ``threads`` does not change the results.
+
+    ``checkpoint`` (a path) is written as `pqrl train` writes DIR/checkpoint.json (so
+    ``pqrl train --resume DIR`` continues a Python run and this continues a CLI one): every
+    ``checkpoint_every`` batches, at the end and when the run stops early; if the file
+    exists, training resumes from it (ValueError if it holds another run). After each batch
+    ``callback(report)`` gets {episodes_done, episodes_total, mean_last_10, wall_seconds};
+    returning False stops. Ctrl-C raises KeyboardInterrupt after the current batch, with the
+    checkpoint written.
 
     Returns {"curve": {episode, return, length, mean_last_10, beta, wall_seconds arrays},
-    "parameters": final flat parameters, "beta": final beta, "config": the trainer config}.
+    "parameters": final flat parameters, "parameters_by_group": the CLI's params.json,
+    "beta": final beta, "config": the trainer configuration, "spec": the RunSpec,
+    "finished": whether all episodes ran}.
     """
-    if env_id not in TRAIN_DEFAULTS:
-        raise ValueError(f"train: unknown environment '{env_id}' (one of {', '.join(TRAIN_DEFAULTS)})")
-    d = TRAIN_DEFAULTS[env_id]
-    options = dict(env_options or {})
-    if env_id == "MountainCar-v0":
-        options.setdefault("mountain_car_reward", "height")  # the CLI trains on the paper's reward
-    if env_id == "CognitiveRadio":
-        qubits = qubits or 2
-        options["num_channels"] = qubits
-    model_json = _resolve_model(env_id, model, depth, qubits, d)
-    m = json.loads(model_json)
-    has_beta = m.get("kind") == "softmax"
-    groups = [name for name, _, size in _pqrl.CorePqcPolicy(model_json, None, 0)._groups if size > 0]
-    rates = {}
-    for g in groups:
-        if g in ("phi", "theta"):
-            rates[g] = d[2]
-        elif g == "lambda":
-            rates[g] = d[4]
-        elif g == "w":
-            rates[g] = d[3]
-    rates.update(learning_rates or {})
-    config = json.loads(_pqrl.default_trainer_config_json())
-    config.update(
-        episodes=int(episodes),
-        batch_size=int(batch_size if batch_size is not None else d[7]),
-        gamma=float(gamma if gamma is not None else d[5]),
-        final_beta=float(final_beta if final_beta is not None else d[6]) if has_beta else 1.0,
-        baseline=bool(baseline if baseline is not None else d[8]),
-        standardize_returns=bool(standardize_returns),
-        learning_rates=rates,
-        observation_scale=list(observation_scale if observation_scale is not None else d[9]),
-        seed=_pqrl.derive_seed(int(seed), 1),
-    )
-    trainer = _pqrl.CoreTrainer(
-        env_id, options, model_json, _pqrl.derive_seed(int(seed), 0), json.dumps(config), int(threads)
-    )
-    run = json.dumps({"env": env_id, "env_options": options, "seed": int(seed), "source": "python"})
+    if isinstance(env_id, RunSpec):
+        if overrides or env_options or qubits is not None:
+            raise TypeError("train: a RunSpec fixes every setting; give no overrides with it")
+        spec = env_id
+    else:
+        for name, value in (env_options or {}).items():
+            if name not in _ENV_OPTION_NAMES:
+                raise TypeError(f"train: unknown env option '{name}' (known: {', '.join(_ENV_OPTION_NAMES)})")
+            overrides.setdefault(_ENV_OPTION_NAMES[name], value)
+        if qubits is not None:
+            overrides.setdefault("channels", qubits)
+        spec = run_spec(env_id, model, episodes, seed, checkpoint_every=checkpoint_every, **overrides)
+    trainer = _pqrl.CoreTrainer(json.dumps(spec.to_dict()), int(threads))
     if checkpoint is not None and os.path.exists(checkpoint):
+        stored = RunSpec.from_checkpoint(checkpoint)
+        if stored != spec:
+            raise ValueError(f"train: checkpoint '{checkpoint}' holds another run ({stored}, not {spec})")
         with open(checkpoint, encoding="utf-8") as f:
             trainer.restore(f.read())
-
-    def save():
-        if checkpoint is None:
-            return
-        tmp = f"{checkpoint}.tmp"
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(trainer.checkpoint_json(run))
-        os.replace(tmp, checkpoint)
-
-    batches = 0
-    try:
-        while not trainer.finished:
-            report = trainer.train_batch()
-            batches += 1
-            if checkpoint is not None and batches % checkpoint_every == 0:
-                save()
-            if callback is not None and callback(report) is False:
-                break
-    except KeyboardInterrupt:
-        save()
-        raise
-    save()
+    finished = trainer.run("" if checkpoint is None else os.fspath(checkpoint), callback)
     return {
         "curve": trainer.curve(),
         "parameters": trainer.parameters,
+        "parameters_by_group": json.loads(trainer.parameters_json()),
         "beta": trainer.beta,
-        "config": config,
+        "config": spec.trainer,
+        "spec": spec,
+        "finished": finished,
     }
 
 

@@ -60,8 +60,8 @@ class VectorCore {
     const int n_actions = envs_.front()->num_actions();
     for (std::size_t i = 0; i < envs_.size(); ++i) {
       if (!needs_reset_[i] && (actions[i] < 0 || actions[i] >= n_actions)) {
-        throw py::index_error(fmt::format("step: action {} of copy {} outside [0, {})",
-                                          actions[i], i, n_actions));
+        throw py::index_error(
+            fmt::format("step: action {} of copy {} outside [0, {})", actions[i], i, n_actions));
       }
     }
     Batch b;

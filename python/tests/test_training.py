@@ -84,3 +84,87 @@ def test_ctrl_c_interrupts_training_between_batches(tmp_path):
     # The interrupt lands after a batch: at most one batch past the last report.
     done = json.loads(checkpoint.read_text())["episodes_done"]
     assert seen[-1]["episodes_done"] <= done <= seen[-1]["episodes_done"] + 10 and done < 100000
+
+
+# (pqrl train flags, pqrl.run_spec arguments) of the same run.
+RUNS = [
+    (["--env", "CartPole-v1", "--model", "softmax", "--depth", 1, "--episodes", 10, "--seed", 3],
+     dict(env="CartPole-v1", model="softmax", depth=1, episodes=10, seed=3)),
+    (["--env", "MountainCar-v0", "--model", "raw", "--depth", 2, "--episodes", 10, "--reward", "standard",
+      "--batch-size", 5, "--lr", "phi=0.02", "--obs-scale", "none"],
+     dict(env="MountainCar-v0", model="raw", depth=2, episodes=10, reward="standard", batch_size=5,
+          learning_rates={"phi": 0.02}, observation_scale=[])),
+    (["--env", "CognitiveRadio", "--model", "softmax", "--channels", 3, "--episodes", 4, "--seed", 9,
+      "--gamma", 0.5, "--baseline", "on", "--checkpoint-every", 2],
+     dict(env="CognitiveRadio", model="softmax", channels=3, episodes=4, seed=9, gamma=0.5, baseline=True,
+          checkpoint_every=2)),
+    (["--env", "SL-PQC", "--model", "softmax", "--episodes", 10, "--pqc-seed", 4, "--margin", 0.2,
+      "--final-beta", 2.0, "--standardize-returns", "--amsgrad"],
+     dict(env="SL-PQC", model="softmax", episodes=10, pqc_seed=4, margin=0.2, final_beta=2.0,
+          standardize_returns=True, amsgrad=True)),
+    (["--env", "CartPole-v1", "--model", "dnn", "--episodes", 10, "--hidden", "8,4", "--activation", "tanh",
+      "--max-steps", 50],
+     dict(env="CartPole-v1", model="dnn", episodes=10, hidden=[8, 4], activation="tanh", max_steps=50)),
+]
+
+
+@pytest.mark.parametrize("flags,kwargs", RUNS, ids=[r[1]["env"] + "-" + r[1]["model"] for r in RUNS])
+def test_run_spec_is_the_cli_run_description(cli, tmp_path, flags, kwargs):
+    cli("train", *flags, "--out", tmp_path / "run", "--quiet")
+    want = json.loads((tmp_path / "run" / "run.json").read_text())
+    spec = pqrl.run_spec(**kwargs)
+    assert spec.to_dict() == want
+    assert pqrl.RunSpec.from_dict(want) == spec and pqrl.RunSpec.from_checkpoint(tmp_path / "run" / "checkpoint.json") == spec
+    # The spec alone reproduces the CLI's run: curve and parameters.
+    result = pqrl.train(spec)
+    want_returns, want_lengths = read_curve(tmp_path / "run" / "curve.csv")
+    assert result["curve"]["return"].tolist() == want_returns.tolist()
+    assert result["curve"]["length"].tolist() == want_lengths.tolist()
+    assert result["parameters_by_group"] == json.loads((tmp_path / "run" / "params.json").read_text())
+
+
+def test_paper_settings_are_tables_2_and_3():
+    rows = {r["env"]: r for r in pqrl.paper_settings()}
+    assert list(rows) == ["CartPole-v1", "MountainCar-v0", "Acrobot-v1", "SL-PQC", "Cliffwalk-PQC", "CognitiveRadio"]
+    # Jerbi et al. (2021), Table 2 (learning rates [phi, w, lambda], gamma, final beta, batch size)
+    # and Table 3 (baseline) of the SOFTMAX-PQC agents.
+    mc = pqrl.paper_settings("MountainCar-v0")
+    assert mc["learning_rates"] == {"phi": 0.01, "w": 0.1, "lambda": 0.01} and mc["final_beta"] == 1.5 and mc["baseline"]
+    assert rows["CartPole-v1"]["batch_size"] == 10 and rows["CartPole-v1"]["gamma"] == 1.0
+    assert rows["CognitiveRadio"]["batch_size"] == 1 and rows["SL-PQC"]["raw_preset"] is None
+    spec = pqrl.run_spec("Acrobot-v1", "softmax")
+    assert spec.trainer["learning_rates"] == {"phi": 0.01, "theta": 0.01, "w": 0.1, "lambda": 0.1}  # theta shares phi's
+    assert spec.trainer["baseline"] is True and spec.seed == 0
+    with pytest.raises(ValueError, match="Pong-v5"):
+        pqrl.paper_settings("Pong-v5")
+
+
+def test_run_spec_rejects_bad_values_naming_them():
+    with pytest.raises(ValueError, match="Pong-v5"):
+        pqrl.run_spec("Pong-v5")
+    with pytest.raises(ValueError, match="no RAW-PQC preset for SL-PQC"):
+        pqrl.run_spec("SL-PQC", "raw")
+    with pytest.raises(ValueError, match="MountainCar-v0 only"):
+        pqrl.run_spec("CartPole-v1", reward="standard")
+    with pytest.raises(ValueError, match="frobnicate"):
+        pqrl.run_spec("CartPole-v1", "frobnicate")
+    doc = pqrl.run_spec("CartPole-v1").to_dict()
+    del doc["seeds"]
+    with pytest.raises(ValueError, match="seeds"):
+        pqrl.RunSpec.from_dict(doc)
+    with pytest.raises(TypeError, match="overrides"):
+        pqrl.train(pqrl.run_spec("CartPole-v1"), gamma=0.5)
+
+
+def test_a_python_checkpoint_resumes_in_the_cli_and_refuses_another_run(cli, tmp_path):
+    whole = pqrl.train("CartPole-v1", "softmax", episodes=40, seed=6, depth=1)
+    checkpoint = tmp_path / "run" / "checkpoint.json"
+    checkpoint.parent.mkdir()
+    stopped = pqrl.train("CartPole-v1", "softmax", episodes=40, seed=6, depth=1, checkpoint=checkpoint,
+                         callback=lambda report: report["episodes_done"] < 20)
+    assert not stopped["finished"] and len(stopped["curve"]["return"]) == 20
+    cli("train", "--resume", tmp_path / "run", "--quiet")
+    want_returns, _ = read_curve(tmp_path / "run" / "curve.csv")
+    assert want_returns.tolist() == whole["curve"]["return"].tolist()
+    with pytest.raises(ValueError, match="another run"):
+        pqrl.train("CartPole-v1", "softmax", episodes=40, seed=7, depth=1, checkpoint=checkpoint)
