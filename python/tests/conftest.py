@@ -40,3 +40,23 @@ def cli():
 @pytest.fixture(scope="session")
 def root():
     return ROOT
+
+
+def gymnasium_or_skip():
+    """The importable gymnasium (the real one or tests/gymnasium_standin); skips when there is
+    none, unless PQRL_EXPECT_GYMNASIUM=1 (set by test_gymnasium_standin.py) makes that a failure."""
+    try:
+        import gymnasium
+    except ImportError:
+        if os.environ.get("PQRL_EXPECT_GYMNASIUM") == "1":
+            pytest.fail("PQRL_EXPECT_GYMNASIUM=1 but gymnasium is not importable")
+        pytest.skip("the gymnasium package is not installed (not packaged for Debian bookworm)")
+    return gymnasium
+
+
+def real_gymnasium_or_skip():
+    """The real gymnasium package; skips without it or under the test-only stand-in."""
+    gymnasium = gymnasium_or_skip()
+    if getattr(gymnasium, "PQRL_TEST_STANDIN", False):
+        pytest.skip("needs the real gymnasium package (the stand-in has no env_checker, vector, wrappers)")
+    return gymnasium

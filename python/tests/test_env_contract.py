@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import pqrl
+from conftest import real_gymnasium_or_skip
 
 SMALL = {"SL-DLP-v0": {"bits": 16}, "Cliffwalk-DLP-v0": {"bits": 16, "horizon": 50}, "Deterministic-DLP-v0": {"bits": 16, "k": 4}}
 IDS = list(pqrl.registry)
@@ -155,7 +156,7 @@ def test_make_rejects_unknown_ids_and_options():
 
 @pytest.mark.parametrize("env_id", IDS)
 def test_gymnasium_check_env(env_id):
-    gymnasium = pytest.importorskip("gymnasium", reason="the gymnasium package is not installed (not packaged for Debian bookworm)")
+    gymnasium = real_gymnasium_or_skip()
     from gymnasium.utils.env_checker import check_env
 
     check_env(new(env_id), skip_render_check=True)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import pqrl
+from conftest import real_gymnasium_or_skip
 
 
 SMALL = {"SL-DLP-v0": {"bits": 16}, "Cliffwalk-DLP-v0": {"bits": 16, "horizon": 30}, "Deterministic-DLP-v0": {"bits": 16, "k": 3}}
@@ -139,8 +140,28 @@ def test_environments_pickle_into_worker_processes():
 
 
 def test_gymnasium_async_vector_env():
-    gymnasium = pytest.importorskip("gymnasium", reason="the gymnasium package is not installed")
+    gymnasium = real_gymnasium_or_skip()
     env = gymnasium.vector.AsyncVectorEnv([lambda: pqrl.make("CartPole-v1")] * 2)
     obs, _ = env.reset(seed=0)
     assert obs.shape == (2, 4)
     env.close()
+
+
+@pytest.mark.parametrize("env_id", VECTOR_IDS)
+def test_make_vec_equals_gymnasiums_sync_vector_env(env_id):
+    """make_vec is Gymnasium's own vectorisation of the single environment, run in C++."""
+    gymnasium = real_gymnasium_or_skip()
+    from gymnasium.vector.utils import batch_space
+
+    n, options = 3, SMALL.get(env_id, {})
+    vec = pqrl.make_vec(env_id, n, **options)
+    ref = gymnasium.vector.SyncVectorEnv([lambda: pqrl.make(env_id, **options)] * n)
+    assert vec.observation_space == batch_space(vec.single_observation_space, n)
+    assert vec.action_space == ref.action_space
+    assert same_vector_obs(vec.reset(seed=4)[0], ref.reset(seed=4)[0])
+    rng = np.random.default_rng(2)
+    for _ in range(200):
+        a = rng.integers(0, 2, n)
+        got, want = vec.step(a), ref.step(a)
+        assert same_vector_obs(got[0], want[0])
+        assert all(x.tobytes() == y.tobytes() and x.dtype == y.dtype for x, y in zip(got[1:4], want[1:4]))
