@@ -150,6 +150,9 @@ def run_spec(
     >>> spec.trainer["batch_size"], spec.trainer["learning_rates"]["w"]
     (10, 0.1)
     """
+    for name, value in (("seed", seed), ("pqc_seed", pqc_seed)):
+        if not 0 <= int(value) < 1 << 64:
+            raise ValueError(f"run_spec: {name} {value} outside [0, 2**64)")
     request = {
         "env": env,
         "depth": int(depth),

@@ -148,6 +148,8 @@ def test_run_spec_rejects_bad_values_naming_them():
         pqrl.run_spec("CartPole-v1", reward="standard")
     with pytest.raises(ValueError, match="frobnicate"):
         pqrl.run_spec("CartPole-v1", "frobnicate")
+    with pytest.raises(ValueError, match="seed -1"):
+        pqrl.run_spec("CartPole-v1", seed=-1)
     doc = pqrl.run_spec("CartPole-v1").to_dict()
     del doc["seeds"]
     with pytest.raises(ValueError, match="seeds"):
