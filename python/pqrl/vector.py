@@ -12,8 +12,19 @@ from .envs import _check_seed, _DlpEnv, make, registry
 
 __all__ = ["VectorEnv", "make_vec"]
 
+if _spaces.HAVE_GYMNASIUM:
+    import gymnasium.vector as _gym_vector
 
-class VectorEnv:
+    _VectorBases = (_gym_vector.VectorEnv,)
+    # Gymnasium's vector wrappers require the enum (1.1 and later), not its string value.
+    _NEXT_STEP = getattr(getattr(_gym_vector, "AutoresetMode", None), "NEXT_STEP", "NextStep")
+else:
+    _gym_vector = None
+    _VectorBases = ()
+    _NEXT_STEP = "NextStep"
+
+
+class VectorEnv(*_VectorBases):
     """N copies of one environment (any id of ``pqrl.registry``), Gymnasium's vector API.
 
     ``reset(seed=S)`` seeds copy i with S + i (Gymnasium's convention) and returns
@@ -32,13 +43,15 @@ class VectorEnv:
     ints because x is an integer of any size (the single environment's ``IntegerRange``
     space, which Gymnasium batches as a ``Tuple``). ``observation_space`` is that batched
     space, ``single_observation_space`` the single one; ``action_space`` is
-    ``MultiDiscrete([n] * N)``.
+    ``MultiDiscrete([n] * N)``. When ``gymnasium`` is importable the class derives from
+    ``gymnasium.vector.VectorEnv`` and ``metadata['autoreset_mode']`` is
+    ``gymnasium.vector.AutoresetMode.NEXT_STEP`` (whose value is ``"NextStep"``).
 
     A vector environment pickles: the copy continues bit for bit (each copy's journal since
     its last seeded reset is replayed, so it grows with the steps taken since then).
     """
 
-    metadata = {"autoreset_mode": "NextStep", "render_modes": []}
+    metadata = {"autoreset_mode": _NEXT_STEP, "render_modes": []}
     render_mode = None
 
     def __init__(self, env_id, num_envs, **options):
@@ -50,7 +63,7 @@ class VectorEnv:
         self.env_id = env_id
         self.num_envs = n
         self._seeded = False
-        self._closed = False
+        self.closed = False
         single = make(env_id, **options)  # checks the options; gives the spaces (and a DLP instance)
         self._options = dict(single.spec.kwargs) if isinstance(single, _DlpEnv) else dict(options)
         self.single_observation_space = single.observation_space
@@ -94,6 +107,8 @@ class VectorEnv:
             if seed + self.num_envs > 1 << 64:
                 raise ValueError(f"reset: seed {seed} + {self.num_envs} copies exceeds 2**64")
             self._seeded = True
+            if _gym_vector is not None:  # seeds gymnasium.vector.VectorEnv's np_random
+                _gym_vector.VectorEnv.reset(self, seed=seed)
         return self._obs(self._core._reset(seed)), {}
 
     def step(self, actions):
@@ -107,9 +122,9 @@ class VectorEnv:
         """No rendering (render_mode is None)."""
         return None
 
-    def close(self):
+    def close(self, **kwargs):
         """Nothing to release; may be called any number of times."""
-        self._closed = True
+        self.closed = True
 
     def __enter__(self):
         return self

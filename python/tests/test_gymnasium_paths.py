@@ -97,3 +97,14 @@ def test_vector_spaces_are_gymnasium_spaces(gym):
     for _ in range(30):
         obs, *_ = dlp.step(dlp.action_space.sample())
         assert o.contains(obs)
+
+
+def test_vector_env_is_a_gymnasium_vector_env(gym):
+    vec = pqrl.make_vec("Acrobot-v1", 2)
+    assert isinstance(vec, gym.vector.VectorEnv)
+    assert vec.metadata["autoreset_mode"] is gym.vector.AutoresetMode.NEXT_STEP
+    vec.reset(seed=3)
+    assert vec.np_random.random() == np.random.default_rng(3).random()
+    vec.close()
+    vec.close()
+    assert vec.closed

@@ -42,7 +42,7 @@ def same_vector_obs(a, b):
 def test_vector_env_equals_single_envs_with_next_step_autoreset(env_id):
     n = 4
     vec = pqrl.make_vec(env_id, n, **SMALL.get(env_id, {}))
-    assert vec.metadata["autoreset_mode"] == "NextStep"
+    assert getattr(vec.metadata["autoreset_mode"], "value", vec.metadata["autoreset_mode"]) == "NextStep"  # the enum with gymnasium
     singles = [pqrl.make(env_id, **SMALL.get(env_id, {})) for _ in range(n)]
     obs, _ = vec.reset(seed=10)
     assert obs in vec.observation_space
@@ -165,3 +165,22 @@ def test_make_vec_equals_gymnasiums_sync_vector_env(env_id):
         got, want = vec.step(a), ref.step(a)
         assert same_vector_obs(got[0], want[0])
         assert all(x.tobytes() == y.tobytes() and x.dtype == y.dtype for x, y in zip(got[1:4], want[1:4]))
+
+
+def test_gymnasium_vector_wrappers_accept_make_vec():
+    """RecordEpisodeStatistics (it checks the autoreset mode) reports the episodes as they ran."""
+    gymnasium = real_gymnasium_or_skip()
+    n = 3
+    vec = gymnasium.wrappers.vector.RecordEpisodeStatistics(pqrl.make_vec("CartPole-v1", n))
+    vec.reset(seed=0)
+    rng = np.random.default_rng(3)
+    returns, recorded, running = [], [], np.zeros(n)
+    for _ in range(300):
+        _, r, te, tr, info = vec.step(rng.integers(0, 2, n))
+        running += r
+        for i in np.flatnonzero(te | tr):
+            returns.append(running[i])
+            running[i] = 0.0
+        if "episode" in info:
+            recorded += info["episode"]["r"][info["_episode"]].tolist()
+    assert returns and sorted(recorded) == sorted(returns)
