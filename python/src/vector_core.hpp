@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -79,12 +80,14 @@ class VectorCore {
     return b;
   }
 
-  /// [(seed or None, [event, ...]), ...] per copy; an event is an action (>= 0) or -1 for a
-  /// reset without seed. Needs the GIL.
+  /// [(seed or None, events), ...] per copy; events is an int32 array (4 bytes a step, so a
+  /// pickle stays compact) of actions (>= 0) and -1 for a reset without seed. Needs the GIL.
   py::list journal() const {
     py::list out;
     for (const auto& j : journals_) {
-      out.append(py::make_tuple(j.seed ? py::cast(*j.seed) : py::none(), py::cast(j.events)));
+      py::array_t<std::int32_t> events(static_cast<py::ssize_t>(j.events.size()));
+      std::copy(j.events.begin(), j.events.end(), events.mutable_data());
+      out.append(py::make_tuple(j.seed ? py::cast(*j.seed) : py::none(), events));
     }
     return out;
   }
@@ -103,7 +106,12 @@ class VectorCore {
     for (std::size_t i = 0; i < envs_.size(); ++i) {
       const auto entry = journals[i].cast<py::tuple>();
       if (!entry[0].is_none()) reset_copy(i, entry[0].cast<std::uint64_t>());
-      for (const int e : entry[1].cast<std::vector<int>>()) {
+      const auto events =
+          entry[1].cast<py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>>();
+      if (events.ndim() != 1)
+        throw py::value_error("vector environment: a journal's events are not a 1-D array");
+      for (py::ssize_t k = 0; k < events.shape(0); ++k) {
+        const int e = events.data()[k];
         if (e < 0) {
           reset_copy(i, std::nullopt);
         } else {
@@ -116,7 +124,7 @@ class VectorCore {
  private:
   struct Journal {
     std::optional<std::uint64_t> seed;
-    std::vector<int> events;
+    std::vector<std::int32_t> events;
   };
 
   Obs reset_copy(std::size_t i, std::optional<std::uint64_t> seed) {

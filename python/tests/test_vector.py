@@ -80,6 +80,9 @@ def test_dlp_vector_observations_are_the_batched_single_space():
     for x, bits in zip(obs["x"], obs["bits"]):
         assert int("".join(str(int(b)) for b in bits), 2) == x
     assert vec.action_space.contains(vec.action_space.sample()) and vec.action_space.shape == (3,)
+    # As from a single DLP environment, the record of discrete logs is not reachable.
+    names = set(dir(vec)) | set(dir(vec._core))
+    assert not any("log" in n.lower() or "record" in n.lower() or "oracle" in n.lower() for n in names)
 
 
 def test_bad_actions_raise_and_move_no_copy():
