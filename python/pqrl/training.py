@@ -13,13 +13,14 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from typing import Any, Callable, Sequence
 
 from . import _pqrl
 
 __all__ = ["RunSpec", "paper_settings", "run_spec", "train", "separation"]
 
 
-def paper_settings(env=None):
+def paper_settings(env: str | None = None) -> dict[str, Any] | list[dict[str, Any]]:
     """The paper's settings (Tables 2-3) of `env`, or a list of every environment's: presets
     (softmax_preset, raw_preset or None), learning_rates {phi, w, lambda}, gamma, final_beta,
     batch_size, baseline, observation_scale. The table is learners/rl/run_spec.hpp's, the one
@@ -46,18 +47,18 @@ class RunSpec:
 
     __slots__ = ("_doc",)
 
-    def __init__(self, doc):
+    def __init__(self, doc: dict[str, Any] | RunSpec) -> None:
         if isinstance(doc, RunSpec):
             doc = doc._doc
         self._doc = json.loads(_pqrl.normalize_run_spec_json(json.dumps(doc)))
 
     @classmethod
-    def from_dict(cls, doc):
+    def from_dict(cls, doc: dict[str, Any]) -> RunSpec:
         """The spec of a run description dict (e.g. a run.json or a checkpoint's "run")."""
         return cls(doc)
 
     @classmethod
-    def from_checkpoint(cls, path):
+    def from_checkpoint(cls, path: str | os.PathLike) -> RunSpec:
         """The spec stored in a checkpoint file (Python's or `pqrl train`'s)."""
         with open(path, encoding="utf-8") as f:
             doc = json.load(f)
@@ -65,32 +66,32 @@ class RunSpec:
             raise ValueError(f"{path}: not a pqrl train checkpoint (no \"run\")")
         return cls(doc["run"])
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """The run description (a fresh dict, JSON-ready)."""
         return json.loads(json.dumps(self._doc))
 
     @property
-    def env(self):
+    def env(self) -> dict[str, Any]:
         """The environment: {"id", and the options that apply: reward, max_steps, pqc_seed, margin, channels}."""
         return self.to_dict()["env"]
 
     @property
-    def model(self):
+    def model(self) -> dict[str, Any]:
         """The policy: {"type": "pqc", "preset", "model"} or {"type": "dnn", "hidden", "activation"}."""
         return self.to_dict()["model"]
 
     @property
-    def trainer(self):
+    def trainer(self) -> dict[str, Any]:
         """The trainer configuration (episodes, batch_size, gamma, final_beta, learning_rates, seed, ...)."""
         return self.to_dict()["trainer"]
 
     @property
-    def seed(self):
+    def seed(self) -> int:
         """The run's seed S (policy initialisation from derive_seed(S, 0), trainer from derive_seed(S, 1))."""
         return self._doc["seeds"]["seed"]
 
     @property
-    def checkpoint_every_batches(self):
+    def checkpoint_every_batches(self) -> int:
         """Checkpoint cadence in batches."""
         return self._doc["checkpoint_every_batches"]
 
@@ -112,29 +113,29 @@ _ENV_OPTION_NAMES = {
 
 
 def run_spec(
-    env,
-    model="softmax",
-    episodes=1000,
-    seed=0,
+    env: str,
+    model: str | os.PathLike | dict[str, Any] = "softmax",
+    episodes: int = 1000,
+    seed: int = 0,
     *,
-    depth=0,
-    channels=None,
-    batch_size=None,
-    gamma=None,
-    final_beta=None,
-    baseline=None,
-    learning_rates=None,
-    observation_scale=None,
-    standardize_returns=False,
-    amsgrad=False,
-    reward=None,
-    max_steps=None,
-    pqc_seed=0,
-    margin=None,
-    hidden=(16, 16, 16, 16),
-    activation="relu",
-    checkpoint_every=10,
-):
+    depth: int = 0,
+    channels: int | None = None,
+    batch_size: int | None = None,
+    gamma: float | None = None,
+    final_beta: float | None = None,
+    baseline: bool | None = None,
+    learning_rates: dict[str, float] | None = None,
+    observation_scale: Sequence[float] | None = None,
+    standardize_returns: bool = False,
+    amsgrad: bool = False,
+    reward: str | None = None,
+    max_steps: int | None = None,
+    pqc_seed: int = 0,
+    margin: float | None = None,
+    hidden: Sequence[int] = (16, 16, 16, 16),
+    activation: str = "relu",
+    checkpoint_every: int = 10,
+) -> RunSpec:
     """The :class:`RunSpec` of the paper's settings for `env` and `model` (learners/rl's
     paper_run_spec, as `pqrl train` resolves its flags), with these overrides.
 
@@ -188,19 +189,19 @@ def run_spec(
 
 
 def train(
-    env_id,
-    model="softmax",
-    episodes=1000,
-    seed=0,
+    env_id: str | RunSpec,
+    model: str | os.PathLike | dict[str, Any] = "softmax",
+    episodes: int = 1000,
+    seed: int = 0,
     *,
-    threads=1,
-    checkpoint=None,
-    checkpoint_every=10,
-    callback=None,
-    env_options=None,
-    qubits=None,
-    **overrides,
-):
+    threads: int = 1,
+    checkpoint: str | os.PathLike | None = None,
+    checkpoint_every: int = 10,
+    callback: Callable[[dict[str, Any]], Any] | None = None,
+    env_options: dict[str, Any] | None = None,
+    qubits: int | None = None,
+    **overrides: Any,
+) -> dict[str, Any]:
     """REINFORCE on a run specification: `pqrl train`'s run, the same numbers for the same seed.
 
     ``env_id`` is an environment id, with `model`, `episodes`, `seed` and the keyword

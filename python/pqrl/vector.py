@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import secrets
 
+from typing import Any
+
 import numpy as np
+import numpy.typing as npt
 
 from . import _pqrl
 from . import spaces as _spaces
@@ -54,7 +57,7 @@ class VectorEnv(*_VectorBases):
     metadata = {"autoreset_mode": _NEXT_STEP, "render_modes": []}
     render_mode = None
 
-    def __init__(self, env_id, num_envs, **options):
+    def __init__(self, env_id: str, num_envs: int, **options: Any) -> None:
         if env_id not in registry:
             raise ValueError(f"make_vec: unknown environment '{env_id}' (one of {', '.join(registry)})")
         n = int(num_envs)
@@ -97,7 +100,7 @@ class VectorEnv(*_VectorBases):
             return {"x": raw[0], "bits": raw[1], "label": raw[2]}
         return raw
 
-    def reset(self, *, seed=None, options=None):
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         """Resets every copy; returns (observations, info). Without a seed each copy
         continues its own stream (the first reset then takes a seed from the operating system)."""
         seed = _check_seed(seed)
@@ -111,7 +114,7 @@ class VectorEnv(*_VectorBases):
                 _gym_vector.VectorEnv.reset(self, seed=seed)
         return self._obs(self._core._reset(seed)), {}
 
-    def step(self, actions):
+    def step(self, actions: npt.ArrayLike) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Steps every copy; see the class docstring."""
         if self._dlp:
             obs, rewards, terminated, truncated, info = self._core._step(actions)
@@ -150,7 +153,7 @@ def _rebuild_vec(env_id, num_envs, options, journals, seeded):
     return env
 
 
-def make_vec(env_id, num_envs, seed=None, **options):
+def make_vec(env_id: str, num_envs: int, seed: int | None = None, **options: Any) -> VectorEnv:
     """N copies of ``env_id`` stepped in one C++ call (see :class:`VectorEnv`), with the
     options of :func:`pqrl.make`; with ``seed``, the copies are reset with seeds seed,
     seed + 1, ... before the first step. The DLP environments' copies share one instance
