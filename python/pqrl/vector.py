@@ -30,8 +30,8 @@ else:
 class VectorEnv(*_VectorBases):
     """N copies of one environment (any id of ``pqrl.registry``), Gymnasium's vector API.
 
-    ``reset(seed=S)`` seeds copy i with S + i (Gymnasium's convention) and returns
-    (observations, info); ``step(actions)`` takes N actions (a 1-D integer array) and returns
+    ``reset(seed=S)`` seeds copy i with S + i (Gymnasium's convention; a list gives one seed
+    per copy) and returns (observations, info); ``step(actions)`` takes N actions (a 1-D integer array) and returns
     (observations, rewards (N,), terminated (N,), truncated (N,), info), all NumPy arrays.
     Autoreset is Gymnasium's next-step mode (``metadata['autoreset_mode']``): the step after a
     copy's episode ended resets that copy, ignores its action and reports reward 0,
@@ -100,19 +100,33 @@ class VectorEnv(*_VectorBases):
             return {"x": raw[0], "bits": raw[1], "label": raw[2]}
         return raw
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
-        """Resets every copy; returns (observations, info). Without a seed each copy
-        continues its own stream (the first reset then takes a seed from the operating system)."""
-        seed = _check_seed(seed)
-        if seed is None and not self._seeded:
-            seed = secrets.randbits(63)
-        if seed is not None:
-            if seed + self.num_envs > 1 << 64:
-                raise ValueError(f"reset: seed {seed} + {self.num_envs} copies exceeds 2**64")
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Any, dict[str, Any]]:
+        """Resets every copy; returns (observations, info). As Gymnasium's vector environments:
+        an int S seeds copy i with S + i, a list gives each copy its seed (None: that copy
+        continues its stream), None lets every copy continue its own stream (the first reset
+        then takes a seed from the operating system)."""
+        n = self.num_envs
+        if isinstance(seed, (list, tuple)):
+            if len(seed) != n:
+                raise ValueError(f"reset: {len(seed)} seeds for {n} copies")
+            seeds = [_check_seed(s) for s in seed]
+            if not self._seeded:  # as the first reset without seed: seeds from the operating system
+                seeds = [secrets.randbits(63) if s is None else s for s in seeds]
+            first = next((s for s in seeds if s is not None), None)
+        else:
+            first = _check_seed(seed)
+            if first is None and not self._seeded:
+                first = secrets.randbits(63)
+            if first is not None and first + n > 1 << 64:
+                raise ValueError(f"reset: seed {first} + {n} copies exceeds 2**64")
+            seeds = [None] * n if first is None else [first + i for i in range(n)]
+        if any(s is not None for s in seeds):
             self._seeded = True
             if _gym_vector is not None:  # seeds gymnasium.vector.VectorEnv's np_random
-                _gym_vector.VectorEnv.reset(self, seed=seed)
-        return self._obs(self._core._reset(seed)), {}
+                _gym_vector.VectorEnv.reset(self, seed=first)
+        return self._obs(self._core._reset(seeds)), {}
 
     def step(self, actions: npt.ArrayLike) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Steps every copy; see the class docstring."""

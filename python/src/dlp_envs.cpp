@@ -153,11 +153,11 @@ class CoreDlpVecEnv {
 
   int num_envs() const { return static_cast<int>(core_.size()); }
 
-  py::tuple reset(std::optional<std::uint64_t> seed) {
+  py::tuple reset(const std::vector<std::optional<std::uint64_t>>& seeds) {
     std::vector<envs::DlpObservation> obs;
     {
       py::gil_scoped_release release;
-      obs = core_.reset(seed);
+      obs = core_.reset(seeds);
     }
     return observe_batch(obs, bits_);
   }
@@ -228,7 +228,7 @@ void bind_dlp_envs(py::module_& m) {
            py::arg("kind"), py::arg("p"), py::arg("g"), py::arg("s"), py::arg("config"),
            py::arg("num_envs"))
       .def_property_readonly("num_envs", &CoreDlpVecEnv::num_envs)
-      .def("_reset", &CoreDlpVecEnv::reset, py::arg("seed"))
+      .def("_reset", &CoreDlpVecEnv::reset, py::arg("seeds"))
       .def("_step", &CoreDlpVecEnv::step, py::arg("actions"))
       .def("_journal", &CoreDlpVecEnv::journal)
       .def("_replay", &CoreDlpVecEnv::replay, py::arg("journals"));

@@ -143,11 +143,11 @@ class CoreVecEnv {
   py::array_t<double> low() const { return to_numpy(core_.env(0).observation_space().low); }
   py::array_t<double> high() const { return to_numpy(core_.env(0).observation_space().high); }
 
-  py::array_t<double> reset(std::optional<std::uint64_t> seed) {
+  py::array_t<double> reset(const std::vector<std::optional<std::uint64_t>>& seeds) {
     std::vector<Eigen::VectorXd> obs;
     {
       py::gil_scoped_release release;
-      obs = core_.reset(seed);
+      obs = core_.reset(seeds);
     }
     return stack(obs);
   }
@@ -236,7 +236,7 @@ void bind_envs(py::module_& m) {
       .def_property_readonly("_num_actions", &CoreVecEnv::num_actions)
       .def_property_readonly("_low", &CoreVecEnv::low)
       .def_property_readonly("_high", &CoreVecEnv::high)
-      .def("_reset", &CoreVecEnv::reset, py::arg("seed"))
+      .def("_reset", &CoreVecEnv::reset, py::arg("seeds"))
       .def("step", &CoreVecEnv::step, py::arg("actions"),
            "Step every copy; returns arrays (observations, rewards, terminated, truncated) and "
            "an info dict. Next-step autoreset: a copy whose episode ended is reset by the "

@@ -42,14 +42,16 @@ class VectorCore {
   /// Copy `i` (for its spaces).
   const envs::BasicEnv<Obs>& env(std::size_t i) const { return *envs_[i]; }
 
-  /// Resets every copy: copy i with seed + i when a seed is given (Gymnasium's
-  /// convention), else each copy continues its own stream.
-  std::vector<Obs> reset(std::optional<std::uint64_t> seed) {
+  /// Resets every copy, copy i with seeds[i] (nullopt: it continues its own stream).
+  /// Throws py::value_error when there is not one seed per copy.
+  std::vector<Obs> reset(const std::vector<std::optional<std::uint64_t>>& seeds) {
+    if (seeds.size() != envs_.size()) {
+      throw py::value_error(
+          fmt::format("reset: {} seeds for {} copies", seeds.size(), envs_.size()));
+    }
     std::vector<Obs> out;
     out.reserve(envs_.size());
-    for (std::size_t i = 0; i < envs_.size(); ++i) {
-      out.push_back(seed ? reset_copy(i, *seed + i) : reset_copy(i, std::nullopt));
-    }
+    for (std::size_t i = 0; i < envs_.size(); ++i) out.push_back(reset_copy(i, seeds[i]));
     return out;
   }
 

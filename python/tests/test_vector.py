@@ -187,3 +187,22 @@ def test_gymnasium_vector_wrappers_accept_make_vec():
         if "episode" in info:
             recorded += info["episode"]["r"][info["_episode"]].tolist()
     assert returns and sorted(recorded) == sorted(returns)
+
+
+def test_reset_takes_a_seed_per_copy_as_gymnasium():
+    n = 3
+    vec = pqrl.make_vec("MountainCar-v0", n)
+    singles = [pqrl.make("MountainCar-v0") for _ in range(n)]
+    obs, _ = vec.reset(seed=[5, 9, 2])
+    assert all(same(obs[i], e.reset(seed=s)[0]) for i, (e, s) in enumerate(zip(singles, [5, 9, 2])))
+    for _ in range(3):
+        vec.step(np.zeros(n, dtype=np.int64))
+        for e in singles:
+            e.step(0)
+    obs, _ = vec.reset(seed=[None, 4, None])  # None: that copy continues its stream
+    want = [singles[0].reset()[0], singles[1].reset(seed=4)[0], singles[2].reset()[0]]
+    assert all(same(obs[i], want[i]) for i in range(n))
+    with pytest.raises(ValueError, match="2 seeds for 3 copies"):
+        vec.reset(seed=[1, 2])
+    with pytest.raises(ValueError, match="exceeds 2\\*\\*64"):
+        vec.reset(seed=2**64 - 2)
