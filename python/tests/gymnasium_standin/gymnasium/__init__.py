@@ -94,7 +94,7 @@ def make(id, **kwargs):
     creator = spec.entry_point if callable(spec.entry_point) else _load(spec.entry_point)
     env = creator(**merged)
     if not isinstance(env, Env):
-        raise TypeError(f"The environment must inherit from the gymnasium.Env class, actual class: {type(env)}")
+        raise TypeError(f"stand-in make: {type(env).__name__} is not an Env")
     env.unwrapped.spec = EnvSpec(spec.id, spec.entry_point, spec.reward_threshold, spec.nondeterministic, None,
                                  False, True, merged)
     return env

@@ -49,8 +49,8 @@ class Space:
 
 class Discrete(Space):
     def __init__(self, n, seed=None, start=0):
-        assert np.issubdtype(type(n), np.integer), f"Expects `n` to be an integer, actual dtype: {type(n)}"
-        assert n > 0, "n (counts) have to be positive"
+        assert np.issubdtype(type(n), np.integer), f"stand-in Discrete: n must be an integer, got {type(n)}"
+        assert n > 0, f"stand-in Discrete: n must be positive, got {n}"
         self.n = np.int64(n)
         self.start = np.int64(start)
         super().__init__((), np.int64, seed)
@@ -168,7 +168,7 @@ class Tuple(Space):
     def __init__(self, spaces, seed=None):
         self.spaces = tuple(spaces)
         for s in self.spaces:
-            assert isinstance(s, Space), f"{s} does not inherit from `gymnasium.Space`"
+            assert isinstance(s, Space), f"stand-in space: {s!r} is not a Space"
         super().__init__(None, None, seed)
 
     @property
@@ -206,7 +206,7 @@ class Dict(Space):
             pass
         self.spaces = spaces
         for s in self.spaces.values():
-            assert isinstance(s, Space), f"{s} does not inherit from `gymnasium.Space`"
+            assert isinstance(s, Space), f"stand-in space: {s!r} is not a Space"
         super().__init__(None, None, seed)
 
     @property
