@@ -12,6 +12,7 @@
 #include "pqrl/core/atomic_file.hpp"
 #include "pqrl/learners/policies/pqc_policy.hpp"
 #include "pqrl/learners/rl/run_spec.hpp"
+#include "pqrl/quantum/qasm.hpp"
 
 namespace pqrl::cli {
 
@@ -78,6 +79,25 @@ std::string describe_gate(const pol::PqcLayout& l, const quantum::Op& op) {
 
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
+// --params FILE, or the seeded initialisation of --init-seed.
+Eigen::VectorXd load_parameters(const pol::PqcModel& model, const std::string& params_file,
+                                std::uint64_t init_seed) {
+  if (!params_file.empty()) {
+    const auto json = read_json_file(params_file, "--params");
+    return interpret_file(params_file, "--params",
+                          [&] { return pol::parameters_from_json(model, json); });
+  }
+  Rng init(init_seed);
+  return pol::initial_parameters(model, init);
+}
+
+// "lambda_2": a circuit parameter named by its group, as `pqc info` names it.
+std::string parameter_name(const pol::PqcLayout& l, Eigen::Index k) {
+  if (k < l.theta_offset) return fmt::format("phi_{}", k - l.phi_offset);
+  if (k < l.lambda_offset) return fmt::format("theta_{}", k - l.theta_offset);
+  return fmt::format("lambda_{}", k - l.lambda_offset);
+}
+
 void add_eval(CLI::App* pqc) {
   auto* cmd = pqc->add_subcommand("eval", "Evaluate π(·|s), <O_a> and ∇log π(a|s) of a PQC policy");
   auto o = std::make_shared<ModelOptions>();
@@ -109,15 +129,7 @@ void add_eval(CLI::App* pqc) {
       model.beta = **beta;
       pol::validate(model);
     }
-    Eigen::VectorXd params;
-    if (!params_file->empty()) {
-      const auto json = read_json_file(*params_file, "--params");
-      params = interpret_file(*params_file, "--params",
-                              [&] { return pol::parameters_from_json(model, json); });
-    } else {
-      Rng init(*init_seed);
-      params = pol::initial_parameters(model, init);
-    }
+    const Eigen::VectorXd params = load_parameters(model, *params_file, *init_seed);
     auto policy = pol::make_pqc_policy(model, params);
     const std::vector<double>& s_list = *input;
     require_finite(s_list, "--input");
@@ -203,6 +215,78 @@ void add_info(CLI::App* pqc) {
   });
 }
 
+void add_export(CLI::App* pqc) {
+  auto* cmd = pqc->add_subcommand(
+      "export",
+      "Write the policy's circuit as OpenQASM: bound (every angle a number, for --params and "
+      "--input) in qasm2 or qasm3, or --unbound qasm3 with each parameter (phi_k, theta_k, "
+      "lambda_k) and input component (s_j) an `input float[64]`. The file's header states the "
+      "conventions (qubit order, rotation signs); the observables are not part of the circuit "
+      "(see `pqrl pqc info`)");
+  auto o = std::make_shared<ModelOptions>();
+  auto params_file = std::make_shared<std::string>();
+  auto input = std::make_shared<std::vector<double>>();
+  auto init_seed = std::make_shared<std::uint64_t>(0);
+  auto format = std::make_shared<std::string>("qasm3");
+  auto unbound = std::make_shared<bool>(false);
+  auto out = std::make_shared<std::string>();
+  add_model_options(cmd, *o);
+  cmd->add_option("--params", *params_file,
+                  "JSON {\"phi\", \"theta\", \"lambda\", \"w\"} (default: seeded initialisation)");
+  add_number(cmd, "--input", *input, "the policy's input s0,s1,… (one per qubit)");
+  add_integer(cmd, "--init-seed", *init_seed, "seed of the default initialisation")
+      ->capture_default_str();
+  cmd->add_option("--format", *format, "qasm2 (OpenQASM 2.0) or qasm3 (OpenQASM 3)")
+      ->capture_default_str();
+  cmd->add_flag("--unbound", *unbound, "qasm3 with named parameters and inputs, no values");
+  cmd->add_option("--out", *out, "write the file here (atomically) instead of stdout");
+  cmd->callback([=] {
+    quantum::QasmVersion version{};
+    try {
+      version = quantum::parse_qasm_version(*format);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--format: {}", e.what()));
+    }
+    const pol::PqcModel model = load_model(*o);
+    const pol::PqcLayout l = pol::layout_of(model);
+    const auto circuit = pol::build_circuit(model);
+    std::vector<std::string> comment{fmt::format(
+        "Model: {}{} qubits, depth {}, {} policy; circuit parameters {} of {} (w is classical).",
+        o->preset.empty() ? "" : "preset " + o->preset + ", ", model.qubits, model.depth,
+        pol::policy_kind_name(model.kind), l.circuit_size, l.total)};
+    std::string text;
+    if (*unbound) {
+      if (version != quantum::QasmVersion::qasm3)
+        throw UsageError("pqc export: --unbound needs --format qasm3 (OpenQASM 2 has no inputs)");
+      if (!params_file->empty() || !input->empty())
+        throw UsageError("pqc export: --unbound takes no --params or --input");
+      std::vector<std::string> names;
+      for (Eigen::Index k = 0; k < l.circuit_size; ++k) names.push_back(parameter_name(l, k));
+      text = quantum::to_qasm3_unbound(circuit, names, comment);
+    } else {
+      if (input->empty()) throw UsageError("pqc export: give --input (or --unbound)");
+      require_finite(*input, "--input");
+      if (static_cast<int>(input->size()) != model.qubits) {
+        throw UsageError(fmt::format("--input: {} values, the model has {} qubits", input->size(),
+                                     model.qubits));
+      }
+      const Eigen::VectorXd params = load_parameters(model, *params_file, *init_seed);
+      comment.push_back(
+          fmt::format("Bound for input s = ({}); parameters from {}.", fmt::join(*input, ", "),
+                      params_file->empty() ? fmt::format("seeded initialisation {}", *init_seed)
+                                           : *params_file));
+      text = quantum::to_qasm(
+          circuit, std::span<const double>(params.data(), static_cast<std::size_t>(params.size())),
+          *input, version, comment);
+    }
+    if (out->empty()) {
+      std::cout << text;
+    } else {
+      write_file_atomically(*out, text);
+    }
+  });
+}
+
 void add_preset(CLI::App* pqc) {
   auto* cmd =
       pqc->add_subcommand("preset", "Print a preset model as JSON (the --model file format)");
@@ -244,6 +328,7 @@ void add_pqc_commands(CLI::App& app) {
   pqc->require_subcommand(1);
   add_eval(pqc);
   add_info(pqc);
+  add_export(pqc);
   add_preset(pqc);
 }
 

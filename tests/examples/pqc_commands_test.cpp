@@ -1,5 +1,6 @@
 // The `pqrl pqc` contract: eval (exact and shots), info, preset, presets; errors
 // end with exit code 2 and one line on stderr.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -10,7 +11,10 @@
 #include <numbers>
 
 #include "pqrl/learners/policies/pqc_policy.hpp"
+#include "pqrl/learners/policies/presets.hpp"
+#include "pqrl/quantum/simulator.hpp"
 #include "tests/examples/cli_runner.hpp"
+#include "tests/quantum/qasm_reader.hpp"
 
 namespace {
 
@@ -171,6 +175,99 @@ TEST(PqcErrors, BadInputIsExitTwoWithOneLine) {
   expect_usage_error("pqc eval --preset cartpole-softmax --params " + bad + " --input 1,2,3,4",
                      "group 'phi' has 2 values, the model needs 48");
   std::filesystem::remove(bad);
+}
+
+// pqc export: the file, read back by the independent reader of tests/quantum, gives the
+// library's state for the same model, parameters and input.
+std::vector<std::complex<double>> library_state(const pol::PqcModel& model,
+                                                const Eigen::VectorXd& params,
+                                                const std::vector<double>& input) {
+  pqrl::quantum::Simulator sim(pol::build_circuit(model));
+  const auto circuit_params = params.head(pol::layout_of(model).circuit_size);
+  sim.bind_parameters({circuit_params.data(), static_cast<std::size_t>(circuit_params.size())});
+  sim.bind_input(input);
+  sim.run();
+  const auto& a = sim.state().amplitudes();
+  return {a.data(), a.data() + a.size()};
+}
+
+double max_distance(const std::vector<std::complex<double>>& a,
+                    const std::vector<std::complex<double>>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+TEST(PqcExport, BoundFilesReadBackToTheLibrarysState) {
+  const std::vector<double> input{0.1, -0.2, 0.3, 0.4};
+  const auto model = pol::preset_model("cartpole-softmax", 0, 0);
+  pqrl::Rng init(0);
+  const Eigen::VectorXd params = pol::initial_parameters(model, init);
+  for (const std::string format : {"qasm2", "qasm3"}) {
+    const auto r = run_pqrl(
+        "pqc export --preset cartpole-softmax --input 0.1,-0.2,0.3,0.4 --format " + format);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    pqrl::testing::QasmReader reader;
+    EXPECT_LT(max_distance(reader.run(r.out), library_state(model, params, input)), 1e-12);
+    EXPECT_THAT(r.out, HasSubstr("preset cartpole-softmax"));
+  }
+  // A params file and --out: the same state for other parameters.
+  pqrl::Rng other(99);
+  const Eigen::VectorXd p2 = pol::initial_parameters(model, other);
+  const auto params_file =
+      temp_file("export_params.json", pol::parameters_to_json(model, p2).dump());
+  const auto out =
+      std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_export.qasm");
+  const auto w =
+      run_pqrl("pqc export --preset cartpole-softmax --input 0.1,-0.2,0.3,0.4 --params " +
+               params_file + " --out " + out.string());
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_TRUE(w.out.empty());
+  pqrl::testing::QasmReader reader;
+  EXPECT_LT(max_distance(reader.run(pqrl::testing::slurp(out)), library_state(model, p2, input)),
+            1e-12);
+  std::filesystem::remove(out);
+  std::filesystem::remove(params_file);
+}
+
+TEST(PqcExport, UnboundQasm3NamesTheParameterGroups) {
+  const auto model = pol::preset_model("acrobot-raw", 2, 0);
+  const auto r = run_pqrl("pqc export --preset acrobot-raw --depth 2 --unbound");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("input float[64] phi_0;"));
+  EXPECT_THAT(r.out, HasSubstr("input float[64] lambda_0;"));
+  EXPECT_THAT(r.out, HasSubstr("input float[64] s_0;"));
+  // Bound by name to seeded parameters and an input: the library's state.
+  const auto l = pol::layout_of(model);
+  pqrl::Rng init(5);
+  const Eigen::VectorXd params = pol::initial_parameters(model, init);
+  std::vector<double> input;
+  pqrl::testing::QasmReader reader;
+  for (int q = 0; q < model.qubits; ++q) {
+    input.push_back(0.1 * (q + 1));
+    reader.bindings[fmt::format("s_{}", q)] = input.back();
+  }
+  for (Eigen::Index k = 0; k < l.circuit_size; ++k) {
+    std::string name = k < l.theta_offset    ? fmt::format("phi_{}", k - l.phi_offset)
+                       : k < l.lambda_offset ? fmt::format("theta_{}", k - l.theta_offset)
+                                             : fmt::format("lambda_{}", k - l.lambda_offset);
+    reader.bindings[name] = params[k];
+  }
+  EXPECT_LT(max_distance(reader.run(r.out), library_state(model, params, input)), 1e-12);
+}
+
+TEST(PqcExport, BadOptionsAreExitTwoWithOneLine) {
+  expect_usage_error("pqc export --preset cartpole-softmax --input 0,0,0,0 --format qasm4",
+                     "--format: unknown circuit format 'qasm4'");
+  expect_usage_error("pqc export --preset cartpole-softmax --unbound --format qasm2",
+                     "--unbound needs --format qasm3");
+  expect_usage_error("pqc export --preset cartpole-softmax --unbound --input 0,0,0,0",
+                     "--unbound takes no --params or --input");
+  expect_usage_error("pqc export --preset cartpole-softmax", "give --input");
+  expect_usage_error("pqc export --preset cartpole-softmax --input 0,0", "2 values");
+  expect_usage_error("pqc export --preset cartpole-softmax --input 0,nan,0,0", "input[1] = nan");
 }
 
 }  // namespace
