@@ -171,6 +171,7 @@ std::unique_ptr<DlpEnv> make_dlp_raw(DlpKind kind, const EnvOptions& options) {
     case DlpKind::deterministic: {
       DeterministicDlpConfig c;
       c.k = options.k;
+      c.gamma = options.gamma.value_or(c.gamma);
       return std::make_unique<DeterministicDlp>(std::move(instance.group), std::move(instance.g),
                                                 std::move(instance.s), c);
     }
@@ -221,6 +222,8 @@ std::vector<EnvOptionInfo> dlp_env_options(std::string_view id) {
       break;
     case DlpKind::deterministic:
       list.push_back({"k", std::to_string(defaults.k), true, "training states on the chain"});
+      list.push_back({"gamma", number_text(DeterministicDlpConfig{}.gamma), true,
+                      "discount; the test reward is gamma^-k"});
       break;
   }
   return list;

@@ -13,6 +13,11 @@ add_executable(train_cartpole train_cartpole.cpp)
 target_link_libraries(train_cartpole PRIVATE pqrl::learners fmt::fmt)
 pqrl_apply_build_flags(train_cartpole)
 
+# Lemma 5 across its parameter grid (envs/dlp/README.md shows its table).
+add_executable(lemma5_table lemma5_table.cpp)
+target_link_libraries(lemma5_table PRIVATE pqrl::envs fmt::fmt)
+pqrl_apply_build_flags(lemma5_table)
+
 # Benchmarks: one executable per examples/benchmarks/<name>_benchmark.cpp, named bench_<name>.
 if(PQRL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

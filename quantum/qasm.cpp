@@ -15,14 +15,14 @@ namespace {
 // names the file itself uses, and the built-in constants.
 const std::set<std::string, std::less<>>& reserved_words() {
   static const std::set<std::string, std::less<>> words{
-      "OPENQASM", "include", "qubit",    "bit",   "qreg",    "creg",   "gate",  "measure",
-      "reset",    "barrier", "input",    "output", "float",  "int",    "uint",  "angle",
-      "bool",     "const",   "let",      "if",     "else",   "for",    "while", "in",
-      "return",   "def",     "U",        "CX",     "cx",     "h",      "x",     "y",
-      "z",        "rx",      "ry",       "rz",     "cz",     "pqrl_rzz", "q",   "c",
-      "pi",       "tau",     "euler",    "theta",  "a",      "b",      "gphase", "ctrl",
-      "inv",      "pow",     "negctrl",  "box",    "delay",  "stretch", "duration",
-      "complex",  "array",   "extern",   "break",  "continue", "end",  "true",  "false"};
+      "OPENQASM", "include", "qubit",   "bit",      "qreg",  "creg",     "gate",     "measure",
+      "reset",    "barrier", "input",   "output",   "float", "int",      "uint",     "angle",
+      "bool",     "const",   "let",     "if",       "else",  "for",      "while",    "in",
+      "return",   "def",     "U",       "CX",       "cx",    "h",        "x",        "y",
+      "z",        "rx",      "ry",      "rz",       "cz",    "pqrl_rzz", "q",        "c",
+      "pi",       "tau",     "euler",   "theta",    "a",     "b",        "gphase",   "ctrl",
+      "inv",      "pow",     "negctrl", "box",      "delay", "stretch",  "duration", "complex",
+      "array",    "extern",  "break",   "continue", "end",   "true",     "false"};
   return words;
 }
 
@@ -67,8 +67,7 @@ std::string header(const Circuit& circuit, QasmVersion version,
           ? " qelib1.inc's rz is u1 = diag(1, e^{it}): equal up to a global phase,\n"
             "//   which OpenQASM 2 does not track"
           : "");
-  if (uses_rzz(circuit))
-    out += "gate pqrl_rzz(theta) a, b { cx a, b; rz(theta) b; cx a, b; }\n";
+  if (uses_rzz(circuit)) out += "gate pqrl_rzz(theta) a, b { cx a, b; rz(theta) b; cx a, b; }\n";
   return out;
 }
 
@@ -104,8 +103,8 @@ std::string statement(const Op& op, const std::string& angle) {
 
 void check_values(std::span<const double> values, int needed, const char* what) {
   if (values.size() < static_cast<std::size_t>(needed)) {
-    throw std::invalid_argument(fmt::format(
-        "circuit export: {} {} given, the circuit reads {}", values.size(), what, needed));
+    throw std::invalid_argument(fmt::format("circuit export: {} {} given, the circuit reads {}",
+                                            values.size(), what, needed));
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
@@ -165,8 +164,7 @@ std::string to_qasm3_unbound(const Circuit& circuit,
   // Only what the circuit reads is declared, in index order: parameters, then inputs.
   std::vector<bool> reads_parameter(num_parameters, false), reads_input(inputs.size(), false);
   for (const Op& op : circuit.ops()) {
-    if (op.angle.source == AngleSource::parameter ||
-        op.angle.source == AngleSource::scaled_input)
+    if (op.angle.source == AngleSource::parameter || op.angle.source == AngleSource::scaled_input)
       reads_parameter[static_cast<std::size_t>(op.angle.parameter)] = true;
     if (op.angle.source == AngleSource::scaled_input)
       reads_input[static_cast<std::size_t>(op.angle.input)] = true;

@@ -54,6 +54,11 @@ if(PQRL_BUILD_EXAMPLES)
       PQRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(${target} pqrl train_cartpole)
   endforeach()
+  # Lemma 5's claims (Appendix H's bounds against exact values) on the whole grid: the
+  # program exits 1 and marks the row FAIL where one does not hold.
+  add_test(NAME examples.lemma5_table COMMAND lemma5_table --states 2000)
+  set_tests_properties(examples.lemma5_table PROPERTIES LABELS examples
+    PASS_REGULAR_EXPRESSION "Every claim holds on the grid")
 endif()
 
 # The module order of the README, checked on every #include line.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace pqrl::envs {
@@ -12,6 +13,16 @@ DeterministicDlp::DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt 
       config_(config) {
   if (config_.k < 1)
     throw std::invalid_argument(fmt::format("Deterministic-DLP: k {} < 1", config_.k));
+  if (!(config_.gamma > 0.0 && config_.gamma <= 1.0))
+    throw std::invalid_argument(
+        fmt::format("Deterministic-DLP: gamma {} outside (0, 1]", config_.gamma));
+  test_reward_ = std::pow(config_.gamma, -config_.k);
+  if (!std::isfinite(test_reward_)) {
+    throw std::invalid_argument(fmt::format(
+        "Deterministic-DLP: the test reward gamma^-k = {}^-{} overflows a double; raise gamma "
+        "or lower k",
+        config_.gamma, config_.k));
+  }
 }
 
 DlpObservation DeterministicDlp::reset(std::uint64_t seed) {
@@ -52,7 +63,7 @@ DlpStepResult DeterministicDlp::step(int action) {
     ++position_;
   } else if (position_ == config_.k) {
     if (label == test_.label) {
-      result.reward = 1.0;
+      result.reward = test_reward_;
       position_ = 0;
     } else {
       position_ = config_.k + 1;

@@ -12,7 +12,12 @@
 /// labelled-point sampler from an instance seed: reset(seed) draws the instance of
 /// that seed and starts at x_0; reset() starts the next episode of the current
 /// instance where the last one left off (x_0 or limbo). Episode ends set
-/// `truncated` (the process itself never terminates). γ = 1.
+/// `truncated` (the process itself never terminates).
+/// Discount: γ = 1 by default, as in Lemma 6. Footnote 1 of the paper: the results hold
+/// for any γ ∈ (0, 1] when the test state's reward is scaled to γ^(−k), so that its
+/// discounted value, seen from x_0 k steps earlier, is γ^k · γ^(−k) = 1 as with γ = 1;
+/// a policy answering correctly with probability q then has the per-episode discounted
+/// value q for every γ (tests/envs/dlp/deterministic_dlp_test.cpp).
 /// Observations: training states {x_j, f_s(x_j)}, the test state {x_k, 0}, limbo {0, 0}.
 
 #include <cstdint>
@@ -28,13 +33,16 @@ namespace pqrl::envs {
 struct DeterministicDlpConfig {
   /// Number of training states k ≥ 1.
   int k = 64;
+  /// Discount γ ∈ (0, 1]; the test state's reward is γ^(−k) (1 for γ = 1).
+  double gamma = 1.0;
 };
 
 /// The Deterministic-DLP environment.
 class DeterministicDlp final : public ConceptEnv {
  public:
   /// Throws std::domain_error for a non-generator g, std::invalid_argument for
-  /// s ∉ [0, p−2] or k < 1 (naming the value).
+  /// s ∉ [0, p−2], k < 1, γ ∉ (0, 1] or a test reward γ^(−k) too large for a double
+  /// (naming the value).
   DeterministicDlp(dlp::Group group, dlp::BigInt g, dlp::BigInt s,
                    DeterministicDlpConfig config = {});
 
@@ -45,8 +53,10 @@ class DeterministicDlp final : public ConceptEnv {
   std::unique_ptr<DlpEnv> clone() const override {
     return std::make_unique<DeterministicDlp>(*this);
   }
-  double gamma() const override { return 1.0; }
+  double gamma() const override { return config_.gamma; }
   int k() const { return config_.k; }
+  /// The reward of a correct answer at the test state, γ^(−k).
+  double test_reward() const { return test_reward_; }
 
   DlpObservation reset(std::uint64_t seed) override;
   DlpObservation reset() override;
@@ -64,6 +74,7 @@ class DeterministicDlp final : public ConceptEnv {
   DlpObservation observe() const;
 
   DeterministicDlpConfig config_;
+  double test_reward_ = 1.0;
   std::vector<dlp::LabelledPoint> training_;
   dlp::LabelledPoint test_;
   int position_ = 0;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace pqrl::envs {
@@ -70,7 +71,8 @@ std::optional<int> label_from_reward(DlpKind kind, int action, double reward, bo
     case DlpKind::deterministic:
       // Training states show their label and reward nothing whatever the action.
       if (labelled_state) return std::nullopt;
-      if (reward == 1.0) return chosen;
+      // A correct answer earns γ^(−k) ≥ 1 (1 for γ = 1), a wrong one 0.
+      if (reward >= 1.0 && std::isfinite(reward)) return chosen;
       if (reward == 0.0) return -chosen;
       throw bad();
   }

@@ -76,7 +76,8 @@ void add_env_flags(CLI::App* command, EnvFlags& flags) {
   command->add_option("--prime", flags.prime,
                       "DLP environments: prime family safe, smooth or any (default: safe, "
                       "Cliffwalk-DLP-v0 smooth)");
-  add_number(command, "--gamma", flags.gamma, "SL-DLP-v0 / Cliffwalk-DLP-v0: discount");
+  add_number(command, "--gamma", flags.gamma,
+             "DLP environments: discount (Deterministic-DLP-v0: test reward gamma^-k)");
   add_number(command, "--delta", flags.delta, "Cliffwalk-DLP-v0: slip probability")
       ->capture_default_str();
   add_integer(command, "--horizon", flags.horizon, "SL-DLP-v0: episode length H")

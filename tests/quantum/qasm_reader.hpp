@@ -230,7 +230,8 @@ class QasmReader {
     if (name == "z") return apply_one(q.at(0), {1.0, 0.0, 0.0, -1.0});
     if (name == "rx") return apply_one(q.at(0), u3(t, -pi / 2, pi / 2));
     if (name == "ry") return apply_one(q.at(0), u3(t, 0.0, 0.0));
-    if (name == "rz") return apply_one(q.at(0), {std::exp(-i * (t / 2)), 0.0, 0.0, std::exp(i * (t / 2))});
+    if (name == "rz")
+      return apply_one(q.at(0), {std::exp(-i * (t / 2)), 0.0, 0.0, std::exp(i * (t / 2))});
     if (name == "cx" || name == "cz") {
       const std::size_t c = std::size_t{1} << (n_ - 1 - q.at(0));
       const std::size_t x = std::size_t{1} << (n_ - 1 - q.at(1));

@@ -2,9 +2,9 @@
 // (tests/quantum/qasm_reader.hpp: its own parser and gate matrices from the OpenQASM
 // definitions) and simulated, gives pqrl's state to 1e-12; bound angles come back bit for
 // bit; unbound QASM 3 bound by name gives the same state; bad values and names are refused.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <fmt/format.h>
 
 #include <cmath>
 #include <limits>
@@ -165,7 +165,9 @@ TEST(QasmExport, RefusesMissingOrNonFiniteValuesAndBadNames) {
   };
   EXPECT_THAT(message([&] { to_qasm(c, one, two, QasmVersion::qasm2); }),
               HasSubstr("1 parameters given, the circuit reads 2"));
-  EXPECT_THAT(message([&] { to_qasm(c, two, std::vector<double>{0.0, nan}, QasmVersion::qasm3); }),
+  EXPECT_THAT(message([&] {
+                to_qasm(c, two, std::vector<double>{0.0, nan}, QasmVersion::qasm3);
+              }),
               HasSubstr("input[1] = nan is not finite"));
   EXPECT_THAT(message([&] { to_qasm3_unbound(c, {"a0", "2x"}); }), HasSubstr("'2x'"));
   EXPECT_THAT(message([&] { to_qasm3_unbound(c, {"a0", "measure"}); }), HasSubstr("'measure'"));

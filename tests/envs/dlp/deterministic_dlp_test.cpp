@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "tests/envs/dlp/dlp_test_groups.hpp"
@@ -95,6 +96,63 @@ TEST(DeterministicDlp, BadInputsNameTheValue) {
   EXPECT_THROW(env.step(0), std::logic_error);
   env.reset(3);
   EXPECT_THROW(env.step(-1), std::out_of_range);
+}
+
+// Footnote 1: with γ < 1 the test reward is γ^(−k), so a correct answer is worth
+// γ^k · γ^(−k) = 1 seen from x_0, for every γ. An always-correct policy over M episodes
+// (position carries over: x_0 again after each success) collects the discounted sum
+// Σ_m γ^{m(k+1)} = (1 − γ^{(k+1)M}) / (1 − γ^{k+1}) in continuing time.
+TEST(DeterministicDlp, FootnoteOneDiscountScalesTheTestReward) {
+  const pqrl::testing::SmallGroup G(503);
+  const BigInt s(100);
+  const pqrl::dlp::Concept truth(G.group, G.g, s);
+  for (const double gamma : {1.0, 0.9, 0.5}) {
+    const int k = 6;
+    DeterministicDlp env(G.group, G.g, s, DeterministicDlpConfig{k, gamma});
+    EXPECT_EQ(env.gamma(), gamma);
+    EXPECT_EQ(env.test_reward(), std::pow(gamma, -k));
+    auto obs = env.reset(9);
+    const int episodes = 4;
+    double continuing = 0.0, discount = 1.0;
+    for (int m = 0; m < episodes; ++m) {
+      if (m > 0) obs = env.reset();
+      double episode_return = 0.0, episode_discount = 1.0;
+      for (int t = 0; t <= k; ++t) {
+        const int action = obs.label != 0 ? 0 : action_of_label(truth.label(obs.x));
+        const auto step = env.step(action);
+        episode_return += episode_discount * step.reward;
+        continuing += discount * step.reward;
+        episode_discount *= gamma;
+        discount *= gamma;
+        obs = step.observation;
+      }
+      EXPECT_NEAR(episode_return, 1.0, 1e-12) << "gamma " << gamma << " episode " << m;
+      // The reward tells the label back (the agents' label_from_reward).
+    }
+    const double g = std::pow(gamma, k + 1);
+    const double expected = gamma == 1.0 ? episodes : (1.0 - std::pow(g, episodes)) / (1.0 - g);
+    EXPECT_NEAR(continuing, expected, 1e-12) << "gamma " << gamma;
+    EXPECT_EQ(pqrl::envs::label_from_reward(pqrl::envs::DlpKind::deterministic, 0,
+                                            env.test_reward(), false),
+              pqrl::envs::label_of_action(0));
+    EXPECT_EQ(pqrl::envs::label_from_reward(pqrl::envs::DlpKind::deterministic, 0, 0.0, false),
+              -pqrl::envs::label_of_action(0));
+  }
+}
+
+TEST(DeterministicDlp, DiscountOutsideTheUnitIntervalOrOverflowingIsRefused) {
+  const pqrl::testing::SmallGroup G(23);
+  const auto message = [&](DeterministicDlpConfig c) {
+    try {
+      DeterministicDlp(G.group, G.g, BigInt(1), c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(message({4, 0.0}), HasSubstr("gamma 0 outside (0, 1]"));
+  EXPECT_THAT(message({4, 1.5}), HasSubstr("gamma 1.5 outside (0, 1]"));
+  EXPECT_THAT(message({400, 0.01}), HasSubstr("overflows"));
 }
 
 }  // namespace
