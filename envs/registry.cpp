@@ -221,9 +221,9 @@ std::vector<EnvOptionInfo> dlp_env_options(std::string_view id) {
       list.push_back({"gamma", number_text(CliffwalkDlpConfig{}.gamma), true, "discount"});
       break;
     case DlpKind::deterministic:
-      list.push_back({"k", std::to_string(defaults.k), true, "training states on the chain"});
       list.push_back({"gamma", number_text(DeterministicDlpConfig{}.gamma), true,
                       "discount; the test reward is gamma^-k"});
+      list.push_back({"k", std::to_string(defaults.k), true, "training states on the chain"});
       break;
   }
   return list;
