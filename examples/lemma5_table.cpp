@@ -36,7 +36,8 @@ std::vector<double> random_subset(int states, double fraction, pqrl::Rng& rng) {
   }
   std::vector<double> pi(static_cast<std::size_t>(states), 0.0);
   const auto correct = static_cast<int>(fraction * states + 0.5);
-  for (int k = 0; k < correct; ++k) pi[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1.0;
+  for (int k = 0; k < correct; ++k)
+    pi[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = 1.0;
   return pi;
 }
 

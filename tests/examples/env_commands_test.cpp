@@ -158,7 +158,7 @@ TEST(EnvCommands, ListShowsTheDlpEnvironmentsWithTheirOptions) {
   EXPECT_THAT(r.out, HasSubstr("\nSL-DLP-v0 bits=32 prime=safe seed=0 gamma=1 horizon=1\n"));
   EXPECT_THAT(r.out,
               HasSubstr("\nCliffwalk-DLP-v0 bits=32 prime=smooth seed=0 delta=0.86 gamma=0.9\n"));
-  EXPECT_THAT(r.out, HasSubstr("\nDeterministic-DLP-v0 bits=32 prime=safe seed=0 k=64\n"));
+  EXPECT_THAT(r.out, HasSubstr("\nDeterministic-DLP-v0 bits=32 prime=safe seed=0 gamma=1 k=64\n"));
   const auto j = run_pqrl("env list --json");
   ASSERT_EQ(j.exit_code, 0) << j.err;
   const auto dlp = nlohmann::json::parse(j.out)["dlp_envs"];
