@@ -6,6 +6,7 @@
 #include <NTL/vec_ZZ_p.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <queue>
 #include <stdexcept>
@@ -22,9 +23,9 @@ namespace {
 __extension__ typedef __int128 sint128;
 
 // ---------------------------------------------------------------------------
-// Arithmetic mod q: machine words in Montgomery form for q < 2^64, NTL integers
-// above. Rows have small integer coefficients, so a row times a vector is
-// accumulated exactly and reduced once.
+// Arithmetic mod q: Montgomery form on one, two or three machine words for
+// q < 2^64, 2^127, 2^191, NTL integers above. Rows have small integer coefficients, so a row times
+// a vector is accumulated exactly and reduced once.
 
 class WordField {
  public:
@@ -188,6 +189,216 @@ class DoubleWordField {
   uint128 neg_inv_ = 0;
   uint128 r2_ = 0;
   uint128 one_ = 0;
+};
+
+// Montgomery arithmetic mod odd q < 2^(64·N) with R = 2^(64·N) on N 64-bit limbs
+// (CIOS with one spare word, so any odd q < R works): used with N = 3 for the
+// 128–191-bit q of 129–192-bit primes, where NTL integers would cost a heap
+// object and a call per operation.
+template <std::size_t N>
+class MultiWordField {
+ public:
+  using E = std::array<std::uint64_t, N>;
+  explicit MultiWordField(const BigInt& q) : q_(to_limbs(q)) {
+    std::uint64_t inv = q_[0];  // 3 bits for odd q; each Newton step doubles that
+    for (int i = 0; i < 5; ++i) inv *= 2 - q_[0] * inv;
+    neg_inv_ = -inv;
+    const BigInt r = NTL::power2_ZZ(64 * static_cast<long>(N)) % q;
+    one_ = to_limbs(r);
+    r2_ = to_limbs(NTL::MulMod(r, r, q));
+  }
+  E zero() const { return E{}; }
+  E one() const { return one_; }
+  E add(const E& a, const E& b) const {
+    E s;
+    std::uint64_t carry = 0;
+    for (std::size_t j = 0; j < N; ++j) {
+      const uint128 t = static_cast<uint128>(a[j]) + b[j] + carry;
+      s[j] = static_cast<std::uint64_t>(t);
+      carry = static_cast<std::uint64_t>(t >> 64);
+    }
+    if (carry != 0 || !less(s, q_)) subtract_in_place(s, q_);
+    return s;
+  }
+  E sub(const E& a, const E& b) const {
+    E d = a;
+    if (subtract_in_place(d, b)) add_in_place(d, q_);  // borrow: wrap around by q
+    return d;
+  }
+  E neg(const E& a) const { return is_zero(a) ? a : sub(q_, a); }
+  E mul(const E& a, const E& b) const {
+    std::uint64_t t[N + 2] = {};
+    for (std::size_t i = 0; i < N; ++i) {
+      std::uint64_t carry = 0;
+      for (std::size_t j = 0; j < N; ++j) {
+        const uint128 v = static_cast<uint128>(a[j]) * b[i] + t[j] + carry;
+        t[j] = static_cast<std::uint64_t>(v);
+        carry = static_cast<std::uint64_t>(v >> 64);
+      }
+      uint128 v = static_cast<uint128>(t[N]) + carry;
+      t[N] = static_cast<std::uint64_t>(v);
+      t[N + 1] = static_cast<std::uint64_t>(v >> 64);
+      const std::uint64_t m = t[0] * neg_inv_;
+      v = static_cast<uint128>(m) * q_[0] + t[0];
+      carry = static_cast<std::uint64_t>(v >> 64);
+      for (std::size_t j = 1; j < N; ++j) {
+        v = static_cast<uint128>(m) * q_[j] + t[j] + carry;
+        t[j - 1] = static_cast<std::uint64_t>(v);
+        carry = static_cast<std::uint64_t>(v >> 64);
+      }
+      v = static_cast<uint128>(t[N]) + carry;
+      t[N - 1] = static_cast<std::uint64_t>(v);
+      t[N] = t[N + 1] + static_cast<std::uint64_t>(v >> 64);
+    }
+    E r;
+    for (std::size_t j = 0; j < N; ++j) r[j] = t[j];
+    if (t[N] != 0 || !less(r, q_)) subtract_in_place(r, q_);
+    return r;
+  }
+  E inv(const E& a) const {
+    // a^(q−2) by square-and-multiply.
+    E e = q_;
+    e[0] -= 2;  // q is odd and > 2, so no borrow
+    E result = one_;
+    E base = a;
+    for (std::size_t j = 0; j < N; ++j) {
+      for (int bit = 0; bit < 64; ++bit) {
+        if ((e[j] >> bit) & 1) result = mul(result, base);
+        base = mul(base, base);
+      }
+    }
+    return result;
+  }
+  bool is_zero(const E& a) const {
+    std::uint64_t any = 0;
+    for (const std::uint64_t w : a) any |= w;
+    return any == 0;
+  }
+  E from_int(std::int64_t c) const {
+    const std::uint64_t magnitude =
+        c >= 0 ? static_cast<std::uint64_t>(c) : static_cast<std::uint64_t>(-(c + 1)) + 1;
+    E m{};
+    m[0] = magnitude;
+    if (!less(m, q_)) subtract_in_place(m, q_);  // only for q < 2^64, never used so
+    m = mul(m, r2_);
+    return c >= 0 ? m : neg(m);
+  }
+  E from_big(const BigInt& v) const { return mul(to_limbs(v % from_limbs(q_)), r2_); }
+  BigInt to_big(const E& a) const {
+    E unit{};
+    unit[0] = 1;
+    return from_limbs(mul(a, unit));
+  }
+  E random(Rng& rng) const { return to_limbs(random_below(rng, from_limbs(q_))); }
+  // Σ c·x over a row: the positive and the negative terms are summed exactly in
+  // N + 1 limbs each (|c| < 2^24, x < 2^(64N), < 2^38 terms), subtracted, and the
+  // magnitude reduced by REDC(|sum|)·R² = |sum| mod q (valid while |sum| < q·R).
+  E row_dot(const std::uint32_t* cols, const std::int32_t* coefs, std::size_t n,
+            const std::vector<E>& x) const {
+    std::uint64_t pos[N + 1] = {}, neg_sum[N + 1] = {};
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int32_t c = coefs[k];
+      std::uint64_t* acc = c >= 0 ? pos : neg_sum;
+      const std::uint64_t m = c >= 0 ? static_cast<std::uint64_t>(c)
+                                     : static_cast<std::uint64_t>(-static_cast<std::int64_t>(c));
+      const E& v = x[cols[k]];
+      std::uint64_t carry = 0;
+      for (std::size_t j = 0; j < N; ++j) {
+        const uint128 t = static_cast<uint128>(m) * v[j] + acc[j] + carry;
+        acc[j] = static_cast<std::uint64_t>(t);
+        carry = static_cast<std::uint64_t>(t >> 64);
+      }
+      acc[N] += carry;
+    }
+    // magnitude = |pos − neg|, negative when neg > pos.
+    bool negative = false;
+    for (std::size_t j = N + 1; j-- > 0;) {
+      if (pos[j] != neg_sum[j]) {
+        negative = neg_sum[j] > pos[j];
+        break;
+      }
+    }
+    const std::uint64_t* big = negative ? neg_sum : pos;
+    const std::uint64_t* small = negative ? pos : neg_sum;
+    std::uint64_t t[2 * N + 1] = {};
+    std::uint64_t borrow = 0;
+    for (std::size_t j = 0; j <= N; ++j) {
+      const uint128 d = static_cast<uint128>(big[j]) - small[j] - borrow;
+      t[j] = static_cast<std::uint64_t>(d);
+      borrow = static_cast<std::uint64_t>(d >> 64) & 1;
+    }
+    const E magnitude = mul(redc(t), r2_);
+    return negative ? neg(magnitude) : magnitude;
+  }
+
+ private:
+  static E to_limbs(const BigInt& x) {
+    E r{};
+    BigInt rest = x;
+    for (std::size_t j = 0; j < N; ++j) {
+      r[j] = to_u64(NTL::trunc_ZZ(rest, 64));
+      rest >>= 64;
+    }
+    return r;
+  }
+  static BigInt from_limbs(const E& a) {
+    BigInt r(0);
+    for (std::size_t j = N; j-- > 0;) {
+      r <<= 64;
+      r += from_u64(a[j]);
+    }
+    return r;
+  }
+  static bool less(const E& a, const E& b) {
+    for (std::size_t j = N; j-- > 0;) {
+      if (a[j] != b[j]) return a[j] < b[j];
+    }
+    return false;
+  }
+  // a −= b; returns the borrow out.
+  static bool subtract_in_place(E& a, const E& b) {
+    std::uint64_t borrow = 0;
+    for (std::size_t j = 0; j < N; ++j) {
+      const uint128 d = static_cast<uint128>(a[j]) - b[j] - borrow;
+      a[j] = static_cast<std::uint64_t>(d);
+      borrow = static_cast<std::uint64_t>(d >> 64) & 1;
+    }
+    return borrow != 0;
+  }
+  static void add_in_place(E& a, const E& b) {
+    std::uint64_t carry = 0;
+    for (std::size_t j = 0; j < N; ++j) {
+      const uint128 s = static_cast<uint128>(a[j]) + b[j] + carry;
+      a[j] = static_cast<std::uint64_t>(s);
+      carry = static_cast<std::uint64_t>(s >> 64);
+    }
+  }
+  // T·R^{-1} mod q for T < q·R given in 2N + 1 limbs (the top one spare).
+  E redc(std::uint64_t (&t)[2 * N + 1]) const {
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::uint64_t m = t[i] * neg_inv_;
+      std::uint64_t carry = 0;
+      for (std::size_t j = 0; j < N; ++j) {
+        const uint128 v = static_cast<uint128>(m) * q_[j] + t[i + j] + carry;
+        t[i + j] = static_cast<std::uint64_t>(v);
+        carry = static_cast<std::uint64_t>(v >> 64);
+      }
+      for (std::size_t k = i + N; carry != 0 && k < 2 * N + 1; ++k) {
+        const uint128 v = static_cast<uint128>(t[k]) + carry;
+        t[k] = static_cast<std::uint64_t>(v);
+        carry = static_cast<std::uint64_t>(v >> 64);
+      }
+    }
+    E r;
+    for (std::size_t j = 0; j < N; ++j) r[j] = t[N + j];
+    if (t[2 * N] != 0 || !less(r, q_)) subtract_in_place(r, q_);
+    return r;
+  }
+
+  E q_;
+  std::uint64_t neg_inv_ = 0;
+  E r2_{};
+  E one_{};
 };
 
 class BigField {
@@ -759,6 +970,10 @@ std::vector<std::optional<BigInt>> solve_relations_mod(
     return solve_with(WordField(q), elim, columns, reference, q, seed, threads, stats, progress);
   if (NTL::NumBits(q) <= 127) {
     return solve_with(DoubleWordField(q), elim, columns, reference, q, seed, threads, stats,
+                      progress);
+  }
+  if (NTL::NumBits(q) <= 191) {
+    return solve_with(MultiWordField<3>(q), elim, columns, reference, q, seed, threads, stats,
                       progress);
   }
   return solve_with(BigField(q), elim, columns, reference, q, seed, threads, stats, progress);
