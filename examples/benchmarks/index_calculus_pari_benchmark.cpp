@@ -9,7 +9,11 @@
 // clock when we use two threads.
 //
 //   build/examples/bench_index_calculus_pari [--bits 64,80,96] [--primes 3]
-//        [--threads 1] [--further 10] [--no-pari]
+//        [--threads 1] [--further 10] [--no-pari] [--phases]
+//
+// --phases prints each phase of the precomputation (sieve, linear algebra, descent)
+// to stderr as it starts, with the elapsed wall and CPU time, and the sieve's
+// progress every 10 %: the figures to project a run that cannot finish.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,6 +24,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pqrl/dlp/dlog.hpp"
@@ -109,6 +114,7 @@ int main(int argc, char** argv) {
   std::vector<long> sizes{64, 80, 96};
   int primes = 3, threads = 1, further = 10;
   bool pari = true;
+  bool phases = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--bits" && i + 1 < argc)
@@ -121,10 +127,13 @@ int main(int argc, char** argv) {
       further = std::atoi(argv[++i]);
     else if (a == "--no-pari")
       pari = false;
+    else if (a == "--phases")
+      phases = true;
     else {
       std::fprintf(
           stderr,
-          "usage: %s [--bits 64,80,96] [--primes 3] [--threads 1] [--further 10] [--no-pari]\n",
+          "usage: %s [--bits 64,80,96] [--primes 3] [--threads 1] [--further 10] [--no-pari] "
+          "[--phases]\n",
           argv[0]);
       return 2;
     }
@@ -153,6 +162,21 @@ int main(int argc, char** argv) {
       pqrl::dlp::IndexCalculusOptions options;
       options.threads = threads;
       options.seed = static_cast<std::uint64_t>(k);
+      std::string last_phase;
+      double last_fraction = -1;
+      if (phases) {
+        options.progress = [&](std::string_view phase, double fraction) {
+          if (phase == last_phase && fraction < last_fraction + 0.1) return;
+          if (phase != last_phase) last_fraction = -1;
+          last_phase = std::string(phase);
+          last_fraction = fraction;
+          std::fprintf(
+              stderr, "  %ld bits, prime %d: %s %.0f %% at %.1f s wall, %.1f s CPU\n", bits, k,
+              last_phase.c_str(), 100 * fraction,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+              cpu_seconds() - cpu_started);
+        };
+      }
       const auto table = pqrl::dlp::IndexCalculusTable::build(group, g, options);
       pqrl::dlp::DlogOptions use;
       use.table = &table;
@@ -193,7 +217,14 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, ", PARI first CPU %.3f s (wall %.3f s), second CPU %.1f ms",
                      pari_first.back(), pari_first_wall.back(), pari_second.back());
       }
-      std::fprintf(stderr, "\n");
+      std::fprintf(stderr,
+                   "\n  (build %.1f s: factor base %llu, relations %llu, columns %llu after "
+                   "pruning, %llu after merging, %llu known logs)\n",
+                   table.cost().seconds, static_cast<unsigned long long>(table.cost().factor_base),
+                   static_cast<unsigned long long>(table.cost().relations),
+                   static_cast<unsigned long long>(table.cost().columns),
+                   static_cast<unsigned long long>(table.cost().reduced_columns),
+                   static_cast<unsigned long long>(table.cost().known_logs));
     }
     const std::string pari_wall =
         pari_first_wall.empty() ? "-" : fmt::format("{:.3f}", median(pari_first_wall));
