@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "pqrl/core/atomic_file.hpp"
 #include "pqrl/core/int128.hpp"
@@ -54,6 +56,19 @@ std::uint64_t units(double count, double rate) {
 
 constexpr std::uint32_t chunks_per_wave = 8;
 constexpr std::uint64_t max_descent_trials = std::uint64_t{1} << 26;
+constexpr std::uint64_t max_descent_lattices = std::uint64_t{1} << 16;
+// From this size of p on the descent sieves lattices (measured faster, dlp/README.md).
+constexpr long lattice_descent_bits = 40;
+
+__extension__ typedef __int128 sint128;
+
+sint128 to_s128(const BigInt& x) {
+  const BigInt m = NTL::abs(x);
+  const BigInt hi = m >> 64;
+  const uint128 u = (static_cast<uint128>(to_u64(hi)) << 64) | to_u64(m - (hi << 64));
+  const auto v = static_cast<sint128>(u);
+  return NTL::sign(x) < 0 ? -v : v;
+}
 constexpr char file_magic[] = "pqrl-index-calculus";
 constexpr int file_version = 1;
 
@@ -147,33 +162,55 @@ IndexCalculusParams default_index_calculus_params(long p_bits) {
 // The parts of the build and the descent that need the table's private state.
 struct IndexCalculusBuilder {
   // Splits v over the table's primes: appends (index, exponent·sign) to `out`.
-  // Trial division by the known primes up to `trial_bound` on words, then the
-  // cofactor must be a known prime or (rarely worth trying) two of them.
-  static bool split(const IndexCalculusTable& t, uint128 v128, int sign,
+  // Trial division by the known primes up to `trial_bound` (divisibility by one
+  // multiplication with the prime's inverse mod 2^64 or 2^128, and exact division
+  // by the same product), then the cofactor must be a known prime or (rarely
+  // worth trying) two of them.
+  static bool split(const IndexCalculusTable& t, uint128 v, int sign,
                     std::vector<std::pair<std::uint32_t, std::int32_t>>& out,
                     std::uint64_t trial_bound) {
+    if (v == 0) return false;
     std::uint32_t i = 0;
-    auto divide = [&]<class W>(W& v) {
-      for (; i < t.primes_.size() && t.primes_[i] <= trial_bound; ++i) {
-        const std::uint64_t l = t.primes_[i];
-        if (v < l) break;
-        if (v % l != 0) continue;
+    const std::uint32_t trial_end = static_cast<std::uint32_t>(
+        std::upper_bound(t.primes_.begin(), t.primes_.begin() + t.divisors_.size(), trial_bound) -
+        t.primes_.begin());
+    if (!t.primes_.empty() && t.primes_[0] == 2) {
+      if ((v & 1) == 0) {
+        const auto lo = static_cast<std::uint64_t>(v);
+        const int e = lo != 0 ? __builtin_ctzll(lo)
+                              : 64 + __builtin_ctzll(static_cast<std::uint64_t>(v >> 64));
+        v >>= e;
+        out.emplace_back(0, sign * e);
+      }
+      i = 1;
+    }
+    for (; i < trial_end && (v >> 64) != 0; ++i) {
+      const IndexCalculusTable::Divisor& d = t.divisors_[i];
+      uint128 q = v * d.inv128;
+      if (q > d.limit128) continue;
+      std::int32_t e = 0;
+      do {
+        v = q;
+        ++e;
+        q = v * d.inv128;
+      } while (q <= d.limit128);
+      out.emplace_back(i, sign * e);
+    }
+    if ((v >> 64) == 0) {
+      std::uint64_t w = static_cast<std::uint64_t>(v);
+      for (; i < trial_end; ++i) {
+        if (w < t.primes_[i]) break;
+        const IndexCalculusTable::Divisor& d = t.divisors_[i];
+        std::uint64_t q = w * d.inv64;
+        if (q > d.limit64) continue;
         std::int32_t e = 0;
         do {
-          v /= l;
+          w = q;
           ++e;
-        } while (v % l == 0);
+          q = w * d.inv64;
+        } while (q <= d.limit64);
         out.emplace_back(i, sign * e);
-        if constexpr (sizeof(v) > 8) {
-          if (v >> 64 == 0) return;  // fits a word now: continue on the fast path
-        }
       }
-    };
-    if (v128 >> 64 != 0) divide(v128);
-    uint128 v = v128;
-    if (v >> 64 == 0) {
-      std::uint64_t w = static_cast<std::uint64_t>(v);
-      divide(w);
       v = w;
     }
     if (v == 1) return true;
@@ -239,6 +276,17 @@ struct IndexCalculusBuilder {
     const std::uint64_t trial_bound = std::min<std::uint64_t>(t.params_.smoothness_bound, 4096);
     std::vector<std::pair<std::uint32_t, std::int32_t>> s;
     BigInt r0, r1, t0, t1, quotient, tmp;
+    if (NTL::NumBits(p) >= lattice_descent_bits) {
+      for (std::uint64_t lattice = 0; lattice < max_descent_lattices; ++lattice) {
+        const auto found = sieve_lattice(t, z, meter);
+        if (found && !found->empty()) return {r, sum_logs(t, *found)};
+        z = NTL::MulMod(z, base % p, p);
+        r += 1;
+      }
+      throw std::runtime_error(
+          fmt::format("index calculus: no smooth form of x = {} found in {} lattices (p = {})",
+                      to_string(x), max_descent_lattices, to_string(p)));
+    }
     for (std::uint64_t trial = 0; trial < max_descent_trials; ++trial) {
       if (meter) meter->spend(units(1, rate.trial));
       // Half extended Euclid on (p, z): r1 ≡ t1·z (mod p) with r1 < √p, |t1| ≲ √p.
@@ -267,6 +315,150 @@ struct IndexCalculusBuilder {
                     to_string(x), max_descent_trials, to_string(p)));
   }
 
+  // The descent by a lattice sieve (p of lattice_descent_bits or more). For
+  // z = x·g^r the pairs (a, b) with a ≡ b·z (mod p) form a lattice of determinant
+  // p; its Gauss-reduced basis (u1, v1), (u2, v2) has entries near √p, and
+  // (a, b) = i·(u1, v1) + j·(u2, v2) for small (i, j) are all candidates at once,
+  // each a little above √p. Both sides are sieved over the known primes ≥ 5 of
+  // the factor base, a row j at a time (i·u1 + j·u2 ≡ 0 mod ℓ is one residue
+  // class of i per row, moving by a fixed step from row to row), and only the
+  // cells where both log sums come within the large-prime bound of the size are
+  // trial-divided. One lattice replaces ~10^5 candidates of the walk at the cost
+  // of ~10^3 of them. Returns nullopt when the lattice is too skewed to sieve.
+  static std::optional<std::vector<std::pair<std::uint32_t, std::int32_t>>> sieve_lattice(
+      const IndexCalculusTable& t, const BigInt& z, WorkMeter* meter) {
+    const BigInt& p = t.p_;
+    const Rates& rate = rates_for(p);
+    // Half extended Euclid on (p, z): consecutive (r, t) with r ≡ t·z straddling √p.
+    const BigInt root = NTL::SqrRoot(p);
+    BigInt r0 = p, r1 = z, t0(0), t1(1), quotient, tmp;
+    while (r1 > root) {
+      NTL::DivRem(quotient, tmp, r0, r1);
+      r0 = r1;
+      r1 = tmp;
+      tmp = t0 - quotient * t1;
+      t0 = t1;
+      t1 = tmp;
+    }
+    // Lagrange–Gauss reduction of (r1, t1), (r0, t0).
+    BigInt a1 = r1, b1 = t1, a2 = r0, b2 = t0, n1, n2, dot, mu;
+    for (int step = 0; step < 64; ++step) {
+      n1 = a1 * a1 + b1 * b1;
+      n2 = a2 * a2 + b2 * b2;
+      if (n1 > n2) {
+        std::swap(a1, a2);
+        std::swap(b1, b2);
+        std::swap(n1, n2);
+      }
+      if (NTL::IsZero(n1)) return std::nullopt;
+      dot = a1 * a2 + b1 * b2;
+      // μ = round(dot / n1).
+      mu = 2 * dot + n1;
+      NTL::div(mu, mu, 2 * n1);
+      if (NTL::IsZero(mu)) break;
+      a2 -= mu * a1;
+      b2 -= mu * b1;
+    }
+    const long half_bits = (NTL::NumBits(p) + 1) / 2;
+    long widest = 0;
+    for (const BigInt* v : {&a1, &b1, &a2, &b2}) widest = std::max(widest, NTL::NumBits(*v));
+    if (widest > half_bits + 8 || widest + 10 > 126) return std::nullopt;
+    const sint128 u1 = to_s128(a1), v1 = to_s128(b1), u2 = to_s128(a2), v2 = to_s128(b2);
+
+    // Sieve primes: the known factor-base primes from 5 on, with their roots.
+    constexpr std::int32_t half_width = 256;        // i in [−256, 256)
+    constexpr std::int32_t width = 2 * half_width;  //
+    constexpr std::int32_t rows = 256;              // j in [1, 256]
+    const std::uint32_t n = static_cast<std::uint32_t>(t.divisors_.size());
+    std::vector<std::uint32_t> prime(n), step_a(n), step_b(n), next_a(n), next_b(n);
+    std::vector<std::uint8_t> logp(n);
+    std::uint32_t used = 0;
+    auto residue = [](sint128 v, std::uint64_t l) {
+      const sint128 m = v % static_cast<sint128>(l);
+      return static_cast<std::uint64_t>(m < 0 ? m + static_cast<sint128>(l) : m);
+    };
+    auto inverse = [](std::uint64_t v, std::uint64_t l) {  // v⁻¹ mod l, v ≠ 0
+      std::int64_t r0 = static_cast<std::int64_t>(l), r1 = static_cast<std::int64_t>(v);
+      std::int64_t s0 = 0, s1 = 1;
+      while (r1 != 0) {
+        const std::int64_t qq = r0 / r1;
+        std::tie(r0, r1) = std::make_pair(r1, r0 - qq * r1);
+        std::tie(s0, s1) = std::make_pair(s1, s0 - qq * s1);
+      }
+      return static_cast<std::uint64_t>(s0 < 0 ? s0 + static_cast<std::int64_t>(l) : s0);
+    };
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint64_t l = t.primes_[k];
+      if (l < 5) continue;
+      const std::uint64_t cu1 = residue(u1, l), cv1 = residue(v1, l);
+      if (cu1 == 0 || cv1 == 0) continue;  // a whole row class instead: rare, skipped
+      // i ≡ −j·u2/u1 (mod ℓ): the step from row to row, and row 1's cell.
+      const std::uint64_t sa = (l - residue(u2, l) * inverse(cu1, l) % l) % l;
+      const std::uint64_t sb = (l - residue(v2, l) * inverse(cv1, l) % l) % l;
+      prime[used] = static_cast<std::uint32_t>(l);
+      step_a[used] = static_cast<std::uint32_t>(sa);
+      step_b[used] = static_cast<std::uint32_t>(sb);
+      next_a[used] = static_cast<std::uint32_t>((sa + half_width) % l);
+      next_b[used] = static_cast<std::uint32_t>((sb + half_width) % l);
+      logp[used] = static_cast<std::uint8_t>(std::lround(std::log2(static_cast<double>(l))));
+      ++used;
+    }
+    if (meter) {
+      meter->spend(units(1, rate.trial) + units(2.0 * used * rows, rate.root) +
+                   units(2.0 * width * rows, rate.cell));
+    }
+    // A side passes when its log sum reaches log2|value| − slack: the cofactor left
+    // may be one known prime, plus rounding and the unsieved 2, 3 and prime powers.
+    const double slack = std::log2(static_cast<double>(t.max_prime_)) + 5.0;
+    std::vector<std::uint8_t> la(width), lb(width);
+    constexpr std::int32_t block = 32;
+    std::uint8_t need_a[width / block], need_b[width / block];
+    const double du1 = static_cast<double>(u1), du2 = static_cast<double>(u2);
+    const double dv1 = static_cast<double>(v1), dv2 = static_cast<double>(v2);
+    std::vector<std::pair<std::uint32_t, std::int32_t>> s;
+    for (std::int32_t j = 1; j <= rows; ++j) {
+      std::fill(la.begin(), la.end(), 0);
+      std::fill(lb.begin(), lb.end(), 0);
+      for (std::uint32_t k = 0; k < used; ++k) {
+        const std::uint32_t l = prime[k];
+        const std::uint8_t lg = logp[k];
+        std::uint32_t i = next_a[k];
+        for (; i < static_cast<std::uint32_t>(width); i += l) la[i] += lg;
+        i = next_b[k];
+        for (; i < static_cast<std::uint32_t>(width); i += l) lb[i] += lg;
+        next_a[k] = next_a[k] + step_a[k] >= l ? next_a[k] + step_a[k] - l : next_a[k] + step_a[k];
+        next_b[k] = next_b[k] + step_b[k] >= l ? next_b[k] + step_b[k] - l : next_b[k] + step_b[k];
+      }
+      // Thresholds per block of cells: the value is linear in i, so its largest
+      // size over a block is at an end.
+      auto need = [&](double c1, double c2, std::int32_t lo) {
+        const double x0 = std::abs((lo - half_width) * c1 + j * c2);
+        const double x1 = std::abs((lo + block - 1 - half_width) * c1 + j * c2);
+        const double bits = std::log2(std::max({x0, x1, 2.0})) - slack;
+        return static_cast<std::uint8_t>(std::clamp(bits, 0.0, 255.0));
+      };
+      for (std::int32_t b = 0; b < width / block; ++b) {
+        need_a[b] = need(du1, du2, b * block);
+        need_b[b] = need(dv1, dv2, b * block);
+      }
+      for (std::int32_t i = 0; i < width; ++i) {
+        if (la[i] < need_a[i / block] || lb[i] < need_b[i / block]) continue;
+        const sint128 ii = i - half_width;
+        const sint128 a = ii * u1 + j * u2;
+        const sint128 b = ii * v1 + j * v2;
+        if (a == 0 || b == 0) continue;
+        if (meter) meter->spend(units(1, rate.survivor));
+        s.clear();
+        const std::uint64_t bound = t.params_.smoothness_bound;
+        if (split(t, static_cast<uint128>(a < 0 ? -a : a), 1, s, bound) &&
+            split(t, static_cast<uint128>(b < 0 ? -b : b), -1, s, bound)) {
+          return s;
+        }
+      }
+    }
+    return std::vector<std::pair<std::uint32_t, std::int32_t>>{};
+  }
+
   static IndexCalculusTable build(const Group& group, const BigInt& g,
                                   const IndexCalculusOptions& options, WorkMeter* meter);
 };
@@ -276,6 +468,22 @@ void IndexCalculusTable::index_primes() {
   index_of_.reserve(primes_.size() * 2);
   for (std::uint32_t i = 0; i < primes_.size(); ++i) index_of_.emplace(primes_[i], i);
   max_prime_ = primes_.empty() ? 1 : primes_.back();
+  divisors_.clear();
+  for (const std::uint64_t prime : primes_) {
+    if (prime > params_.smoothness_bound) break;
+    Divisor d;
+    if (prime % 2 == 1) {
+      std::uint64_t inv = prime;  // 3 bits; each Newton step doubles them
+      for (int k = 0; k < 5; ++k) inv *= 2 - prime * inv;
+      uint128 inv2 = inv;
+      inv2 *= 2 - prime * inv2;  // 128 bits
+      d.inv64 = inv;
+      d.limit64 = ~std::uint64_t{0} / prime;
+      d.inv128 = inv2;
+      d.limit128 = ~uint128{0} / prime;
+    }
+    divisors_.push_back(d);
+  }
 }
 
 IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt& g,

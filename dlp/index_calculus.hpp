@@ -30,6 +30,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "pqrl/core/int128.hpp"
 #include "pqrl/dlp/bigint.hpp"
 #include "pqrl/dlp/group.hpp"
 #include "pqrl/dlp/work.hpp"
@@ -141,6 +142,16 @@ class IndexCalculusTable {
   std::vector<std::vector<BigInt>> logs_;  // logs_[part][index of prime]
   std::unordered_map<std::uint64_t, std::uint32_t> index_of_;
   std::uint64_t max_prime_ = 0;
+  // For the known odd primes up to the smoothness bound (same indices as primes_):
+  // the inverse mod 2^64 and 2^128 and ⌊(2^k − 1)/ℓ⌋, so ℓ | v iff v·inverse ≤
+  // that limit, and then v/ℓ = v·inverse (the descent's trial division).
+  struct Divisor {
+    std::uint64_t inv64 = 0;
+    std::uint64_t limit64 = 0;
+    uint128 inv128 = 0;
+    uint128 limit128 = 0;
+  };
+  std::vector<Divisor> divisors_;
 
   void index_primes();
   friend struct IndexCalculusBuilder;

@@ -9,8 +9,11 @@
 // clock when we use two threads.
 //
 //   build/examples/bench_index_calculus_pari [--bits 64,80,96] [--primes 3]
-//        [--threads 1] [--further 10] [--no-pari] [--phases]
+//        [--threads 1] [--further 10] [--no-pari] [--phases] [--cache DIR]
 //
+// --cache DIR saves each precomputation to DIR and loads it on the next run with the
+// same arguments (then the first-log columns time the load, not a build): for
+// timing further logs again without rebuilding.
 // --phases prints each phase of the precomputation (sieve, linear algebra, descent)
 // to stderr as it starts, with the elapsed wall and CPU time, and the sieve's
 // progress every 10 %: the figures to project a run that cannot finish.
@@ -21,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -115,6 +119,7 @@ int main(int argc, char** argv) {
   int primes = 3, threads = 1, further = 10;
   bool pari = true;
   bool phases = false;
+  std::string cache;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--bits" && i + 1 < argc)
@@ -129,22 +134,25 @@ int main(int argc, char** argv) {
       pari = false;
     else if (a == "--phases")
       phases = true;
+    else if (a == "--cache" && i + 1 < argc)
+      cache = argv[++i];
     else {
       std::fprintf(
           stderr,
           "usage: %s [--bits 64,80,96] [--primes 3] [--threads 1] [--further 10] [--no-pari] "
-          "[--phases]\n",
+          "[--phases] [--cache DIR]\n",
           argv[0]);
       return 2;
     }
   }
   std::printf(
       "| bits | primes | threads | ours: first log wall (s) | ours: first log CPU (s) | ours: "
-      "further log (ms) | ours: peak MB | ours: work (group ops) | PARI: first log wall (s) | "
+      "further log wall (ms) | ours: further log CPU (ms) | ours: peak MB | ours: work (group ops) "
+      "| PARI: first log wall (s) | "
       "PARI: first log CPU (s) | PARI: second log CPU (ms) | answers equal |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const long bits : sizes) {
-    std::vector<double> first, first_cpu, next, memory, work, pari_first, pari_first_wall,
+    std::vector<double> first, first_cpu, next, next_cpu, memory, work, pari_first, pari_first_wall,
         pari_second;
     int equal = 0, compared = 0;
     for (int k = 0; k < primes; ++k) {
@@ -177,7 +185,17 @@ int main(int argc, char** argv) {
               cpu_seconds() - cpu_started);
         };
       }
-      const auto table = pqrl::dlp::IndexCalculusTable::build(group, g, options);
+      const std::filesystem::path cached =
+          cache.empty() ? std::filesystem::path()
+                        : std::filesystem::path(cache) / fmt::format("ic_{}_{}.table", bits, k);
+      const bool from_cache = !cached.empty() && std::filesystem::exists(cached);
+      const auto table = from_cache ? pqrl::dlp::IndexCalculusTable::load(cached, group, g)
+                                    : pqrl::dlp::IndexCalculusTable::build(group, g, options);
+      if (!cached.empty() && !from_cache) {
+        std::filesystem::create_directories(cache);
+        table.save(cached);
+      }
+      if (from_cache) std::fprintf(stderr, "  (table loaded from %s)\n", cached.c_str());
       pqrl::dlp::DlogOptions use;
       use.table = &table;
       const auto r1 = pqrl::dlp::solve_dlog(group, g, x1, use);
@@ -187,18 +205,21 @@ int main(int argc, char** argv) {
       memory.push_back(peak_memory_mb());
       work.push_back(static_cast<double>(table.cost().work + r1.work));
       // Further logs with the same precomputation.
-      std::vector<double> each;
+      std::vector<double> each, each_cpu;
       BigInt y2;
       for (int i = 0; i < std::max(1, further); ++i) {
         const BigInt x = i == 0 ? x2 : pqrl::dlp::random_below(rng, group.p() - 1) + 1;
         use.seed = static_cast<std::uint64_t>(i);
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_seconds();
         const auto r = pqrl::dlp::solve_dlog(group, g, x, use);
         each.push_back(
             1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        each_cpu.push_back(1e3 * (cpu_seconds() - c0));
         if (i == 0) y2 = *r.y;
       }
       next.push_back(median(each));
+      next_cpu.push_back(median(each_cpu));
       if (pari) {
         const PariResult pr = pari_znlog(group.p(), g, x1, x2);
         if (pr.ok) {
@@ -210,9 +231,10 @@ int main(int argc, char** argv) {
                    (pr.second_log == pqrl::dlp::to_string(y2));
         }
       }
-      std::fprintf(stderr,
-                   "%ld bits, prime %d: first %.3f s (CPU %.3f s), further %.2f ms, %.0f MB", bits,
-                   k, first.back(), first_cpu.back(), next.back(), memory.back());
+      std::fprintf(
+          stderr,
+          "%ld bits, prime %d: first %.3f s (CPU %.3f s), further %.2f ms (CPU %.2f ms), %.0f MB",
+          bits, k, first.back(), first_cpu.back(), next.back(), next_cpu.back(), memory.back());
       if (pari_first.size() == first.size()) {
         std::fprintf(stderr, ", PARI first CPU %.3f s (wall %.3f s), second CPU %.1f ms",
                      pari_first.back(), pari_first_wall.back(), pari_second.back());
@@ -233,10 +255,10 @@ int main(int argc, char** argv) {
     const std::string pari_next =
         pari_second.empty() ? "-" : fmt::format("{:.1f}", median(pari_second));
     const std::string agree = compared == 0 ? "-" : fmt::format("{}/{}", equal, compared);
-    std::printf("| %ld | %d | %d | %.3f | %.3f | %.2f | %.0f | %.3g | %s | %s | %s | %s |\n", bits,
-                primes, threads, median(first), median(first_cpu), median(next), median(memory),
-                median(work), pari_wall.c_str(), pari_cpu.c_str(), pari_next.c_str(),
-                agree.c_str());
+    std::printf("| %ld | %d | %d | %.3f | %.3f | %.2f | %.2f | %.0f | %.3g | %s | %s | %s | %s |\n",
+                bits, primes, threads, median(first), median(first_cpu), median(next),
+                median(next_cpu), median(memory), median(work), pari_wall.c_str(), pari_cpu.c_str(),
+                pari_next.c_str(), agree.c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -1,5 +1,6 @@
 // Index calculus against PARI/GP's znlog (Debian's pari-gp, installed by
-// scripts/setup.sh): random safe primes of 40–64 bits, many targets each. PARI is
+// scripts/setup.sh): random safe primes of 40–64 bits, many targets each, and a few targets on an
+// 80-bit prime (the lattice-sieve descent at a size the other tests do not reach). PARI is
 // an independent implementation, so agreement on every target is strong evidence.
 // Skipped, with a message, where gp is not installed.
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -46,11 +48,13 @@ std::vector<std::string> run_gp(const std::string& script) {
   return lines;
 }
 
-TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To64Bits) {
-  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
-  pqrl::Rng rng(2015);
-  for (const long bits : {40L, 48L, 56L, 64L}) {
-    for (int prime = 0; prime < 2; ++prime) {
+// Our logs with a fresh table for `primes` random safe primes of each size against
+// znlog on `targets` uniform targets each.
+void expect_znlog_agreement(std::uint64_t seed, std::initializer_list<long> sizes, int primes,
+                            int targets) {
+  pqrl::Rng rng(seed);
+  for (const long bits : sizes) {
+    for (int prime = 0; prime < primes; ++prime) {
       const auto safe = pqrl::dlp::random_safe_prime(bits, rng);
       const pqrl::dlp::Group group(safe.p, safe.p_minus_1);
       const BigInt g = group.random_generator(rng);
@@ -63,7 +67,6 @@ TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To64Bits) {
       std::ostringstream script;
       script << "p = " << group.p() << "; g = Mod(" << g << ", p);\n";
       std::vector<BigInt> ours;
-      constexpr int targets = 25;
       for (int i = 0; i < targets; ++i) {
         // Uniform targets, not planted logs: the truth comes from PARI alone.
         const BigInt x = pqrl::dlp::random_below(rng, group.p() - 1) + 1;
@@ -81,6 +84,30 @@ TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To64Bits) {
       }
     }
   }
+}
+
+// Split in several tests (PARI spends ~5 s CPU on the 25 logs of one 64-bit prime)
+// so each stays short on a loaded machine.
+TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To56Bits) {
+  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
+  expect_znlog_agreement(2015, {40L, 48L, 56L}, 2, 25);
+}
+
+TEST(IndexCalculusPari, MatchesZnlogOnARandomSafePrimeOf64Bits) {
+  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
+  expect_znlog_agreement(2064, {64L}, 1, 25);
+}
+
+TEST(IndexCalculusPari, MatchesZnlogOnASecondRandomSafePrimeOf64Bits) {
+  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
+  expect_znlog_agreement(2065, {64L}, 1, 25);
+}
+
+// The lattice-sieve descent well above the sizes of the build tests: PARI needs
+// ~1 s CPU per 80-bit znlog, so a few targets.
+TEST(IndexCalculusPari, MatchesZnlogOnA80BitSafePrime) {
+  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
+  expect_znlog_agreement(2080, {80L}, 1, 3);
 }
 
 }  // namespace

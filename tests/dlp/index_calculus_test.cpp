@@ -103,6 +103,32 @@ TEST(IndexCalculus, AgreesWithPlantedLogsAndRhoUpTo48Bits) {
   }
 }
 
+// The descent by lattice sieve on primes of 64–96 bits (one build each, ~1.5 s CPU
+// in all), many planted targets: each log exact, and a further log far cheaper
+// than the build (the point of the reusable table).
+TEST(IndexCalculus, LatticeDescentAgreesWithPlantedLogsUpTo96Bits) {
+  pqrl::Rng rng(96);
+  for (const long bits : {64L, 80L, 96L}) {
+    const auto safe = pqrl::dlp::random_safe_prime(bits, rng);
+    const Group group(safe.p, safe.p_minus_1);
+    const BigInt g = group.random_generator(rng);
+    IndexCalculusOptions options;
+    options.seed = static_cast<std::uint64_t>(bits);
+    const IndexCalculusTable table = IndexCalculusTable::build(group, g, options);
+    DlogOptions with_table;
+    with_table.table = &table;
+    for (int i = 0; i < 30; ++i) {
+      const BigInt y = pqrl::dlp::random_below(rng, group.order());
+      const BigInt x = group.pow(g, y);
+      with_table.seed = static_cast<std::uint64_t>(i);
+      const auto result = pqrl::dlp::solve_dlog(group, g, x, with_table);
+      ASSERT_TRUE(result.y.has_value());
+      EXPECT_EQ(*result.y, y) << "p = " << group.p() << ", x = " << x;
+      EXPECT_LT(result.work, table.cost().work / 20) << "p = " << group.p();
+    }
+  }
+}
+
 TEST(IndexCalculus, SameLogsAndWorkForAnyThreadCount) {
   pqrl::Rng rng(7);
   const auto safe = pqrl::dlp::random_safe_prime(56, rng);
