@@ -366,9 +366,11 @@ struct IndexCalculusBuilder {
     const sint128 u1 = to_s128(a1), v1 = to_s128(b1), u2 = to_s128(a2), v2 = to_s128(b2);
 
     // Sieve primes: the known factor-base primes from 5 on, with their roots.
+    // 512 × 128 cells: measured at 128 bits (CPU per further log) against
+    // 512 × 256 (1.5× slower), 512 × 64 (2×) and 256 × 128 (1.5×).
     constexpr std::int32_t half_width = 256;        // i in [−256, 256)
     constexpr std::int32_t width = 2 * half_width;  //
-    constexpr std::int32_t rows = 256;              // j in [1, 256]
+    constexpr std::int32_t rows = 128;              // j in [1, 128]
     const std::uint32_t n = static_cast<std::uint32_t>(t.divisors_.size());
     std::vector<std::uint32_t> prime(n), step_a(n), step_b(n), next_a(n), next_b(n);
     std::vector<std::uint8_t> logp(n);
@@ -410,25 +412,80 @@ struct IndexCalculusBuilder {
     // A side passes when its log sum reaches log2|value| − slack: the cofactor left
     // may be one known prime, plus rounding and the unsieved 2, 3 and prime powers.
     const double slack = std::log2(static_cast<double>(t.max_prime_)) + 5.0;
-    std::vector<std::uint8_t> la(width), lb(width);
+    // The whole region at once, one prime at a time over all rows (64 KB a side):
+    // most primes exceed the row width and hit a row at most once, so a tight loop
+    // per prime beats revisiting every prime in every row.
+    std::vector<std::uint8_t> region_a(static_cast<std::size_t>(width) * rows, 0);
+    std::vector<std::uint8_t> region_b(region_a.size(), 0);
+    auto sieve_side = [&](std::uint8_t* region, std::uint32_t l, std::uint8_t lg, std::uint32_t pos,
+                          std::uint32_t step) {
+      std::uint8_t* row = region;
+      if (l < static_cast<std::uint32_t>(width)) {
+        for (std::int32_t j = 0; j < rows; ++j, row += width) {
+          for (std::uint32_t i = pos; i < static_cast<std::uint32_t>(width); i += l) row[i] += lg;
+          pos += step;
+          if (pos >= l) pos -= l;
+        }
+      } else if (step == 0) {  // i ≡ 0: the middle cell of every row
+        for (std::int32_t j = 0; j < rows; ++j, row += width) row[half_width] += lg;
+      } else {
+        // ℓ ≥ width: the hits form the lattice {(i, j): i ≡ step·j (mod ℓ)} met by a
+        // strip; walk from hit to hit (Franke–Kleinjung, "Continued fractions and
+        // lattice sieving", 2005) with the basis (α, β), (γ, δ), β, δ > 0,
+        // −W < α ≤ 0 ≤ γ < W, γ − α ≥ W: the next hit after x is x + α if that
+        // stays ≥ 0, else x + γ if that stays < W, else x + α + γ. Starts from the
+        // hit (i, j) = (0, 0) just outside the region.
+        std::int64_t al = -static_cast<std::int64_t>(l), be = 0, ga = step, de = 1;
+        const std::int64_t w = width;
+        for (;;) {
+          if (ga < w) {
+            const std::int64_t k = (-w - al) / ga + 1;
+            al += k * ga;
+            be += k * de;
+            break;
+          }
+          std::int64_t k = -al / ga;
+          al += k * ga;
+          be += k * de;
+          if (-al < w) {
+            k = (ga - w) / -al + 1;
+            ga += k * al;
+            de += k * be;
+            break;
+          }
+          k = ga / -al;
+          ga += k * al;
+          de += k * be;
+        }
+        std::int64_t x = half_width, j = 0;
+        for (;;) {
+          if (x >= -al) {
+            x += al;
+            j += be;
+          } else if (x + ga < w) {
+            x += ga;
+            j += de;
+          } else {
+            x += al + ga;
+            j += be + de;
+          }
+          if (j > rows) break;
+          region[static_cast<std::size_t>(j - 1) * width + static_cast<std::size_t>(x)] += lg;
+        }
+      }
+    };
+    for (std::uint32_t k = 0; k < used; ++k) {
+      sieve_side(region_a.data(), prime[k], logp[k], next_a[k], step_a[k]);
+      sieve_side(region_b.data(), prime[k], logp[k], next_b[k], step_b[k]);
+    }
     constexpr std::int32_t block = 32;
     std::uint8_t need_a[width / block], need_b[width / block];
     const double du1 = static_cast<double>(u1), du2 = static_cast<double>(u2);
     const double dv1 = static_cast<double>(v1), dv2 = static_cast<double>(v2);
     std::vector<std::pair<std::uint32_t, std::int32_t>> s;
     for (std::int32_t j = 1; j <= rows; ++j) {
-      std::fill(la.begin(), la.end(), 0);
-      std::fill(lb.begin(), lb.end(), 0);
-      for (std::uint32_t k = 0; k < used; ++k) {
-        const std::uint32_t l = prime[k];
-        const std::uint8_t lg = logp[k];
-        std::uint32_t i = next_a[k];
-        for (; i < static_cast<std::uint32_t>(width); i += l) la[i] += lg;
-        i = next_b[k];
-        for (; i < static_cast<std::uint32_t>(width); i += l) lb[i] += lg;
-        next_a[k] = next_a[k] + step_a[k] >= l ? next_a[k] + step_a[k] - l : next_a[k] + step_a[k];
-        next_b[k] = next_b[k] + step_b[k] >= l ? next_b[k] + step_b[k] - l : next_b[k] + step_b[k];
-      }
+      const std::uint8_t* la = region_a.data() + static_cast<std::size_t>(j - 1) * width;
+      const std::uint8_t* lb = region_b.data() + static_cast<std::size_t>(j - 1) * width;
       // Thresholds per block of cells: the value is linear in i, so its largest
       // size over a block is at an end.
       auto need = [&](double c1, double c2, std::int32_t lo) {
