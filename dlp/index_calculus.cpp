@@ -39,14 +39,18 @@ using detail::WorkMeter;
 // the time of one multiplication mod p, for p < 2^64 (Montgomery words) and above
 // (NTL integers). Rounded up; what matters is that the unit means similar time.
 struct Rates {
-  double cell;      // a sieve cell (one pass: initialise, add, scan)
-  double root;      // one factor-base root of one line
-  double survivor;  // trial division of one sieve survivor
-  double field_op;  // one operation mod q in the linear algebra
-  double trial;     // one descent candidate (half Euclid + trial division)
+  double cell;           // a sieve cell (one pass: initialise, add, scan)
+  double root;           // one factor-base root of one line
+  double survivor;       // trial division of one sieve survivor
+  double field_op;       // one operation mod q in the linear algebra
+  double trial;          // one descent candidate (half Euclid + trial division), or one
+                         // lattice of the lattice descent (Euclid + Gauss reduction)
+  double lattice_cell;   // one cell of one side of a descent lattice
+  double lattice_prime;  // one sieved prime on one side of a descent lattice (roots,
+                         // the Franke–Kleinjung basis and its hits)
 };
-constexpr Rates word_rates{2.0, 16.0, 1600.0, 8.0, 1200.0};
-constexpr Rates big_rates{0.05, 0.2, 20.0, 0.1, 50.0};
+constexpr Rates word_rates{2.0, 16.0, 1600.0, 8.0, 1200.0, 0.8, 60.0};
+constexpr Rates big_rates{0.05, 0.2, 20.0, 0.1, 50.0, 0.025, 1.7};
 
 const Rates& rates_for(const BigInt& p) { return NTL::NumBits(p) <= 64 ? word_rates : big_rates; }
 
@@ -406,8 +410,8 @@ struct IndexCalculusBuilder {
       ++used;
     }
     if (meter) {
-      meter->spend(units(1, rate.trial) + units(2.0 * used * rows, rate.root) +
-                   units(2.0 * width * rows, rate.cell));
+      meter->spend(units(1, rate.trial) + units(2.0 * used, rate.lattice_prime) +
+                   units(2.0 * width * rows, rate.lattice_cell));
     }
     // A side passes when its log sum reaches log2|value| − slack: the cofactor left
     // may be one known prime, plus rounding and the unsieved 2, 3 and prime powers.

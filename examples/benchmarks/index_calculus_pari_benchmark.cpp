@@ -152,8 +152,8 @@ int main(int argc, char** argv) {
       "PARI: first log CPU (s) | PARI: second log CPU (ms) | answers equal |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const long bits : sizes) {
-    std::vector<double> first, first_cpu, next, next_cpu, memory, work, pari_first, pari_first_wall,
-        pari_second;
+    std::vector<double> first, first_cpu, next, next_cpu, next_work, memory, work, pari_first,
+        pari_first_wall, pari_second;
     int equal = 0, compared = 0;
     for (int k = 0; k < primes; ++k) {
       pqrl::Rng rng(
@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
       memory.push_back(peak_memory_mb());
       work.push_back(static_cast<double>(table.cost().work + r1.work));
       // Further logs with the same precomputation.
-      std::vector<double> each, each_cpu;
+      std::vector<double> each, each_cpu, each_work;
       BigInt y2;
       for (int i = 0; i < std::max(1, further); ++i) {
         const BigInt x = i == 0 ? x2 : pqrl::dlp::random_below(rng, group.p() - 1) + 1;
@@ -216,10 +216,12 @@ int main(int argc, char** argv) {
         each.push_back(
             1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         each_cpu.push_back(1e3 * (cpu_seconds() - c0));
+        each_work.push_back(static_cast<double>(r.work));
         if (i == 0) y2 = *r.y;
       }
       next.push_back(median(each));
       next_cpu.push_back(median(each_cpu));
+      next_work.push_back(median(each_work));
       if (pari) {
         const PariResult pr = pari_znlog(group.p(), g, x1, x2);
         if (pr.ok) {
@@ -240,9 +242,11 @@ int main(int argc, char** argv) {
                      pari_first.back(), pari_first_wall.back(), pari_second.back());
       }
       std::fprintf(stderr,
-                   "\n  (build %.1f s: factor base %llu, relations %llu, columns %llu after "
+                   "\n  (further log work %.3g; build %.1f s: factor base %llu, relations %llu, "
+                   "columns %llu after "
                    "pruning, %llu after merging, %llu known logs)\n",
-                   table.cost().seconds, static_cast<unsigned long long>(table.cost().factor_base),
+                   next_work.back(), table.cost().seconds,
+                   static_cast<unsigned long long>(table.cost().factor_base),
                    static_cast<unsigned long long>(table.cost().relations),
                    static_cast<unsigned long long>(table.cost().columns),
                    static_cast<unsigned long long>(table.cost().reduced_columns),
