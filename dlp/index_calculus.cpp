@@ -565,6 +565,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   IndexCalculusTable t;
   t.p_ = p;
   t.g_ = g;
+  const std::uint64_t work_at_start = meter ? meter->used() : 0;
   for (const PrimePower& pp : group.element_order_factorization(g)) {
     if (pp.exponent == 1 && NTL::NumBits(pp.prime) >= options.min_part_bits && pp.prime > 2) {
       t.parts_.push_back(pp.prime);
@@ -653,6 +654,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
       found[k] = sieve.sieve_chunk(first + static_cast<std::uint32_t>(k), work[k]);
     });
     // Charged and merged in chunk order: identical for any number of threads.
+    const std::uint64_t before = meter ? meter->used() : 0;
     for (std::uint32_t k = 0; k < count; ++k) {
       if (meter) {
         meter->spend(units(static_cast<double>(work[k].cells), rate.cell) +
@@ -661,6 +663,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
       }
       for (const auto& rel : found[k]) add_relation(rel);
     }
+    if (meter) t.cost_.sieve_work += meter->used() - before;
     next_chunk += count;
   };
 
@@ -783,6 +786,7 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
   solutions.clear();
 
   if (options.progress) options.progress("descent", 0.0);
+  const std::uint64_t descent_start = meter ? meter->used() : 0;
   // log(g): a descent of g^s gives s·log g.
   const auto [s, logs_of_power] = descend(t, BigInt(1), g, derive_seed(options.seed, 1000), meter);
   for (std::size_t k = 0; k < t.parts_.size(); ++k) {
@@ -799,6 +803,9 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
     for (BigInt& v : t.logs_[k]) v = NTL::MulMod(v, inv, q);
   }
   t.cost_.work = meter ? meter->used() : 0;
+  t.cost_.descent_work = t.cost_.work - descent_start;
+  t.cost_.linear_algebra_work =
+      descent_start - std::min(descent_start, t.cost_.sieve_work + work_at_start);
   t.cost_.factor_base = nfb;
   t.cost_.relations = rows.size();
   t.cost_.chunks = next_chunk;

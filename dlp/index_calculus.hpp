@@ -14,9 +14,12 @@
 ///   3. a check of every solved log by exponentiation (ℓ^((p−1)/q) against the
 ///      reference prime's power), keeping only the logs that pass;
 ///   4. the log of g itself by a descent, to normalise.
-/// Each further log is one descent: x·g^r ≡ a/b (mod p) with a, b ≈ √p by a half
-/// extended Euclid, r random from the seed, until a and b split over primes with
-/// known logs. Every answer of dlog() built on it is checked (g^y == x).
+/// Each further log is one descent: x·g^r ≡ a/b (mod p), r random from the seed,
+/// with a and b splitting over primes with known logs. From 2^40 on, the pairs
+/// (a, b) are the small combinations of a Gauss-reduced basis of the lattice
+/// a ≡ b·x·g^r (mod p), both sides sieved at once (a lattice sieve); below, a
+/// walk over r with a, b ≈ √p from a half extended Euclid. Every answer of dlog()
+/// built on it is checked (g^y == x).
 ///
 /// Sizes: p from 2^16 up to 2^200 (every sieve value fits 128 bits); beyond that
 /// index calculus is refused with std::domain_error (it would take years anyway).
@@ -83,6 +86,12 @@ struct IndexCalculusCost {
   std::uint64_t reduced_columns = 0;
   /// Primes whose logs passed the check, over all primes met.
   std::uint64_t known_logs = 0;
+  /// The work split by phase: the sieve; the linear algebra with the checks of the
+  /// logs; the descent of g. For calibrating the rates (dlp/README.md); not stored
+  /// in the file (zero for a loaded table).
+  std::uint64_t sieve_work = 0;
+  std::uint64_t linear_algebra_work = 0;
+  std::uint64_t descent_work = 0;
   /// Wall time of the build in seconds (informative only; never used for decisions).
   double seconds = 0;
 };

@@ -251,6 +251,13 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(table.cost().columns),
                    static_cast<unsigned long long>(table.cost().reduced_columns),
                    static_cast<unsigned long long>(table.cost().known_logs));
+      if (phases) {
+        std::fprintf(stderr,
+                     "  (work by phase: sieve %.3g, linear algebra %.3g, descent of g %.3g)\n",
+                     static_cast<double>(table.cost().sieve_work),
+                     static_cast<double>(table.cost().linear_algebra_work),
+                     static_cast<double>(table.cost().descent_work));
+      }
     }
     const std::string pari_wall =
         pari_first_wall.empty() ? "-" : fmt::format("{:.3f}", median(pari_first_wall));
