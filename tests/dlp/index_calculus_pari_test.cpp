@@ -88,9 +88,14 @@ void expect_znlog_agreement(std::uint64_t seed, std::initializer_list<long> size
 
 // Split in several tests (PARI spends ~5 s CPU on the 25 logs of one 64-bit prime)
 // so each stays short on a loaded machine.
-TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40To56Bits) {
+TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf40And48Bits) {
   if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
-  expect_znlog_agreement(2015, {40L, 48L, 56L}, 2, 25);
+  expect_znlog_agreement(2015, {40L, 48L}, 2, 25);
+}
+
+TEST(IndexCalculusPari, MatchesZnlogOnRandomSafePrimesOf56Bits) {
+  if (!have_gp()) GTEST_SKIP() << "PARI/GP (gp) is not installed; run scripts/setup.sh";
+  expect_znlog_agreement(2056, {56L}, 2, 25);
 }
 
 TEST(IndexCalculusPari, MatchesZnlogOnARandomSafePrimeOf64Bits) {
