@@ -373,7 +373,7 @@ struct IndexCalculusBuilder {
     // 512 × 128 cells: measured at 128 bits (CPU per further log) against
     // 512 × 256 (1.5× slower), 512 × 64 (2×) and 256 × 128 (1.5×).
     constexpr std::int32_t half_width = 256;        // i in [−256, 256)
-    constexpr std::int32_t width = 2 * half_width;  //
+    constexpr std::int32_t width = 2 * half_width;  // cells per row
     constexpr std::int32_t rows = 128;              // j in [1, 128]
     const std::uint32_t n = static_cast<std::uint32_t>(t.divisors_.size());
     std::vector<std::uint32_t> prime(n), step_a(n), step_b(n), next_a(n), next_b(n);
