@@ -59,9 +59,11 @@ std::string json_file_source(const std::filesystem::path& path, std::string_view
 
 nlohmann::json parse_json_text(std::string_view text, std::string_view source,
                                const JsonLimits& limits) {
+  const auto refuse = [&](std::string reason, std::size_t line = 0, std::size_t column = 0) {
+    throw JsonParseError(fmt::format("{} is {}", source, reason), reason, line, column);
+  };
   if (text.size() > limits.max_bytes) {
-    throw std::invalid_argument(
-        fmt::format("{} is larger than the limit of {} bytes", source, limits.max_bytes));
+    refuse(fmt::format("larger than the limit of {} bytes", limits.max_bytes));
   }
   const int max_depth = limits.max_depth;
   // The callback sees the depth of the enclosing containers at each opening bracket.
@@ -77,18 +79,20 @@ nlohmann::json parse_json_text(std::string_view text, std::string_view source,
   try {
     return nlohmann::json::parse(text.begin(), text.end(), callback);
   } catch (const TooDeep&) {
-    throw std::invalid_argument(fmt::format(
-        "{} nests arrays or objects deeper than the limit of {} levels", source, max_depth));
+    const std::string reason =
+        fmt::format("nests arrays or objects deeper than the limit of {} levels", max_depth);
+    throw JsonParseError(fmt::format("{} {}", source, reason), reason, 0, 0);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based count of bytes read when the error was found.
     const auto [line, column] = line_and_column(text, e.byte > 0 ? e.byte - 1 : 0);
-    throw std::invalid_argument(fmt::format("{} is not valid JSON: {} at line {}, column {}",
-                                            source, plain_reason(e.what()), line, column));
+    refuse(fmt::format("not valid JSON: {} at line {}, column {}", plain_reason(e.what()), line,
+                       column),
+           line, column);
   } catch (const nlohmann::json::exception& e) {
     // Number overflow (1e400) is the only other error the parser reports.
-    throw std::invalid_argument(
-        fmt::format("{} is not valid JSON: {}", source, plain_reason(e.what())));
+    refuse(fmt::format("not valid JSON: {}", plain_reason(e.what())));
   }
+  return nullptr;  // not reached: every catch throws
 }
 
 nlohmann::json parse_json_file(const std::filesystem::path& path, std::string_view what,

@@ -23,9 +23,11 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace pqrl {
@@ -38,9 +40,31 @@ struct JsonLimits {
   int max_depth = 64;
 };
 
+/// Why parse_json_text refused a text: its what() is the whole message
+/// ("SOURCE is not valid JSON: …"); reason() is the part after the source, and line()
+/// and column() the position of a syntax error (0 for a limit or a number overflow), so
+/// that a caller (the command line) can word the message its own way.
+class JsonParseError : public std::invalid_argument {
+ public:
+  /// `message` is what(); `reason` the plain reason; line/column 1-based or 0.
+  JsonParseError(const std::string& message, std::string reason, std::size_t line,
+                 std::size_t column)
+      : std::invalid_argument(message), reason_(std::move(reason)), line_(line), column_(column) {}
+  /// "not valid JSON: unexpected end of input", "larger than the limit of N bytes", …
+  const std::string& reason() const noexcept { return reason_; }
+  /// 1-based line of a syntax error, 0 otherwise.
+  std::size_t line() const noexcept { return line_; }
+  /// 1-based column of a syntax error, 0 otherwise.
+  std::size_t column() const noexcept { return column_; }
+
+ private:
+  std::string reason_;
+  std::size_t line_ = 0, column_ = 0;
+};
+
 /// Parses `text`; `source` names it in messages (e.g. "model 'm.json'"). Throws
-/// std::invalid_argument "SOURCE is not valid JSON: REASON at line L, column C", or
-/// naming the size or depth limit that was exceeded.
+/// JsonParseError (a std::invalid_argument) "SOURCE is not valid JSON: REASON at line L,
+/// column C", or naming the size or depth limit that was exceeded.
 nlohmann::json parse_json_text(std::string_view text, std::string_view source,
                                const JsonLimits& limits = {});
 

@@ -23,6 +23,8 @@ void parallel_for(std::size_t count, int threads,
                   const std::function<void(std::size_t index, int worker)>& body) {
   if (threads < 1)
     throw std::invalid_argument(fmt::format("threads {} must be at least 1", threads));
+  if (threads > max_threads)
+    throw std::invalid_argument(fmt::format("threads {} above the limit {}", threads, max_threads));
   if (count == 0) return;
   const int workers = worker_count(count, threads);
   if (workers == 1) {

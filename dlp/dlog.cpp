@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -515,6 +516,51 @@ BigInt checked_dlog(const Group& group, const BigInt& g, const BigInt& x, DlogMe
 }
 
 }  // namespace
+
+double expected_dlog_work(const Group& group, const BigInt& g, const DlogOptions& options) {
+  group.check_element(g, "dlog", "g");
+  const Factorization parts = group.element_order_factorization(g);
+  const long p_bits = NTL::NumBits(group.p());
+  const double step_seconds = p_bits <= 64 ? 1.8e-9 : 6.0e-8;
+  const auto root = [](const BigInt& q) { return std::exp2(0.5 * NTL::log(q) / std::log(2.0)); };
+  const DlogMethod method = options.method;
+  if (method == DlogMethod::bsgs || method == DlogMethod::rho) {
+    const double n = root(product(parts));
+    return (method == DlogMethod::bsgs ? 2.0 : 1.5) * n;
+  }
+  // Pohlig–Hellman like: which parts index calculus takes (as checked_dlog decides).
+  const bool ic_range = p_bits > 16 && p_bits <= 200;
+  long min_part_bits = 0;
+  if (method == DlogMethod::index_calculus) {
+    min_part_bits = 10;
+  } else if (method == DlogMethod::automatic && ic_range) {
+    for (const PrimePower& pp : parts) {
+      if (pp.exponent == 1 && pp.prime > 2 &&
+          rho_expected_seconds(pp.prime, p_bits) > index_calculus_expected_seconds(p_bits))
+        min_part_bits = 24;
+    }
+  }
+  double work = 0.0;
+  bool any_ic = false;
+  for (const PrimePower& pp : parts) {
+    // A table covers its parts with a descent (cheap next to a precomputation).
+    const bool by_table = options.table != nullptr &&
+                          std::find(options.table->parts().begin(), options.table->parts().end(),
+                                    pp.prime) != options.table->parts().end();
+    const bool by_ic = by_table || (min_part_bits > 0 && ic_range && pp.exponent == 1 &&
+                                    pp.prime > 2 && NTL::NumBits(pp.prime) >= min_part_bits);
+    if (by_ic) {
+      any_ic = true;
+      continue;
+    }
+    const double per_power =
+        NTL::NumBits(pp.prime) < 36 ? 2.0 * root(pp.prime) : 1.5 * root(pp.prime);
+    work += static_cast<double>(pp.exponent) * per_power;
+  }
+  if (any_ic && options.table == nullptr)
+    work += index_calculus_expected_seconds(p_bits) / step_seconds;
+  return work;
+}
 
 std::string_view to_string(DlogMethod method) {
   switch (method) {

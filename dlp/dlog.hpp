@@ -91,6 +91,16 @@ struct DlogResult {
   double seconds = 0;
 };
 
+/// The expected work of solve_dlog(group, g, x, options), in group operations, before
+/// anything runs: per prime part q^e of ord(g), e·2√q for BSGS and e·1.5√q for rho
+/// (the measured median), and for index calculus its measured time for bits(p)
+/// converted at the time of a group operation (1.8 ns below 2^64, 60 ns above), as
+/// the crossover rule of `automatic` does. A double, since a 1024-bit safe prime needs
+/// about 2^512. Only an estimate (rho's work is random): callers compare it with a
+/// budget to refuse what cannot finish, never to decide an answer. Throws
+/// std::domain_error for g outside [1, p−1].
+double expected_dlog_work(const Group& group, const BigInt& g, const DlogOptions& options = {});
+
 /// The discrete log with every option: as dlog(), but a spent budget returns
 /// y = nullopt (never an exception), and the work and the method are reported.
 /// Deterministic in (inputs, options other than threads and progress).

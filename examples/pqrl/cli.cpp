@@ -1,6 +1,7 @@
 #include "examples/pqrl/cli.hpp"
 
 #include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/json_read.hpp"
 
 #include <fmt/format.h>
 
@@ -35,6 +36,63 @@ std::vector<CommandGroup> registered_command_groups() {
 
 void print_json(const nlohmann::json& value) { std::cout << value.dump() << '\n'; }
 
+std::string shown_value(std::string_view text) {
+  // Numbers are cut from 49 digits (no seed or count has more than 20; only the big
+  // integers of the dlp commands do); other text (paths, names) only from 257
+  // characters, so that real file names always appear in full.
+  constexpr std::size_t head = 40;
+  const bool number = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= '0' && c <= '9') || c == '-' || c == '+';
+  });
+  const std::size_t keep_whole = number ? 48 : 256;
+  if (text.size() <= keep_whole) return std::string(text);
+  return fmt::format("{}… ({} {})", text.substr(0, head), text.size(),
+                     number ? "digits" : "characters");
+}
+
+std::string error_line(std::string_view message) {
+  std::string line;
+  std::size_t i = 0;
+  while (i < message.size()) {
+    const auto is_word = [&](std::size_t k) {
+      const char c = message[k];
+      return c != ' ' && c != '\n' && c != '\r' && c != '\'' && c != '"';
+    };
+    if (!is_word(i)) {
+      line += message[i] == '\n' || message[i] == '\r' ? ' ' : message[i];
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < message.size() && is_word(j)) ++j;
+    std::string_view word = message.substr(i, j - i);
+    // Keep trailing punctuation (", p = …,") outside the cut.
+    std::size_t body = word.size();
+    while (body > 0 && (word[body - 1] == ',' || word[body - 1] == ')' || word[body - 1] == ':' ||
+                        word[body - 1] == ';'))
+      --body;
+    line += shown_value(word.substr(0, body));
+    line += word.substr(body);
+    i = j;
+  }
+  return line;
+}
+
+CLI::Validator bounded(long long low, long long high, const std::string& why) {
+  return CLI::Validator(
+      [low, high, why](std::string& text) -> std::string {
+        long long value = 0;
+        const auto* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (ptr != end || ec != std::errc() || value < low || value > high) {
+          return fmt::format("{} outside [{}, {}]{}", shown_value(text), low, high,
+                             why.empty() ? "" : " (" + why + ")");
+        }
+        return {};
+      },
+      fmt::format("in [{}, {}]", low, high), "bounded");
+}
+
 CLI::Validator finite_number(bool allow_non_finite) {
   return CLI::Validator(
       [allow_non_finite](std::string& text) -> std::string {
@@ -65,30 +123,35 @@ void require_finite(const std::vector<double>& values, const std::string& what) 
 nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what) {
   const std::string where = cannot_read(path, what);
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw UsageError(where + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw UsageError(where + ": it is a directory");
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw UsageError(where + ": no such file");
+  if (std::filesystem::is_directory(status)) throw UsageError(where + ": it is a directory");
+  // A FIFO or device would block or never end (pqrl::read_file refuses them too).
+  if (!std::filesystem::is_regular_file(status)) throw UsageError(where + ": not a regular file");
+  // The library's limits (core/json_read.hpp), checked before anything is read.
+  const JsonLimits limits;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > limits.max_bytes) {
+    throw UsageError(fmt::format("{}: larger than the limit of {} bytes", where, limits.max_bytes));
+  }
   std::string text;
   try {
     text = pqrl::read_file(path);
   } catch (const std::exception&) {
     throw UsageError(where + ": not readable");
   }
+  if (text.empty()) throw UsageError(where + ": the file is empty");
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // Line and column of the byte where parsing failed (1-based).
-    const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < at; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
+    return pqrl::parse_json_text(text, where, limits);
+  } catch (const JsonParseError& e) {
+    if (e.line() > 0) {
+      std::string reason = e.reason();
+      if (const auto at = reason.rfind(" at line "); at != std::string::npos) reason.resize(at);
+      if (reason.rfind("not valid JSON: ", 0) == 0) reason.erase(0, 16);
+      throw UsageError(fmt::format("{}: not valid JSON (line {}, column {}): {}", where, e.line(),
+                                   e.column(), reason));
     }
-    if (text.empty()) throw UsageError(where + ": the file is empty");
-    throw UsageError(fmt::format("{}: not valid JSON (line {}, column {})", where, line, column));
+    throw UsageError(fmt::format("{}: {}", where, e.reason()));
   }
 }
 

@@ -16,6 +16,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -33,6 +34,14 @@ std::string fmt_range() {
 class UsageError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
+};
+
+/// A command that ran on valid input but could not produce its result (training
+/// diverged, a budget ran out): main() prints the message as the one stderr line and
+/// exits with code 3.
+class RunFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Prints `value` as one compact JSON line on stdout.
@@ -76,6 +85,20 @@ CLI::Validator decimal() {
       "", "decimal");
 }
 
+/// A value as the user gave it, for a message: a number of up to 48 digits (other text:
+/// 256 characters) unchanged, else its first 40 characters and the length (10,000
+/// digits become "<first 40 digits>… (10000 digits)"), so a pasted 10,000-digit --p
+/// does not fill the terminal.
+std::string shown_value(std::string_view text);
+
+/// The one line main() prints for an error: every run of digits, and every word, longer
+/// than shown_value() keeps is cut by it; line breaks become spaces.
+std::string error_line(std::string_view message);
+
+/// Refuses an integer outside [low, high], naming the value as given and the bound
+/// ("300 outside [1, 256]"); `why` says where the bound comes from, for --help.
+CLI::Validator bounded(long long low, long long high, const std::string& why = "");
+
 /// A number (int, double), rejecting text that is not one and, unless
 /// `allow_non_finite`, nan and inf.
 CLI::Validator finite_number(bool allow_non_finite = false);
@@ -112,8 +135,10 @@ CLI::Option* add_number(CLI::App* app, const std::string& name, Target& target,
 /// given by a flag (what = "--model") "--model: cannot read '<path>'".
 std::string cannot_read(const std::filesystem::path& path, const std::string& what);
 
-/// Reads and parses a JSON file; throws UsageError "cannot_read(path, what): …"
-/// (no such file, not valid JSON (line L, column C), …).
+/// Reads and parses a JSON file with the library's parser and limits
+/// (pqrl::parse_json_text: size, nesting depth); throws UsageError
+/// "cannot_read(path, what): …" (no such file, not a regular file, not valid JSON (line
+/// L, column C): REASON, larger than the limit …, nests … deeper than the limit …).
 nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what);
 
 /// Runs `read` (which interprets the JSON of `path`); a bad-input exception becomes a

@@ -12,13 +12,9 @@
 
 namespace {
 
-// One line on stderr, whatever the message holds.
+// One line on stderr, whatever the message holds; very long values are cut.
 void print_error(const std::string& message) {
-  std::string line = message;
-  for (char& c : line) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  std::cerr << "pqrl: error: " << line << '\n';
+  std::cerr << "pqrl: error: " << pqrl::cli::error_line(message) << '\n';
 }
 
 // The subcommand named `name` of `app`, or nullptr.
@@ -83,6 +79,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const pqrl::cli::RunFailed& e) {
+    print_error(e.what());
+    return 3;
   } catch (const CLI::ParseError& e) {
     print_error(e.what());
     return 2;

@@ -32,7 +32,7 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
   auto* model =
       cmd->add_option("--model", o.model_file, "JSON model file (format of `pqrl pqc preset`)");
   preset->excludes(model);
-  add_integer(cmd, "--depth", o.depth, "depth D >= 1 of a preset (default: the preset's)");
+  add_integer(cmd, "--depth", o.depth, "depth D in [1, 1000] of a preset (default: the preset's)");
   add_integer(cmd, "--qubits,--channels", o.qubits, "qubits of cognitive-radio-softmax (2…5)")
       ->default_str(std::to_string(learners::rl::default_radio_channels));
 }
@@ -41,6 +41,10 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
 void check_depth(const std::optional<int>& depth) {
   if (depth && *depth < 1)
     throw UsageError(fmt::format("pqc: --depth {} must be at least 1", *depth));
+  if (depth && *depth > pol::max_model_depth) {
+    throw UsageError(
+        fmt::format("pqc: --depth {} above the limit {}", *depth, pol::max_model_depth));
+  }
 }
 
 pol::PqcModel load_model(const ModelOptions& o) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "examples/pqrl/cli.hpp"
+#include "pqrl/core/parallel.hpp"
 #include "pqrl/learners/experiment/config.hpp"
 #include "pqrl/learners/experiment/factory.hpp"
 #include "pqrl/learners/experiment/runner.hpp"
@@ -144,7 +145,9 @@ void add_separation_commands(CLI::App& app) {
   add_integer(sep, "--master-seed", o->master_seed, "master seed every child seed derives from")
       ->default_str(std::to_string(defaults.master_seed));
   sep->add_option("--out", o->out, "output directory")->capture_default_str();
-  add_integer(sep, "--jobs", o->jobs, "cells run in parallel (results do not depend on it)")
+  add_integer(
+      sep, "--jobs", o->jobs,
+      fmt::format("cells run in parallel, at most {} (results do not depend on it)", max_threads))
       ->capture_default_str();
   sep->add_option("--shard", o->shard,
                   "run shard i/N of the grid (0 <= i < N: cells with index = i mod N)");
@@ -186,6 +189,8 @@ void add_separation_commands(CLI::App& app) {
       return;
     }
     if (o->jobs < 1) throw UsageError(fmt::format("--jobs: {} < 1", o->jobs));
+    if (o->jobs > max_threads)
+      throw UsageError(fmt::format("--jobs: {} above the limit {}", o->jobs, max_threads));
     experiment::RunOptions run;
     run.out = o->out;
     if (std::filesystem::exists(run.out / "config.json")) check_run_config(run.out / "config.json");

@@ -7,6 +7,7 @@
 // checkpoint, so `--resume DIR` rebuilds exactly the same run.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,8 @@
 
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/parallel.hpp"
+#include "pqrl/learners/policies/dnn_policy.hpp"
 #include "pqrl/learners/policies/pqc_model.hpp"
 #include "pqrl/learners/policies/presets.hpp"
 #include "pqrl/learners/rl/reinforce.hpp"
@@ -138,6 +141,9 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
                         : fs::path(a.out);
   }
   const nlohmann::json run = rl::to_json(spec);
+  // Start (and join) the worker threads once before anything is written, so a machine
+  // that cannot give --threads threads is an error (exit 1) with no run folder made.
+  pqrl::parallel_for(static_cast<std::size_t>(a.threads), a.threads, [](std::size_t, int) {});
 
   auto env = rl::make_env(spec);
   auto policy = rl::make_policy(spec, *env);
@@ -168,7 +174,23 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
       print_progress(report, start_episodes, t0);
     }
   };
-  trainer.run(options);
+  try {
+    trainer.run(options);
+  } catch (const rl::TrainingDiverged& e) {
+    // Exit 3: nothing is written for the diverged batch, so the last checkpoint (if
+    // any) holds finite parameters; no params.json is written.
+    const long every = spec.checkpoint_every_batches;
+    const long saved_batches = trainer.batches_done() / every * every;
+    const std::string kept =
+        !fs::exists(options.checkpoint_file)
+            ? "no checkpoint had been written yet"
+            : fmt::format("the last checkpoint in {} holds the finite parameters of episode {}",
+                          out.string(),
+                          std::max(start_episodes, std::min(saved_batches * spec.trainer.batch_size,
+                                                            spec.trainer.episodes)));
+    throw RunFailed(fmt::format("train: {}; {}; lower the learning rate of '{}' (--lr {}=RATE)",
+                                e.what(), kept, e.group(), e.group()));
+  }
   pqrl::write_file_atomically(out / "params.json",
                               rl::parameters_json(spec, trainer.policy()).dump(2) + "\n");
 
@@ -199,12 +221,20 @@ void add_train_commands(CLI::App& app) {
   cmd->add_option("--env", r.env, "environment id: " + CLI::detail::join(ids, ", "));
   cmd->add_option("--model", args->model,
                   "softmax, raw, dnn, a preset name (pqrl pqc presets) or a model JSON file");
-  add_integer(cmd, "--depth", r.depth, "PQC depth (number of encoding layers; 0: the preset's)")
-      ->capture_default_str();
+  add_integer(cmd, "--depth", r.depth,
+              fmt::format("PQC depth (number of encoding layers; 0: the preset's; at most {})",
+                          policies::max_model_depth))
+      ->capture_default_str()
+      ->check(bounded(0, policies::max_model_depth, "the deepest model accepted"));
   add_integer(cmd, "--channels,--qubits", r.channels,
               "CognitiveRadio: number of channels n = qubits (2..5)")
       ->default_str(std::to_string(rl::default_radio_channels));
-  add_integer(cmd, "--episodes", r.episodes, "number of training episodes")->capture_default_str();
+  add_integer(cmd, "--episodes", r.episodes,
+              fmt::format("number of training episodes (at most {}: the checkpoint holds "
+                          "the whole curve and must stay readable)",
+                          rl::max_episodes))
+      ->capture_default_str()
+      ->check(bounded(1, rl::max_episodes, "a checkpoint must stay readable"));
   add_integer(cmd, "--seed", r.seed,
               "seed of the run (policy initialisation and trainer derive from it)")
       ->capture_default_str();
@@ -235,9 +265,11 @@ void add_train_commands(CLI::App& app) {
           },
           "", "group=rate"));
   add_integer(cmd, "--threads", args->threads,
-              "worker threads for the episodes of a batch (results do not depend on it)")
+              fmt::format("worker threads for the episodes of a batch, at most {} (results do "
+                          "not depend on it)",
+                          max_threads))
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(bounded(1, max_threads));
   add_integer(cmd, "--checkpoint-every", r.checkpoint_every_batches,
               "write a checkpoint every K batches")
       ->capture_default_str();
@@ -249,7 +281,11 @@ void add_train_commands(CLI::App& app) {
               "SL-PQC/Cliffwalk-PQC: seed of the environment-generating PQC")
       ->capture_default_str();
   add_number(cmd, "--margin", r.margin, "SL-PQC/Cliffwalk-PQC: label margin")->default_str("0.1");
-  add_integer(cmd, "--hidden", r.hidden, "dnn: hidden layer widths")->default_str("16,16,16,16");
+  add_integer(cmd, "--hidden", r.hidden,
+              fmt::format("dnn: hidden layer widths, each at most {}, at most {} layers",
+                          policies::max_hidden_width, policies::max_hidden_layers))
+      ->default_str("16,16,16,16")
+      ->check(bounded(1, policies::max_hidden_width, "the widest layer accepted"));
   cmd->add_option("--activation", r.activation, "dnn: relu or tanh")->capture_default_str();
   cmd->add_option("--obs-scale", args->obs_scale,
                   "divide observations componentwise by these, or none (default: the paper's "

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "pqrl/core/json_read.hpp"
 
@@ -54,6 +55,16 @@ void validate(const ExperimentConfig& c) {
   if (c.sl.eval_episodes < 1 || c.cliffwalk.eval_episodes < 1) bad("eval_episodes must be >= 1");
   if (c.cliffwalk.horizon < 1) bad("cliffwalk.horizon must be >= 1");
   if (c.deterministic.instances < 1) bad("deterministic.instances must be >= 1");
+  if (c.deterministic.instances > max_instances) {
+    bad(fmt::format("deterministic.instances {} above the limit {}", c.deterministic.instances,
+                    max_instances));
+  }
+  for (const auto& [name, episodes] :
+       {std::pair{"sl", c.sl.eval_episodes}, std::pair{"cliffwalk", c.cliffwalk.eval_episodes}}) {
+    if (episodes > max_eval_episodes) {
+      bad(fmt::format("{}.eval_episodes {} above the limit {}", name, episodes, max_eval_episodes));
+    }
+  }
   if (c.quantum.parameters != "proposed" && c.quantum.parameters != "manual") {
     bad(fmt::format("quantum.parameters '{}' is neither proposed nor manual",
                     c.quantum.parameters));

@@ -18,6 +18,13 @@
 
 namespace pqrl::learners::experiment {
 
+/// The most Monte-Carlo evaluation episodes per cell (sl and cliffwalk): 10^6 is 1,000
+/// times the default and gives confidence intervals of ±0.001; more is almost surely
+/// a typo that would keep a cell running for hours.
+constexpr std::uint64_t max_eval_episodes = 1'000'000;
+/// The most Deterministic-DLP instances per cell: 10,000 is 200 times the default.
+constexpr std::uint64_t max_instances = 10'000;
+
 /// SL-DLP settings (Lemma 4).
 struct SlSettings {
   double gamma = 0.9;
@@ -26,7 +33,7 @@ struct SlSettings {
   /// Interaction budget of learn(), in steps, the same for every agent; 0: what the
   /// quantum agent needs (its train size × votes).
   std::uint64_t train_steps = 0;
-  /// Monte-Carlo evaluation episodes.
+  /// Monte-Carlo evaluation episodes, in [1, max_eval_episodes].
   std::uint64_t eval_episodes = 1000;
 };
 
@@ -49,7 +56,7 @@ struct CliffwalkSettings {
 struct DeterministicSettings {
   /// Training states k of the chain; 0: quantum train_size × segments.
   std::uint64_t chain = 0;
-  /// Instances (T, x_k) evaluated per cell, one episode each.
+  /// Instances (T, x_k) evaluated per cell, one episode each; in [1, max_instances].
   std::uint64_t instances = 50;
 };
 

@@ -35,6 +35,14 @@ void check_config(const DnnConfig& c) {
   for (int h : c.hidden) {
     if (h < 1)
       throw std::invalid_argument(fmt::format("{}: hidden width {} must be at least 1", where, h));
+    if (h > max_hidden_width) {
+      throw std::invalid_argument(
+          fmt::format("{}: hidden width {} above the limit {}", where, h, max_hidden_width));
+    }
+  }
+  if (c.hidden.size() > static_cast<std::size_t>(max_hidden_layers)) {
+    throw std::invalid_argument(fmt::format("{}: {} hidden layers, above the limit {}", where,
+                                            c.hidden.size(), max_hidden_layers));
   }
   if (c.num_actions < 2) {
     throw std::invalid_argument(

@@ -32,11 +32,18 @@ Activation parse_activation(std::string_view name);
 /// "relu" or "tanh".
 std::string to_string(Activation activation);
 
+/// The widest hidden layer accepted: 4,096 units (256 times the paper's 16) is a
+/// 16-million-weight layer, about 128 MiB per copy; wider is almost surely a typo.
+constexpr int max_hidden_width = 4096;
+/// The most hidden layers accepted (the paper uses 4).
+constexpr int max_hidden_layers = 32;
+
 /// Shape of a DnnPolicy.
 struct DnnConfig {
   /// Length of the input s (≥ 1).
   Eigen::Index input_dim = 1;
-  /// Units of each hidden layer, input side first (each ≥ 1; may be empty).
+  /// Units of each hidden layer, input side first (each in [1, max_hidden_width], at
+  /// most max_hidden_layers layers; may be empty).
   std::vector<int> hidden = {16, 16, 16, 16};
   /// Number of actions (≥ 2).
   int num_actions = 2;
@@ -54,7 +61,8 @@ class DnnPolicy final : public Policy {
  public:
   /// Glorot-uniform weights (U[±√(6/(in+out))], Keras' default) drawn from `rng`
   /// layer by layer in the parameter layout order, zero biases. Throws
-  /// std::invalid_argument for a bad shape (input_dim < 1, a hidden width < 1,
+  /// std::invalid_argument for a bad shape (input_dim < 1, a hidden width outside
+  /// [1, max_hidden_width], more than max_hidden_layers layers,
   /// num_actions < 2, beta ≤ 0 or not finite).
   DnnPolicy(DnnConfig config, Rng& rng);
 

@@ -13,7 +13,6 @@
 namespace pqrl::learners::policies {
 
 namespace {
-constexpr int max_model_qubits = 24;
 
 [[noreturn]] void fail(const std::string& where, const std::string& why) {
   throw std::invalid_argument(fmt::format("{}: {}", where, why));
@@ -93,6 +92,8 @@ void validate(const PqcModel& m) {
     fail(where, fmt::format("{} qubits outside [1, {}]", m.qubits, max_model_qubits));
   }
   if (m.depth < 1) fail(where, fmt::format("depth {} (need >= 1)", m.depth));
+  if (m.depth > max_model_depth)
+    fail(where, fmt::format("depth {} above the limit {}", m.depth, max_model_depth));
   if (m.topology == Topology::one_to_one && m.qubits != 2) {
     fail(where, fmt::format("one-to-one topology needs 2 qubits, not {}", m.qubits));
   }

@@ -79,7 +79,15 @@ struct PqcModel {
   friend bool operator==(const PqcModel&, const PqcModel&) = default;
 };
 
-/// Checks a model: 1 <= qubits <= 24, depth >= 1, one-to-one only for 2 qubits,
+/// The most qubits a PQC model may have: a 24-qubit state vector is 256 MiB, and every
+/// worker thread of a trainer holds its own.
+constexpr int max_model_qubits = 24;
+/// The deepest PQC model accepted: 1,000 layers is 200 times the paper's deepest
+/// (depth 5) and still trains; a typo such as depth 100000000 would allocate
+/// gigabytes of gates and parameters before the first step.
+constexpr int max_model_depth = 1000;
+
+/// Checks a model: 1 <= qubits <= 24, 1 <= depth <= 1000, one-to-one only for 2 qubits,
 /// β finite and > 0, at least one action; SOFTMAX: qubits in range and not
 /// repeated within a term, weight indices -1 or used contiguously 0 … W-1; RAW: the
 /// projectors partition {0, …, 2^n - 1}. Throws std::invalid_argument naming the defect.

@@ -32,6 +32,8 @@ constexpr std::uint64_t master_stream = 1;
 
 void validate(const TrainerConfig& c) {
   if (c.episodes < 1) bad_config(fmt::format("episodes {} must be at least 1", c.episodes));
+  if (c.episodes > max_episodes)
+    bad_config(fmt::format("episodes {} above the limit {}", c.episodes, max_episodes));
   if (c.batch_size < 1) bad_config(fmt::format("batch_size {} must be at least 1", c.batch_size));
   if (!(c.gamma >= 0.0 && c.gamma <= 1.0))
     bad_config(fmt::format("gamma {} outside [0, 1]", c.gamma));
@@ -39,6 +41,8 @@ void validate(const TrainerConfig& c) {
     bad_config(fmt::format("final_beta {} must be positive and finite", c.final_beta));
   }
   if (c.threads < 1) bad_config(fmt::format("threads {} must be at least 1", c.threads));
+  if (c.threads > max_threads)
+    bad_config(fmt::format("threads {} above the limit {}", c.threads, max_threads));
   if (c.max_episode_steps < 1)
     bad_config(fmt::format("max_episode_steps {} must be at least 1", c.max_episode_steps));
   for (Eigen::Index i = 0; i < c.observation_scale.size(); ++i) {
@@ -248,8 +252,37 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   slot.targets = std::move(g);
 }
 
+TrainingDiverged::TrainingDiverged(std::string what, std::string group, Eigen::Index index,
+                                   long batch, long episodes, double value)
+    : std::runtime_error(fmt::format(
+          "training diverged: the {} of parameter group '{}' (entry {}) became {} at batch {} "
+          "(after {} episodes)",
+          what, group, index, value, batch, episodes)),
+      quantity_(std::move(what)),
+      group_(std::move(group)),
+      batch_(batch) {}
+
+namespace {
+
+// Throws TrainingDiverged naming the group of the first non-finite entry of `values`.
+void check_finite(const Eigen::VectorXd& values, const char* what, const Policy& policy, long batch,
+                  long episodes) {
+  if (values.allFinite()) return;
+  Eigen::Index i = 0;
+  while (std::isfinite(values[i])) ++i;
+  for (const auto& g : policy.parameter_groups()) {
+    if (i >= g.offset && i < g.offset + g.size)
+      throw TrainingDiverged(what, g.name, i - g.offset, batch, episodes, values[i]);
+  }
+  throw TrainingDiverged(what, "parameters", i, batch, episodes, values[i]);
+}
+
+}  // namespace
+
 BatchReport ReinforceTrainer::train_batch() {
   if (finished()) throw std::logic_error("REINFORCE: training has finished");
+  const Rng master_before = master_;  // restored when the batch diverges
+  const double beta_before = policies_.front()->has_beta() ? policies_.front()->beta() : 1.0;
   const long batch = batches_done_;
   const int count =
       static_cast<int>(std::min<long>(config_.batch_size, config_.episodes - episodes_done_));
@@ -276,8 +309,19 @@ BatchReport ReinforceTrainer::train_batch() {
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(master_policy.num_parameters());
   for (const auto& slot : slots) gradient += slot.gradient;
   gradient /= static_cast<double>(count);
+  // A diverged batch keeps nothing: checked on copies before the trainer changes.
   Eigen::VectorXd params = master_policy.parameters();
-  adam_.ascend(params, gradient);
+  Adam next = adam_;
+  try {
+    check_finite(gradient, "gradient", master_policy, batch + 1, episodes_done_);
+    next.ascend(params, gradient);
+    check_finite(params, "parameters", master_policy, batch + 1, episodes_done_);
+  } catch (const TrainingDiverged&) {
+    master_ = master_before;
+    if (with_beta) master_policy.set_beta(beta_before);
+    throw;
+  }
+  adam_ = std::move(next);
   master_policy.set_parameters(params);
 
   if (config_.baseline) {

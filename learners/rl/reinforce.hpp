@@ -24,6 +24,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,10 +37,15 @@
 
 namespace pqrl::learners::rl {
 
+/// The most episodes a run accepts: a checkpoint holds the whole learning curve
+/// (about 100 bytes an episode), and one million episodes keep it well inside the
+/// 256 MiB that checkpoints are read with (JsonLimits), so every run stays resumable.
+constexpr long max_episodes = 1'000'000;
+
 /// Hyperparameters of a REINFORCE run (defaults: the paper's CartPole SOFTMAX-PQC row,
 /// with a single learning rate).
 struct TrainerConfig {
-  /// Total number of episodes (≥ 1).
+  /// Total number of episodes, in [1, max_episodes].
   long episodes = 1000;
   /// Episodes per gradient step (≥ 1); the last batch may be shorter.
   int batch_size = 10;
@@ -64,7 +70,8 @@ struct TrainerConfig {
   Eigen::VectorXd observation_scale;
   /// Master seed of the run.
   std::uint64_t seed = 0;
-  /// Worker threads for the episodes of a batch (≥ 1); results do not depend on it.
+  /// Worker threads for the episodes of a batch, in [1, max_threads] (core/parallel.hpp);
+  /// results do not depend on it.
   int threads = 1;
   /// Safety cap on episode length for environments without a time limit: an episode
   /// reaching it is cut (treated as truncated). ≥ 1.
@@ -80,6 +87,30 @@ nlohmann::json to_json(const TrainerConfig& config);
 /// for missing, unknown, mistyped or out-of-range fields (integers are never narrowed).
 TrainerConfig trainer_config_from_json(const nlohmann::json& json,
                                        std::string_view context = "trainer config");
+
+/// Training diverged: a batch's gradient, or the parameters after its Adam step, hold a
+/// non-finite value (e.g. a learning rate of 1e308). Thrown by train_batch() before
+/// anything of that batch is kept: the trainer stays at the previous batch, so the
+/// last checkpoint written holds finite parameters. A std::runtime_error (not bad
+/// input: the settings are valid, the run they give is not).
+class TrainingDiverged : public std::runtime_error {
+ public:
+  /// `what` is "gradient" or "parameters"; `group` the parameter group ("w", "phi", …),
+  /// `index` the entry within it; `batch` the 1-based batch, `episodes` the episodes
+  /// done before it.
+  TrainingDiverged(std::string what, std::string group, Eigen::Index index, long batch,
+                   long episodes, double value);
+  /// "gradient" or "parameters".
+  const std::string& quantity() const noexcept { return quantity_; }
+  /// The parameter group holding the first non-finite entry.
+  const std::string& group() const noexcept { return group_; }
+  /// The 1-based batch (Adam step) at which it happened.
+  long batch() const noexcept { return batch_; }
+
+ private:
+  std::string quantity_, group_;
+  long batch_ = 0;
+};
 
 /// One row of the learning curve.
 struct EpisodeRecord {
@@ -137,7 +168,9 @@ class ReinforceTrainer {
   ReinforceTrainer& operator=(const ReinforceTrainer&) = delete;
 
   /// Runs the next batch and applies its Adam step; returns its report.
-  /// Throws std::logic_error when training is already finished.
+  /// Throws std::logic_error when training is already finished, and TrainingDiverged
+  /// (leaving the trainer as it was before the batch) when the gradient or the updated
+  /// parameters are not finite.
   BatchReport train_batch();
   /// Trains until finished (or options.max_batches), writing checkpoints as asked.
   /// A final checkpoint is written when checkpointing is on and the run ends.

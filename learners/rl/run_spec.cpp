@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
+#include "pqrl/core/json_read.hpp"
 #include "pqrl/core/random.hpp"
 #include "pqrl/envs/registry.hpp"
 #include "pqrl/learners/policies/dnn_policy.hpp"
@@ -199,63 +201,56 @@ nlohmann::json to_json(const RunSpec& spec) {
           {"checkpoint_every_batches", spec.checkpoint_every_batches}};
 }
 
-namespace {
-
-// The field `key` of the object `j` at `path` ("env", "seeds", …), named when missing.
-const nlohmann::json& field(const nlohmann::json& j, const std::string& path, const char* key) {
-  if (!j.is_object() || !j.contains(key)) bad_run(fmt::format("'{}{}' is missing", path, key));
-  return j.at(key);
-}
-
-// The field converted to T, named when it has another type.
-template <typename T>
-T value_of(const nlohmann::json& j, const std::string& path, const char* key) {
-  const nlohmann::json& v = field(j, path, key);
-  try {
-    return v.get<T>();
-  } catch (const nlohmann::json::exception&) {
-    bad_run(fmt::format("'{}{}' = {} has the wrong type", path, key, v.dump()));
+RunSpec run_spec_from_json(const nlohmann::json& j, std::string_view context) {
+  // Every field through JsonFields: type, integrality and range checked, unknown
+  // fields refused, so a hand-edited run.json is read as written or not at all.
+  const std::string where(context);
+  if (!j.is_object()) {
+    throw std::invalid_argument(fmt::format("{}: the run description is not a JSON object, but {}",
+                                            where, pqrl::detail::json_excerpt(j)));
   }
-}
-
-}  // namespace
-
-RunSpec run_spec_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) bad_run("the run description is not a JSON object");
-  if (!j.contains("format") || j.at("format") != run_format) {
-    bad_run(fmt::format("format {} is not {}",
-                        j.contains("format") ? j.at("format").dump() : "missing", run_format));
-  }
+  JsonFields top(j, where);
+  const auto format = top.required<std::string>("format");
+  if (format != run_format)
+    top.fail("format", fmt::format("must be \"{}\", not \"{}\"", run_format, format));
   RunSpec spec;
-  const auto& e = field(j, "", "env");
-  spec.env.id = value_of<std::string>(e, "env.", "id");
-  if (e.contains("reward")) spec.env.reward = value_of<std::string>(e, "env.", "reward");
-  if (e.contains("max_steps")) spec.env.max_steps = value_of<int>(e, "env.", "max_steps");
-  if (e.contains("pqc_seed")) spec.env.pqc_seed = value_of<std::uint64_t>(e, "env.", "pqc_seed");
-  if (e.contains("margin")) spec.env.margin = value_of<double>(e, "env.", "margin");
-  if (e.contains("channels")) spec.env.channels = value_of<int>(e, "env.", "channels");
-  const auto& m = field(j, "", "model");
-  const auto type = value_of<std::string>(m, "model.", "type");
+  JsonFields e(top.required_child("env"), where, "env");
+  spec.env.id = e.required<std::string>("id");
+  if (e.has("reward")) spec.env.reward = e.required<std::string>("reward");
+  if (e.has("max_steps")) spec.env.max_steps = e.required<int>("max_steps");
+  if (e.has("pqc_seed")) spec.env.pqc_seed = e.required<std::uint64_t>("pqc_seed");
+  if (e.has("margin")) spec.env.margin = e.required<double>("margin");
+  if (e.has("channels")) spec.env.channels = e.required<int>("channels");
+  e.finish();
+  JsonFields m(top.required_child("model"), where, "model");
+  const auto type = m.required<std::string>("type");
   if (type == "dnn") {
     spec.model.dnn = true;
-    spec.model.hidden = value_of<std::vector<int>>(m, "model.", "hidden");
-    spec.model.activation = value_of<std::string>(m, "model.", "activation");
-    policies::parse_activation(spec.model.activation);
+    spec.model.hidden = m.required<std::vector<int>>("hidden");
+    spec.model.activation = m.required<std::string>("activation");
+    with_json_context(where, [&] { return policies::parse_activation(spec.model.activation); });
   } else if (type == "pqc") {
-    if (m.contains("preset") && !m.at("preset").is_null())
-      spec.model.preset = value_of<std::string>(m, "model.", "preset");
-    spec.model.pqc = policies::model_from_json(field(m, "model.", "model"));
+    if (const nlohmann::json* preset = m.child("preset"); preset && !preset->is_null())
+      spec.model.preset = m.required<std::string>("preset");
+    spec.model.pqc = policies::model_from_json(m.required_child("model"), where + ", model.model");
   } else {
-    bad_run(fmt::format("model type '{}' is neither pqc nor dnn", type));
+    m.fail("type", fmt::format("= \"{}\" is neither pqc nor dnn", type));
   }
-  spec.trainer = trainer_config_from_json(field(j, "", "trainer"));
-  const auto& seeds = field(j, "", "seeds");
-  spec.seed = value_of<std::uint64_t>(seeds, "seeds.", "seed");
-  spec.init_seed = value_of<std::uint64_t>(seeds, "seeds.", "init");
-  spec.checkpoint_every_batches = value_of<int>(j, "", "checkpoint_every_batches");
-  if (spec.checkpoint_every_batches < 1)
-    bad_run(fmt::format("checkpoint_every_batches {} must be at least 1",
-                        spec.checkpoint_every_batches));
+  m.finish();
+  spec.trainer = trainer_config_from_json(top.required_child("trainer"), where + ", trainer");
+  JsonFields seeds(top.required_child("seeds"), where, "seeds");
+  spec.seed = seeds.required<std::uint64_t>("seed");
+  spec.init_seed = seeds.required<std::uint64_t>("init");
+  // The trainer's seed is stored twice (seeds.trainer and trainer.seed); they must agree.
+  if (seeds.required<std::uint64_t>("trainer") != spec.trainer.seed) {
+    seeds.fail("trainer", fmt::format("= {} differs from trainer.seed = {}",
+                                      pqrl::detail::json_excerpt(j.at("seeds").at("trainer")),
+                                      spec.trainer.seed));
+  }
+  seeds.finish();
+  spec.checkpoint_every_batches =
+      top.required<int>("checkpoint_every_batches", 1, std::numeric_limits<int>::max());
+  top.finish();
   return spec;
 }
 

@@ -25,6 +25,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pqrl/envs/env.hpp"
@@ -155,9 +156,11 @@ RunSpec paper_run_spec(const RunRequest& request);
 
 /// The run description ("pqrl-train-run-1"): env, model, trainer, seeds, checkpointing.
 nlohmann::json to_json(const RunSpec& spec);
-/// Inverse of to_json(RunSpec). Throws std::invalid_argument for another format, a
-/// missing or mistyped field, or bad values.
-RunSpec run_spec_from_json(const nlohmann::json& json);
+/// Inverse of to_json(RunSpec), every field read through JsonFields (core/json_read.hpp):
+/// throws std::invalid_argument "CONTEXT: …" for another format, a missing, mistyped,
+/// fractional or out-of-range field (no number is narrowed), an unknown field, or bad
+/// values (those of the model and trainer readers included).
+RunSpec run_spec_from_json(const nlohmann::json& json, std::string_view context = "training run");
 
 /// The run's environment. Throws std::invalid_argument for bad options.
 std::unique_ptr<envs::Env> make_env(const RunSpec& spec);

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <numbers>
 #include <stdexcept>
 
@@ -15,6 +16,7 @@ namespace {
 
 namespace rl = pqrl::learners::rl;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 rl::RunSpec spec_of(const std::string& env, const std::string& model) {
   rl::RunRequest request;
@@ -147,10 +149,61 @@ TEST(RunSpec, MalformedDescriptionsNameTheField) {
   EXPECT_THAT(message(other), HasSubstr("\"pqrl-train-run-2\""));
   auto missing = json;
   missing["seeds"].erase("init");
-  EXPECT_THAT(message(missing), HasSubstr("'seeds.init' is missing"));
+  EXPECT_THAT(message(missing), HasSubstr("missing field 'seeds.init'"));
   auto typed = json;
   typed["env"]["id"] = 3;
-  EXPECT_THAT(message(typed), HasSubstr("'env.id' = 3 has the wrong type"));
+  EXPECT_THAT(message(typed), HasSubstr("field 'env.id' has the wrong type"));
+}
+
+TEST(RunSpec, NumbersInARunDescriptionAreNeverNarrowed) {
+  // Before: run.json fields went through nlohmann's get<T>(), so depth 2^32+5 became 5,
+  // qubits 4.7 became 4, episodes -1 wrapped and unknown fields were ignored.
+  auto message = [](const std::function<void(nlohmann::json&)>& edit) {
+    auto j = rl::to_json(spec_of("CartPole-v1", "softmax"));
+    edit(j);
+    try {
+      rl::run_spec_from_json(j);
+    } catch (const std::invalid_argument& e) {
+      const std::string text = e.what();
+      EXPECT_THAT(text, Not(HasSubstr("::"))) << text;
+      EXPECT_THAT(text, Not(HasSubstr("json.exception"))) << text;
+      return text;
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message([](auto& j) { j["model"]["model"]["depth"] = 4294967301LL; }),
+              HasSubstr("field 'depth' is not an integer in [-2147483648, 2147483647]: "
+                        "4294967301"));
+  EXPECT_THAT(message([](auto& j) { j["model"]["model"]["qubits"] = 4.7; }),
+              HasSubstr("field 'qubits' is not an integer"));
+  EXPECT_THAT(message([](auto& j) { j["model"]["model"]["depth"] = 1001; }),
+              HasSubstr("depth 1001 above the limit 1000"));
+  EXPECT_THAT(message([](auto& j) { j["trainer"]["episodes"] = -1; }),
+              HasSubstr("episodes -1 must be at least 1"));
+  EXPECT_THAT(message([](auto& j) { j["trainer"]["episodes"] = 2000000; }),
+              HasSubstr("episodes 2000000 above the limit 1000000"));
+  EXPECT_THAT(message([](auto& j) { j["seeds"]["seed"] = 1e30; }),
+              HasSubstr("training run: field 'seeds.seed' is not an integer"));
+  EXPECT_THAT(message([](auto& j) { j["seeds"]["seed"] = -1; }),
+              HasSubstr("field 'seeds.seed' is not an integer in [0, 18446744073709551615]: -1"));
+  EXPECT_THAT(message([](auto& j) { j["seeds"]["trainer"] = 5; }),
+              HasSubstr("field 'seeds.trainer' = 5 differs from trainer.seed"));
+  EXPECT_THAT(message([](auto& j) { j["checkpoint_every_batches"] = 0; }),
+              HasSubstr("field 'checkpoint_every_batches' = 0 is outside [1, 2147483647]"));
+  EXPECT_THAT(message([](auto& j) { j["checkpoint_every_batches"] = 2.5; }),
+              HasSubstr("field 'checkpoint_every_batches' is not an integer"));
+  EXPECT_THAT(message([](auto& j) { j["env"]["max_steps"] = 1e10; }),
+              HasSubstr("field 'env.max_steps' is not an integer"));
+  EXPECT_THAT(message([](auto& j) { j["env"]["channelz"] = 3; }),
+              HasSubstr("training run: unknown field 'env.channelz'"));
+  EXPECT_THAT(message([](auto& j) { j["extra"] = true; }),
+              HasSubstr("training run: unknown field 'extra'"));
+  EXPECT_THAT(message([](auto& j) { j["model"]["hidden"] = {16}; }),
+              HasSubstr("unknown field 'model.hidden'"));
+  EXPECT_THAT(message([](auto& j) { j["model"]["type"] = "cnn"; }),
+              HasSubstr("field 'model.type' = \"cnn\" is neither pqc nor dnn"));
+  // The untouched description still reads back.
+  EXPECT_EQ(message([](auto&) {}), "no error");
 }
 
 }  // namespace
