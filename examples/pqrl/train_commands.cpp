@@ -215,7 +215,9 @@ void add_train_commands(CLI::App& app) {
   auto* cmd = app.add_subcommand("train",
                                  "REINFORCE on an environment with a PQC preset/model file or a "
                                  "DNN; prints the final mean return of the last 10 episodes. "
-                                 "Unset hyperparameters take the paper's Tables 2-3");
+                                 "Unset hyperparameters take the paper's Tables 2-3. Exit 3 "
+                                 "when training diverges (non-finite gradient or parameters): "
+                                 "nothing of that batch is written");
   std::vector<std::string> ids;
   for (const auto& row : rl::paper_settings()) ids.push_back(row.env);
   cmd->add_option("--env", r.env, "environment id: " + CLI::detail::join(ids, ", "));

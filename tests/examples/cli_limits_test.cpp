@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -96,8 +96,9 @@ TEST(CliReaders, ModelAndConfigFilesAreReadWithTheLibraryLimits) {
   auto model = nlohmann::json::parse(run_pqrl("pqc preset cartpole-softmax").out);
   model["depth"] = 4294967301LL;
   const std::string wide = s.write("wide.json", model.dump());
-  expect_bad("pqc info --model " + wide,
-             fmt::format("--model: cannot read '{}': model: field 'depth' is not an integer", wide));
+  expect_bad(
+      "pqc info --model " + wide,
+      fmt::format("--model: cannot read '{}': model: field 'depth' is not an integer", wide));
   model["depth"] = 1;
   model["qubits"] = 4.7;
   expect_bad("train --env CartPole-v1 --model " + s.write("frac.json", model.dump()),
@@ -181,11 +182,28 @@ TEST(CliTraining, DivergenceIsExitThreeAndKeepsTheLastFiniteCheckpoint) {
   EXPECT_THAT(r.err, HasSubstr("--lr w=RATE"));
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_FALSE(fs::exists(s.dir / "run/params.json"));
-  if (fs::exists(s.dir / "run/checkpoint.json")) {
-    EXPECT_THAT(r.err, HasSubstr("the last checkpoint in"));
-    const auto ck = nlohmann::json::parse(slurp(s / "run/checkpoint.json"));
-    for (const auto& p : ck.at("parameters")) EXPECT_TRUE(p.is_number()) << p.dump();
-  }
+  // A DNN at 1e306 takes one finite step (checkpointed), then overflows at batch 2.
+  const std::string dnn =
+      "train --env CartPole-v1 --model dnn --episodes 200 --lr weights=1e306 "
+      "--checkpoint-every 1 --quiet --out " +
+      s / "dnn";
+  const auto d = run_pqrl(dnn);
+  expect_one_line(d, 3, dnn);
+  EXPECT_THAT(d.err, HasSubstr("of parameter group 'weights'"));
+  EXPECT_THAT(d.err, HasSubstr("at batch 2 (after 10 episodes)"));
+  EXPECT_THAT(d.err, HasSubstr(fmt::format(
+                         "the last checkpoint in {} holds the finite parameters of episode 10",
+                         s / "dnn")));
+  EXPECT_FALSE(fs::exists(s.dir / "dnn/params.json"));
+  const auto ck = nlohmann::json::parse(slurp(s / "dnn/checkpoint.json"));
+  EXPECT_EQ(ck.at("episodes_done"), 10);
+  for (const auto& p : ck.at("parameters")) ASSERT_TRUE(p.is_number()) << p.dump();
+  // Resuming it is the same run: the same batch diverges again, the checkpoint stays.
+  const auto again = run_pqrl("train --resume " + s / "dnn");
+  expect_one_line(again, 3, "train --resume");
+  EXPECT_THAT(again.err, HasSubstr("at batch 2 (after 10 episodes)"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(s / "dnn/checkpoint.json")).at("parameters"),
+            ck.at("parameters"));
   // The same settings with a sane rate finish normally.
   EXPECT_EQ(run_pqrl("train --env CartPole-v1 --model softmax --episodes 20 --lr w=0.1 --quiet "
                      "--out " +
@@ -217,8 +235,9 @@ TEST(CliDlp, DlogAndLabelOnA1024BitSafePrimeAreRefusedAtOnceWithTheEstimate) {
   const std::string g = g_out.substr(0, g_out.find('\n'));
   const auto start = std::chrono::steady_clock::now();
   // Before: both ran forever without output.
-  for (const std::string& command : {fmt::format("dlog --p {} --g {} --x 12345", prime, g),
-                                     fmt::format("label --p {} --g {} --s 0 --x 12345", prime, g)}) {
+  for (const std::string& command :
+       {fmt::format("dlog --p {} --g {} --x 12345", prime, g),
+        fmt::format("label --p {} --g {} --s 0 --x 12345", prime, g)}) {
     const auto r = run_pqrl(command);
     expect_one_line(r, 2, command);
     EXPECT_THAT(r.err, HasSubstr("needs an estimated"));
@@ -229,7 +248,8 @@ TEST(CliDlp, DlogAndLabelOnA1024BitSafePrimeAreRefusedAtOnceWithTheEstimate) {
   }
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
   // An explicit budget is spent and then reported as exhausted (exit 3).
-  const auto spent = run_pqrl(fmt::format("dlog --p {} --g {} --x 12345 --budget 100000", prime, g));
+  const auto spent =
+      run_pqrl(fmt::format("dlog --p {} --g {} --x 12345 --budget 100000", prime, g));
   expect_one_line(spent, 3, "dlog --budget 100000");
   EXPECT_THAT(spent.err, HasSubstr("budget of 100000 group operations exhausted"));
   const auto label =
@@ -296,7 +316,9 @@ TEST(CliGenerator, FactorizationIsCheckedAndLongFactoringShowsProgress) {
   // Progress only when the call runs longer than a second, at most one line a second.
   const auto lines = std::count(found.err.begin(), found.err.end(), '\n');
   if (found_seconds > 2.5) {
-    EXPECT_THAT(found.err, HasSubstr(fmt::format("pqrl generator: factoring p - 1 ({} bits), 1 s elapsed", NTL::NumBits(p))));
+    EXPECT_THAT(found.err,
+                HasSubstr(fmt::format("pqrl generator: factoring p - 1 ({} bits), 1 s elapsed",
+                                      NTL::NumBits(p))));
   }
   EXPECT_LE(lines, static_cast<long>(found_seconds) + 1) << found.err;
   if (found_seconds < 0.9) {
@@ -335,8 +357,7 @@ TEST(CliLimits, ThreadsThatCannotStartAreAnErrorWithNoRunFolder) {
 TEST(CliLimits, ResourceFlagsHaveDocumentedBounds) {
   const std::pair<std::string, std::string> cases[] = {
       {"train --env CartPole-v1 --model softmax --threads 100000", "100000 outside [1, 256]"},
-      {"train --env CartPole-v1 --model softmax --depth 100000000",
-       "100000000 outside [0, 1000]"},
+      {"train --env CartPole-v1 --model softmax --depth 100000000", "100000000 outside [0, 1000]"},
       {"train --env CartPole-v1 --model dnn --hidden 16,1000000", "1000000 outside [1, 4096]"},
       {"train --env CartPole-v1 --model softmax --episodes 1000001",
        "1000001 outside [1, 1000000]"},
@@ -347,8 +368,7 @@ TEST(CliLimits, ResourceFlagsHaveDocumentedBounds) {
   for (const auto& [args, message] : cases) expect_bad(args, message);
   EXPECT_FALSE(fs::exists("/tmp/pqrl_never_jobs"));
   Scratch s("limits");
-  const std::string deep =
-      s.write("config.json", R"({"deterministic": {"instances": 10000001}})");
+  const std::string deep = s.write("config.json", R"({"deterministic": {"instances": 10000001}})");
   expect_bad("separation --print-config --config " + deep,
              "deterministic.instances 10000001 above the limit 10000");
   expect_bad("separation --print-config --config " +

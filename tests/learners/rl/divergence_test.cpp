@@ -84,19 +84,21 @@ TEST(TrainingDivergence, RunKeepsTheLastFiniteCheckpointOnDisk) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   Chain env;
-  ReinforceTrainer trainer(env, net(), diverging_config());
+  TrainerConfig config = diverging_config();
+  config.learning_rates = {{"weights", 8e307}};  // finite steps first, then overflow
+  ReinforceTrainer trainer(env, net(), config);
   pqrl::learners::rl::RunOptions options;
   options.checkpoint_every_batches = 1;
   options.checkpoint_file = dir / "checkpoint.json";
   EXPECT_THROW(trainer.run(options), TrainingDiverged);
-  // With a rate of 1e308 the first Adam step already overflows: no checkpoint yet.
-  EXPECT_EQ(fs::exists(dir / "checkpoint.json"), trainer.batches_done() > 0);
-  if (fs::exists(dir / "checkpoint.json")) {
+  std::cout << "[ info ] diverged after " << trainer.batches_done() << " batches\n";
+  ASSERT_GT(trainer.batches_done(), 0) << "diverged before the first checkpoint";
+  {
     const auto ck = pqrl::learners::rl::read_checkpoint(dir / "checkpoint.json");
     EXPECT_EQ(ck.at("batches_done"), trainer.batches_done());
     for (const auto& p : ck.at("parameters")) EXPECT_TRUE(p.is_number()) << p.dump();
     // It resumes: a fresh trainer restores it.
-    ReinforceTrainer resumed(env, net(), diverging_config());
+    ReinforceTrainer resumed(env, net(), config);
     resumed.restore(ck);
     EXPECT_EQ(resumed.batches_done(), trainer.batches_done());
   }
