@@ -186,4 +186,23 @@ TEST(JsonFields, MessagesFromCheckersTakeTheFileAsContext) {
   EXPECT_EQ(m, "model 'm.json': unknown topology 'ring'");
 }
 
+TEST(ParseJson, ErrorsCarryTheReasonAndPositionForOtherWordings) {
+  try {
+    parse_json_text("{\n  \"a\": tru\n}", "model 'm.json'");
+    ADD_FAILURE();
+  } catch (const pqrl::JsonParseError& e) {
+    EXPECT_EQ(e.line(), 2U);
+    EXPECT_GT(e.column(), 1U);
+    EXPECT_EQ(std::string(e.what()), "model 'm.json' " + std::string("is ") + e.reason());
+    EXPECT_THAT(e.reason(), HasSubstr("not valid JSON: invalid literal"));
+  }
+  try {
+    parse_json_text(std::string(100, '['), "x");
+    ADD_FAILURE();
+  } catch (const pqrl::JsonParseError& e) {
+    EXPECT_EQ(e.line(), 0U);
+    EXPECT_EQ(e.reason(), "nests arrays or objects deeper than the limit of 64 levels");
+  }
+}
+
 }  // namespace

@@ -93,4 +93,12 @@ TEST(ParallelFor, RefusesFewerThanOneThread) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("threads 0 must be at least 1")));
 }
 
+TEST(ParallelFor, RefusesMoreThanTheThreadLimit) {
+  EXPECT_THAT([] { pqrl::parallel_for(3, pqrl::max_threads + 1, [](std::size_t, int) {}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("threads 257 above the limit 256")));
+  std::atomic<int> runs{0};
+  pqrl::parallel_for(3, pqrl::max_threads, [&runs](std::size_t, int) { ++runs; });
+  EXPECT_EQ(runs.load(), 3);
+}
+
 }  // namespace

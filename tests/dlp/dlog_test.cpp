@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "pqrl/dlp/primality.hpp"
 #include "pqrl/dlp/primes.hpp"
 #include "tests/dlp/brute_force.hpp"
@@ -218,6 +222,45 @@ TEST(Dlog, BudgetedLogIsDeterministicAndStopsWhenSpent) {
   // On the order of √q group operations for the 39-bit prime part, not far from it.
   EXPECT_GT(high, std::uint64_t{1} << 14);
   EXPECT_LT(high, std::uint64_t{1} << 25);
+}
+
+TEST(Dlog, ExpectedWorkMatchesTheMeasuredWork) {
+  // The estimate against the work solve_dlog reports, for rho and BSGS on 40-bit safe
+  // primes (rho: the median over seeds, which the 1.5·√q constant was measured as).
+  pqrl::Rng rng(41);
+  for (int k = 0; k < 3; ++k) {
+    const Instance in = random_instance(40, true, true, rng);
+    for (const DlogMethod method : {DlogMethod::rho, DlogMethod::pohlig_hellman}) {
+      pqrl::dlp::DlogOptions options;
+      options.method = method;
+      const double estimate = pqrl::dlp::expected_dlog_work(in.group, in.g, options);
+      std::vector<double> work;
+      for (std::uint64_t seed = 0; seed < 9; ++seed) {
+        options.seed = seed;
+        work.push_back(
+            static_cast<double>(pqrl::dlp::solve_dlog(in.group, in.g, in.x, options).work));
+      }
+      std::nth_element(work.begin(), work.begin() + 4, work.end());
+      EXPECT_GT(estimate, work[4] / 4) << pqrl::dlp::to_string(method);
+      EXPECT_LT(estimate, work[4] * 4) << pqrl::dlp::to_string(method);
+    }
+  }
+  // A 1024-bit safe prime: about 1.5 · 2^511.5 for the 1023-bit part (no index calculus
+  // above 200 bits), whatever the method asked for.
+  pqrl::Rng big(7);
+  const auto safe = pqrl::dlp::random_safe_prime(1024, big);
+  const Group group(safe.p, safe.p_minus_1);
+  const double w = pqrl::dlp::expected_dlog_work(group, group.smallest_generator());
+  EXPECT_GT(w, std::exp2(511.0));
+  EXPECT_LT(w, std::exp2(513.0));
+  // Index calculus where auto takes it: its measured seconds at 1.8 ns a group operation
+  // (48 bits: 0.027 s, about 1.5e7), far below rho's 1.5·2^23.5.
+  pqrl::Rng mid(5);
+  const auto p48 = pqrl::dlp::random_safe_prime(48, mid);
+  const Group g48(p48.p, p48.p_minus_1);
+  const double ic = pqrl::dlp::expected_dlog_work(g48, g48.smallest_generator());
+  EXPECT_NEAR(ic, 0.027 / 1.8e-9, 0.1 * ic);
+  EXPECT_THROW((void)pqrl::dlp::expected_dlog_work(g48, BigInt(0)), std::domain_error);
 }
 
 TEST(Dlog, BudgetRunsOutOnThe768BitOakleyPrime) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace {
 
@@ -184,6 +185,23 @@ TEST(DnnPolicy, ErrorsNameTheFunctionAndValue) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("'sigmoid'"));
   }
+}
+
+TEST(DnnPolicy, ShapesBeyondTheLimitsAreRefusedBeforeAllocating) {
+  Rng rng(1);
+  EXPECT_THAT(
+      [&] {
+        DnnPolicy(DnnConfig{4, {16, 1000000}, 2, Activation::relu, 1.0}, rng);
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(
+          HasSubstr("DNN policy: hidden width 1000000 above the limit 4096")));
+  EXPECT_THAT(
+      [&] {
+        DnnPolicy(DnnConfig{4, std::vector<int>(33, 2), 2, Activation::relu, 1.0}, rng);
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(
+          HasSubstr("33 hidden layers, above the limit 32")));
+  EXPECT_NO_THROW(DnnPolicy(DnnConfig{4, {4096}, 2, Activation::relu, 1.0}, rng));
 }
 
 }  // namespace
