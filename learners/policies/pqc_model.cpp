@@ -280,22 +280,20 @@ PqcModel read_model_file(const std::filesystem::path& path) {
 }
 
 Eigen::VectorXd parameters_from_json(const PqcModel& model, const nlohmann::json& j) {
+  // Through JsonFields like every other file: numbers only, unknown groups refused (a
+  // misspelt "lamda" would otherwise leave λ at its initial values without a word).
   const PqcLayout l = layout_of(model);
-  if (!j.is_object()) fail("parameters_from_json", "parameters are not a JSON object");
+  const std::string where = "parameters";
+  JsonFields f(j, where);
   Eigen::VectorXd p(l.total);
   const auto read = [&](const char* name, Eigen::Index offset, Eigen::Index size) {
-    if (!j.contains(name)) {
+    if (!f.has(name)) {
       if (size == 0) return;
-      fail("parameters_from_json", fmt::format("missing group '{}' ({} values)", name, size));
+      fail(where, fmt::format("missing group '{}' ({} values)", name, size));
     }
-    std::vector<double> values;
-    try {
-      values = j.at(name).get<std::vector<double>>();
-    } catch (const nlohmann::json::exception&) {
-      fail("parameters_from_json", fmt::format("group '{}' is not an array of numbers", name));
-    }
+    const auto values = f.required<std::vector<double>>(name);
     if (static_cast<Eigen::Index>(values.size()) != size) {
-      fail("parameters_from_json",
+      fail(where,
            fmt::format("group '{}' has {} values, the model needs {}", name, values.size(), size));
     }
     for (Eigen::Index i = 0; i < size; ++i) p[offset + i] = values[static_cast<std::size_t>(i)];
@@ -304,6 +302,7 @@ Eigen::VectorXd parameters_from_json(const PqcModel& model, const nlohmann::json
   read("theta", l.theta_offset, l.theta_size);
   read("lambda", l.lambda_offset, l.lambda_size);
   read("w", l.w_offset, l.w_size);
+  f.finish();
   return p;
 }
 

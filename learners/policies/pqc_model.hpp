@@ -159,8 +159,9 @@ PqcModel model_from_json(const nlohmann::json& json, std::string_view context = 
 PqcModel read_model_file(const std::filesystem::path& path);
 
 /// Parameters from {"phi": […], "theta": […], "lambda": […], "w": […]} with the
-/// group sizes of the model (absent groups may be omitted or empty). Throws
-/// std::invalid_argument naming the group with the wrong length or type.
+/// group sizes of the model (absent groups may be omitted or empty), read through
+/// JsonFields. Throws std::invalid_argument "parameters: …" naming the group with the
+/// wrong length or type, and any unknown field.
 Eigen::VectorXd parameters_from_json(const PqcModel& model, const nlohmann::json& json);
 /// The four groups of `parameters` as JSON arrays (absent groups as []); throws
 /// std::invalid_argument on a length mismatch.

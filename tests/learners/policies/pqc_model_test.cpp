@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "pqrl/learners/policies/pqc_policy.hpp"
 #include "tests/quantum/dense_oracle.hpp"
 
@@ -244,6 +246,31 @@ TEST(ParameterJson, RoundTripsAndChecksGroupSizes) {
   EXPECT_EQ(parameters_from_json(m, missing), p);  // empty groups may be omitted
   missing.erase("w");
   EXPECT_THROW((void)parameters_from_json(m, missing), std::invalid_argument);
+}
+
+TEST(ParametersJson, UnknownGroupsAndNonNumbersAreRefused) {
+  const PqcModel m = preset_model("mountaincar-softmax", 4);
+  pqrl::Rng rng(62);
+  const auto j = parameters_to_json(m, initial_parameters(m, rng));
+  const auto refusal = [&](const std::function<void(nlohmann::json&)>& edit) {
+    auto bad = j;
+    edit(bad);
+    try {
+      (void)parameters_from_json(m, bad);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // Before: a misspelt group was ignored and the real one silently kept its initial values.
+  EXPECT_THAT(refusal([](auto& b) { b["lamda"] = b["lambda"]; }),
+              HasSubstr("parameters: unknown field 'lamda'"));
+  EXPECT_THAT(refusal([](auto& b) { b["w"][1] = "x"; }),
+              HasSubstr("parameters: field 'w[1]' has the wrong type"));
+  EXPECT_THAT(refusal([](auto& b) { b = nlohmann::json::array(); }),
+              HasSubstr("parameters: expected a JSON object"));
+  EXPECT_THAT(refusal([](auto& b) { b.erase("w"); }),
+              HasSubstr("parameters: missing group 'w' (3 values)"));
 }
 
 TEST(Init, SeededUniformAnglesAndConstantScalings) {
