@@ -169,7 +169,10 @@ void add_separation_commands(CLI::App& app) {
       const auto file = dir / "config.json";
       if (std::filesystem::exists(file)) check_run_config(file);
     }
-    const auto document = experiment::merge_results(dirs, out);
+    const auto merged = experiment::merge_results(dirs, out);
+    for (const auto& note : merged.left_out)
+      std::cerr << fmt::format("separation merge: left out {}\n", note);
+    const auto& document = merged.document;
     const std::size_t expected =
         experiment::grid(experiment::config_from_json(document.at("config"))).size();
     const std::size_t found = document.at("cells").size();
@@ -200,6 +203,9 @@ void add_separation_commands(CLI::App& app) {
     const auto summary =
         experiment::run_experiment(config, experiment::default_instance_factory(), run);
     const auto& document = summary.document;
+    // Said even with --quiet: a file the user may have put there was not used.
+    for (const auto& note : summary.replaced)
+      std::cerr << fmt::format("separation: computed again: {}\n", note);
     if (!summary.complete && !o->quiet) {
       std::cerr << fmt::format(
           "separation: stopped with {} of {} cells of this shard done; run again to resume\n",

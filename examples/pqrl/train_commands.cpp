@@ -4,7 +4,9 @@
 // file maps flags onto a RunRequest, trains through ReinforceTrainer::run and prints.
 //
 // A run is fully described by one JSON object ("run"), stored in run.json and in every
-// checkpoint, so `--resume DIR` rebuilds exactly the same run.
+// checkpoint, so `--resume DIR` rebuilds exactly the same run. One run per folder: the
+// folder is locked for the whole run (core/run_folder.hpp), a folder holding a run is
+// refused unless --resume or --force, and its run.json and checkpoint must agree.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -18,6 +20,7 @@
 
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/core/atomic_file.hpp"
+#include "pqrl/core/run_folder.hpp"
 #include "pqrl/learners/policies/pqc_model.hpp"
 #include "pqrl/learners/policies/presets.hpp"
 #include "pqrl/learners/rl/reinforce.hpp"
@@ -40,6 +43,7 @@ struct TrainArgs {
   std::vector<std::string> learning_rates;  // group=rate items
   std::vector<std::string> obs_scale;       // numbers, or the one word "none"
   int threads = 1;
+  bool force = false;
   bool json = false;
   bool quiet = false;
 };
@@ -105,10 +109,72 @@ void print_progress(const rl::BatchReport& report, long start_episodes,
                            eta);
 }
 
+// The files a run keeps in its folder.
+constexpr const char* run_files[] = {"checkpoint.json", "curve.csv", "params.json", "run.json"};
+
+// The run description of a run folder being resumed, and its checkpoint (null when the
+// run was killed before its first one: it then starts from run.json). Refuses a folder
+// whose run.json and checkpoint describe different runs.
+rl::RunSpec read_run_folder(const fs::path& out, nlohmann::json& checkpoint) {
+  const fs::path checkpoint_file = out / "checkpoint.json";
+  const fs::path run_file = out / "run.json";
+  std::error_code ec;
+  const bool has_checkpoint = fs::exists(checkpoint_file, ec);
+  const bool has_run = fs::exists(run_file, ec);
+  if (!has_checkpoint && !has_run) {
+    throw UsageError(fmt::format(
+        "train: --resume '{}' holds no run (neither checkpoint.json nor run.json)", out.string()));
+  }
+  nlohmann::json run;
+  if (has_run) run = read_json_file(run_file, "run file");
+  if (!has_checkpoint) {
+    return interpret_file(run_file, "run file", [&] { return rl::run_spec_from_json(run); });
+  }
+  checkpoint = read_json_file(checkpoint_file, "checkpoint");
+  auto spec = interpret_file(checkpoint_file, "checkpoint", [&] {
+    if (!checkpoint.is_object() || !checkpoint.contains("run"))
+      throw std::invalid_argument("not a pqrl train checkpoint (no \"run\")");
+    return rl::run_spec_from_json(checkpoint.at("run"));
+  });
+  if (has_run && run != checkpoint.at("run")) {
+    throw UsageError(fmt::format(
+        "train: the folder '{}' holds a run.json and a checkpoint.json of different runs; "
+        "start the run again with --force, or use another --out",
+        out.string()));
+  }
+  return spec;
+}
+
+// Locks a new run's folder and clears the run it holds, if --force allows it.
+pqrl::FolderLock claim_run_folder(const fs::path& out, bool force) {
+  pqrl::FolderLock lock(out);
+  pqrl::remove_stale_temporaries(lock);
+  std::error_code ec;
+  bool holds_run = false;
+  for (const char* name : run_files) holds_run = holds_run || fs::exists(out / name, ec);
+  if (holds_run && !force) {
+    throw UsageError(
+        fmt::format("train: the folder '{}' already holds a run; continue it with --resume "
+                    "{} or replace it with --force",
+                    out.string(), out.string()));
+  }
+  // The old run's files go before the new run.json is written, so the folder never
+  // pairs the new run.json with the old run's checkpoint or curve.
+  for (const char* name : run_files) {
+    if (fs::remove(out / name, ec); ec) {
+      throw std::runtime_error(
+          fmt::format("train: cannot remove '{}': {}", (out / name).string(), ec.message()));
+    }
+  }
+  return lock;
+}
+
 void run_train(TrainArgs& a, const CLI::App& cmd) {
   rl::RunSpec spec;
   nlohmann::json checkpoint;
   fs::path out;
+  // Held to the end: a second run on this folder (train, --resume) exits 2 meanwhile.
+  std::optional<pqrl::FolderLock> lock;
   if (!a.resume.empty()) {
     for (const auto* option : cmd.get_options()) {
       const std::string name = option->get_name();
@@ -122,19 +188,16 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
     std::error_code ec;
     if (!fs::is_directory(out, ec))
       throw UsageError(fmt::format("train: --resume '{}' is not a directory", out.string()));
-    const fs::path file = out / "checkpoint.json";
-    checkpoint = read_json_file(file, "checkpoint");
-    spec = interpret_file(file, "checkpoint", [&] {
-      if (!checkpoint.is_object() || !checkpoint.contains("run"))
-        throw std::invalid_argument("not a pqrl train checkpoint (no \"run\")");
-      return rl::run_spec_from_json(checkpoint.at("run"));
-    });
+    lock.emplace(out);
+    pqrl::remove_stale_temporaries(*lock);
+    spec = read_run_folder(out, checkpoint);
   } else {
     if (a.request.env.empty() || a.model.empty())
       throw UsageError("train: --env and --model are required (or --resume DIR)");
     spec = resolve_run(a, cmd);
-    out = a.out.empty() ? fs::path(fmt::format("train-{}-{}-{}", a.request.env,
-                                               fs::path(a.model).stem().string(), a.request.seed))
+    out = a.out.empty() ? fs::path(fmt::format("train-{}-{}-{}-{}", a.request.env,
+                                               fs::path(a.model).stem().string(), a.request.seed,
+                                               rl::run_settings_hash(spec)))
                         : fs::path(a.out);
   }
   const nlohmann::json run = rl::to_json(spec);
@@ -144,12 +207,17 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
   rl::TrainerConfig config = spec.trainer;
   config.threads = a.threads;
   rl::ReinforceTrainer trainer(*env, *policy, config);
+  // A new run claims its folder once its settings are known to be good (a refused
+  // command line leaves no folder behind).
+  if (!lock) lock.emplace(claim_run_folder(out, a.force));
   if (!checkpoint.is_null()) {
     interpret_file(out / "checkpoint.json", "checkpoint", [&] {
       trainer.restore(checkpoint);
       return 0;
     });
-  } else {
+  } else if (a.resume.empty()) {
+    // Until the first checkpoint, run.json alone describes the run: --resume starts it
+    // again from there.
     pqrl::write_file_atomically(out / "run.json", run.dump(2) + "\n");
   }
 
@@ -208,9 +276,17 @@ void add_train_commands(CLI::App& app) {
   add_integer(cmd, "--seed", r.seed,
               "seed of the run (policy initialisation and trainer derive from it)")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "output directory")->default_str("train-ENV-MODEL-SEED");
+  cmd->add_option("--out", args->out,
+                  "output directory (default: train-ENV-MODEL-SEED-HASH, HASH = 8 hex digits of "
+                  "the FNV-1a hash of all the run's settings, so runs differing in any setting "
+                  "never share a folder); a folder that holds a run is refused unless --force")
+      ->default_str("train-ENV-MODEL-SEED-HASH");
   cmd->add_option("--resume", args->resume,
-                  "continue the run whose checkpoint is in this directory");
+                  "continue the run in this directory (from its checkpoint, or from run.json "
+                  "when it was stopped before its first checkpoint)");
+  cmd->add_flag("--force", args->force,
+                "replace the run already in the --out folder (its checkpoint, curve, params and "
+                "run.json)");
   add_integer(cmd, "--batch-size", r.batch_size, "episodes per gradient step (default: Table 2)");
   add_number(cmd, "--gamma", r.gamma, "discount (default: Table 2)");
   add_number(cmd, "--final-beta", r.final_beta,

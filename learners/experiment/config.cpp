@@ -28,6 +28,25 @@ void validate(const ExperimentConfig& c) {
   }
   if (c.envs.empty()) bad("envs is empty");
   if (c.agents.empty()) bad("agents is empty");
+  // A cell listed twice would be counted twice: its seeds would enter the tables twice
+  // and halve the confidence intervals as if they were independent.
+  for (std::size_t i = 0; i < c.bits.size(); ++i) {
+    if (std::find(c.bits.begin(), c.bits.begin() + static_cast<std::ptrdiff_t>(i), c.bits[i]) !=
+        c.bits.begin() + static_cast<std::ptrdiff_t>(i))
+      bad(fmt::format("bits {} is listed twice", c.bits[i]));
+  }
+  for (std::size_t i = 0; i < c.envs.size(); ++i) {
+    if (std::find(c.envs.begin(), c.envs.begin() + static_cast<std::ptrdiff_t>(i), c.envs[i]) !=
+        c.envs.begin() + static_cast<std::ptrdiff_t>(i)) {
+      bad(fmt::format("envs lists {} twice (an id and its short name are the same environment)",
+                      envs::dlp_kind_id(c.envs[i])));
+    }
+  }
+  for (std::size_t i = 0; i < c.agents.size(); ++i) {
+    if (std::find(c.agents.begin(), c.agents.begin() + static_cast<std::ptrdiff_t>(i),
+                  c.agents[i]) != c.agents.begin() + static_cast<std::ptrdiff_t>(i))
+      bad(fmt::format("agents lists '{}' twice", c.agents[i]));
+  }
   for (const auto& a : c.agents) {
     if (std::find(known_agents().begin(), known_agents().end(), a) == known_agents().end()) {
       bad(
@@ -198,15 +217,6 @@ ExperimentConfig read_config_file(const std::filesystem::path& path) {
 }
 
 ExperimentConfig default_config() { return ExperimentConfig{}; }
-
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 std::string settings_hash(const ExperimentConfig& config) {
   nlohmann::json j = to_json(config);

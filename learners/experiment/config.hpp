@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pqrl/core/random.hpp"
 #include "pqrl/learners/agents/agent.hpp"
 
 namespace pqrl::learners::experiment {
@@ -133,8 +134,8 @@ ExperimentConfig read_config_file(const std::filesystem::path& path);
 /// The embedded default: runs in about two minutes on 2 cores.
 ExperimentConfig default_config();
 
-/// 64-bit FNV-1a of a text (stable across platforms: used for seed streams and hashes).
-std::uint64_t fnv1a(const std::string& text);
+/// 64-bit FNV-1a of a text (core/random.hpp; used for seed streams and hashes).
+using pqrl::fnv1a;
 /// Hash of the canonical JSON of everything that affects a cell's result (not the grid
 /// lists): cells are reused on resume and merged only under the same hash.
 std::string settings_hash(const ExperimentConfig& config);

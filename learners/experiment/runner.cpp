@@ -13,6 +13,7 @@
 #include "pqrl/core/json_read.hpp"
 #include "pqrl/core/parallel.hpp"
 #include "pqrl/core/random.hpp"
+#include "pqrl/core/run_folder.hpp"
 #include "pqrl/envs/dlp/cliffwalk_value.hpp"
 #include "pqrl/learners/agents/evaluation.hpp"
 #include "pqrl/learners/experiment/tables.hpp"
@@ -278,7 +279,8 @@ void check_ci(JsonFields& parent, const char* key, bool required) {
 
 // Refuses a cell whose fields are not those run_cell writes, with the types the tables
 // read, or whose key is not the one its file is named after.
-void check_cell(const json& cell, const std::string& source, const std::string& file_id) {
+void check_cell(const json& cell, const std::string& source, const std::string& file_id,
+                const ExperimentConfig& config) {
   JsonFields top(cell, source);
   JsonFields key(top.required_child("key"), source, "key");
   CellKey k;
@@ -293,9 +295,21 @@ void check_cell(const json& cell, const std::string& source, const std::string& 
     top.fail("id", fmt::format("'{}' does not match its key ({}) and file name ({})", id, k.id(),
                                file_id));
   }
+  // The seeds are a function of the master seed and the key: a cell whose seeds are not
+  // this run's was computed for another instance, whatever its file claims.
   JsonFields seeds(top.required_child("seeds"), source, "seeds");
-  for (const char* name : {"master", "instance", "agent", "learn", "eval"})
-    (void)seeds.required<std::uint64_t>(name);
+  const CellSeeds expected = cell_seeds(config, k);
+  const std::pair<const char*, std::uint64_t> expected_seeds[] = {{"master", config.master_seed},
+                                                                  {"instance", expected.instance},
+                                                                  {"agent", expected.agent},
+                                                                  {"learn", expected.learn},
+                                                                  {"eval", expected.eval}};
+  for (const auto& [name, value] : expected_seeds) {
+    const auto seed = seeds.required<std::uint64_t>(name);
+    if (seed != value) {
+      seeds.fail(name, fmt::format("{} is not this run's {} seed {}", seed, name, value));
+    }
+  }
   seeds.finish();
   // What the instance and the agent describe differs between them; only its shape is fixed.
   for (const char* name : {"instance", "agent"}) {
@@ -334,21 +348,61 @@ void check_cell(const json& cell, const std::string& source, const std::string& 
   top.finish();
 }
 
-// A finished cell of this config, or nullopt: missing, not JSON (torn), beyond the size
-// or depth limits, not shaped as run_cell writes it, or another config's. Such a file
-// is never used; the cell is run again and the file replaced.
-std::optional<json> load_cell(const std::filesystem::path& path, const std::string& hash) {
+// What load_cell found in a cell file.
+struct LoadedCell {
+  /// The cell, when the file holds a finished cell of this run.
+  std::optional<json> cell;
+  /// Why the file is not used, when it exists but does not belong ("" when missing).
+  std::string problem;
+};
+
+// A finished cell of this config, or why not: missing, not JSON (torn), beyond the size
+// or depth limits, not shaped as run_cell writes it, another config's (settings hash,
+// seeds), or another cell's (its key or id against its file name). Such a file is
+// never tabulated; the runner computes the cell again and replaces the file.
+LoadedCell load_cell(const std::filesystem::path& path, const ExperimentConfig& config,
+                     const std::string& hash) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  if (!std::filesystem::exists(path, ec)) return {};
   try {
     // A cell is a few kilobytes; 16 MiB is far beyond any real one.
     json cell = parse_json_file(path, "cell", JsonLimits{std::size_t{16} << 20, 32});
-    if (cell.value("settings_hash", "") != hash) return std::nullopt;
-    check_cell(cell, json_file_source(path, "cell"), path.stem().string());
-    return cell;
-  } catch (const std::exception&) {
-    return std::nullopt;
+    const std::string source = json_file_source(path, "cell");
+    if (!cell.is_object() || !cell.contains("settings_hash") ||
+        !cell.at("settings_hash").is_string()) {
+      throw std::invalid_argument(source + ": no settings_hash");
+    }
+    if (const auto theirs = cell.at("settings_hash").get<std::string>(); theirs != hash) {
+      throw std::invalid_argument(
+          fmt::format("{}: computed with other settings (settings hash {}, this run {})", source,
+                      theirs, hash));
+    }
+    check_cell(cell, source, path.stem().string(), config);
+    return {std::move(cell), ""};
+  } catch (const std::exception& e) {
+    return {std::nullopt, e.what()};
   }
+}
+
+// The grid lists of a config, as a user writes them: "bits 8,16", "envs sl", ...
+std::string grid_difference(const ExperimentConfig& a, const ExperimentConfig& b) {
+  const json ja = to_json(a), jb = to_json(b);
+  std::string what;
+  for (const char* name : {"bits", "envs", "agents", "seeds"}) {
+    if (ja.at(name) == jb.at(name)) continue;
+    auto list = [](const json& j) {
+      if (!j.is_array()) return j.dump();
+      std::string text;
+      for (const auto& item : j) {
+        if (!text.empty()) text += ",";
+        text += item.is_string() ? item.get<std::string>() : item.dump();
+      }
+      return text;
+    };
+    if (!what.empty()) what += "; ";
+    what += fmt::format("{} {} vs {}", name, list(ja.at(name)), list(jb.at(name)));
+  }
+  return what;
 }
 
 }  // namespace
@@ -363,6 +417,11 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
     throw std::invalid_argument(
         fmt::format("separation: shard {}/{} invalid", options.shard_index, options.shard_count));
   }
+  // One run per folder: a second run (same or other settings) is refused while this one
+  // writes, so the cells and config.json of a folder always come from one run.
+  const pqrl::FolderLock lock(options.out);
+  RunSummary summary;
+  summary.removed_temporaries = pqrl::remove_stale_temporaries(lock);
   const std::string hash = settings_hash(config);
   const auto config_file = options.out / "config.json";
   if (std::filesystem::exists(config_file)) {
@@ -386,13 +445,14 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
     if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
       mine.push_back(all[i]);
   }
-  RunSummary summary;
   summary.cells_in_shard = mine.size();
 
   std::vector<CellKey> todo;
   std::size_t done = 0;
   for (const auto& key : mine) {
-    if (load_cell(cell_path(options.out, key), hash)) {
+    auto loaded = load_cell(cell_path(options.out, key), config, hash);
+    if (!loaded.problem.empty()) summary.replaced.push_back(loaded.problem);
+    if (loaded.cell) {
       ++summary.reused;
       ++done;
       if (options.progress) options.progress(done, mine.size(), key, 0.0, true);
@@ -418,7 +478,8 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
 
   std::vector<json> cells;
   for (const auto& key : mine) {
-    if (auto cell = load_cell(cell_path(options.out, key), hash)) cells.push_back(std::move(*cell));
+    if (auto loaded = load_cell(cell_path(options.out, key), config, hash); loaded.cell)
+      cells.push_back(std::move(*loaded.cell));
   }
   summary.complete = cells.size() == mine.size();
   summary.document = results_document(config, std::move(cells));
@@ -426,12 +487,13 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
   return summary;
 }
 
-json merge_results(const std::vector<std::filesystem::path>& dirs,
-                   const std::filesystem::path& out) {
+MergeSummary merge_results(const std::vector<std::filesystem::path>& dirs,
+                           const std::filesystem::path& out) {
   if (dirs.empty()) throw std::invalid_argument("separation merge: no directories");
   std::optional<ExperimentConfig> config;
   std::string hash;
   std::map<std::string, json> cells;
+  MergeSummary summary;
   for (const auto& dir : dirs) {
     const auto file = dir / "config.json";
     if (!std::filesystem::exists(file)) {
@@ -440,20 +502,41 @@ json merge_results(const std::vector<std::filesystem::path>& dirs,
     }
     const json saved = json::parse(pqrl::read_file(file));
     const std::string this_hash = saved.value("settings_hash", "");
+    const ExperimentConfig this_config = config_from_json(saved.at("config"));
     if (!config) {
-      config = config_from_json(saved.at("config"));
+      config = this_config;
       hash = this_hash;
     } else if (this_hash != hash) {
       throw std::invalid_argument(
           fmt::format("separation merge: '{}' was run with other settings (hash "
                       "{} vs {} of '{}')",
                       dir.string(), this_hash, hash, dirs.front().string()));
+    } else if (const auto difference = grid_difference(this_config, *config); !difference.empty()) {
+      // Shards of one run share its grid; the union of two grids is no run's table.
+      throw std::invalid_argument(fmt::format(
+          "separation merge: '{}' has another grid than '{}' ({}); merge the shards of one run",
+          dir.string(), dirs.front().string(), difference));
     }
+    std::map<std::string, bool> in_grid;
     for (const auto& key : grid(*config)) {
-      if (auto cell = load_cell(cell_path(dir, key), hash))
-        cells.emplace(key.id(), std::move(*cell));
+      in_grid[key.id()] = true;
+      auto loaded = load_cell(cell_path(dir, key), *config, hash);
+      if (!loaded.problem.empty()) summary.left_out.push_back(loaded.problem);
+      if (loaded.cell) cells.emplace(key.id(), std::move(*loaded.cell));
+    }
+    // Cell files of no cell of the grid: said, not silently dropped.
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(dir / "cells", ec), end; !ec && it != end;
+         it.increment(ec)) {
+      const auto& path = it->path();
+      if (path.extension() != ".json" || in_grid.count(path.stem().string()) > 0) continue;
+      summary.left_out.push_back(
+          fmt::format("cell '{}': not a cell of the grid of this run", path.string()));
     }
   }
+  // Merging writes into `out`: no other run may write there at the same time.
+  const pqrl::FolderLock lock(out);
+  pqrl::remove_stale_temporaries(lock);
   std::vector<json> list;
   for (auto& [id, cell] : cells) list.push_back(std::move(cell));
   json document = results_document(*config, std::move(list));
@@ -468,10 +551,12 @@ json merge_results(const std::vector<std::filesystem::path>& dirs,
   // The merged directory is itself a complete run directory (it can be merged or resumed again).
   for (const auto& cell : document.at("cells")) {
     const auto path = out / "cells" / (cell.at("id").get<std::string>() + ".json");
-    if (!load_cell(path, hash)) pqrl::write_file_atomically(path, cell.dump(2) + "\n");
+    if (!load_cell(path, *config, hash).cell)
+      pqrl::write_file_atomically(path, cell.dump(2) + "\n");
   }
   write_tables(document, out);
-  return document;
+  summary.document = std::move(document);
+  return summary;
 }
 
 }  // namespace pqrl::learners::experiment

@@ -118,25 +118,45 @@ struct RunSummary {
   std::size_t ran = 0;
   /// True when every cell of the shard has a result.
   bool complete = false;
+  /// Temporary files of killed writers removed from the folder before the run.
+  std::size_t removed_temporaries = 0;
+  /// Cell files found but not used, each "cell 'FILE': why" (torn, another cell's,
+  /// other settings or seeds): their cells were computed again and the files replaced.
+  std::vector<std::string> replaced;
   /// The results document of the shard's cells (what results.json holds; see tables.hpp).
   nlohmann::json document;
 };
 
 /// Runs (or resumes) the shard of the grid, then writes the tables of all cells of
-/// the shard found in `options.out` and returns them in RunSummary::document. Throws
-/// std::invalid_argument for a bad shard or jobs, and when out/config.json holds a different config
-/// (different settings hash).
+/// the shard found in `options.out` and returns them in RunSummary::document. Holds
+/// the folder's lock (core/run_folder.hpp) for the whole run and first removes the
+/// temporaries of killed writers. A cell file is used only when it is a finished cell
+/// of this run: its key and id match its file name, its settings hash and seeds are
+/// this config's; any other is computed again (RunSummary::replaced says which).
+/// Throws FolderInUse (an std::invalid_argument) when another run holds the folder,
+/// std::invalid_argument for a bad shard or jobs, and when out/config.json holds a
+/// different config (different settings hash).
 RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory& factory,
                           const RunOptions& options);
 
 /// Parses "i/N" (0 ≤ i < N); throws std::invalid_argument naming the text.
 std::pair<int, int> parse_shard(const std::string& text);
 
-/// Reads every cell result of `dirs` (their cells/ folders; files that do not parse
-/// are ignored, they are cells an interrupted run left unfinished), checks that the
-/// dirs share one settings hash (else std::invalid_argument naming the dirs), and
-/// writes the tables into `out`. Returns the merged results document.
-nlohmann::json merge_results(const std::vector<std::filesystem::path>& dirs,
-                             const std::filesystem::path& out);
+/// What merge_results did.
+struct MergeSummary {
+  /// The merged results document (what out/results.json holds).
+  nlohmann::json document;
+  /// Cell files of the dirs not merged, each "cell 'FILE': why" (torn, another cell's,
+  /// other settings or seeds, or no cell of the grid).
+  std::vector<std::string> left_out;
+};
+
+/// Reads every cell result of `dirs` (their cells/ folders), checks that the dirs share
+/// one settings hash and one grid (else std::invalid_argument naming the dirs and what
+/// differs), and writes the tables into `out` while holding its lock (FolderInUse when
+/// another run holds it). Cell files that are not finished cells of the grid are left
+/// out and listed in MergeSummary::left_out, never silently dropped.
+MergeSummary merge_results(const std::vector<std::filesystem::path>& dirs,
+                           const std::filesystem::path& out);
 
 }  // namespace pqrl::learners::experiment

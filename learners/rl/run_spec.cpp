@@ -172,6 +172,11 @@ RunSpec paper_run_spec(const RunRequest& r) {
   return spec;
 }
 
+std::string run_settings_hash(const RunSpec& spec) {
+  // The top 32 bits: FNV-1a mixes every byte into them.
+  return fmt::format("{:08x}", fnv1a(to_json(spec).dump()) >> 32);
+}
+
 nlohmann::json to_json(const RunSpec& spec) {
   // Key by key as run.json has always been written (nlohmann sorts object keys).
   nlohmann::json env = {{"id", spec.env.id}};

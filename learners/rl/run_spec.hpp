@@ -155,6 +155,10 @@ RunSpec paper_run_spec(const RunRequest& request);
 
 /// The run description ("pqrl-train-run-1"): env, model, trainer, seeds, checkpointing.
 nlohmann::json to_json(const RunSpec& spec);
+/// 8 hex digits of the FNV-1a hash of to_json(spec).dump(): every setting of the run
+/// enters it (the seed included), so runs differing in any setting get different
+/// hashes. Names the default run folder of `pqrl train`.
+std::string run_settings_hash(const RunSpec& spec);
 /// Inverse of to_json(RunSpec). Throws std::invalid_argument for another format, a
 /// missing or mistyped field, or bad values.
 RunSpec run_spec_from_json(const nlohmann::json& json);

@@ -213,4 +213,110 @@ TEST(SeparationCliInput, PrintConfigShowsTheEmbeddedDefault) {
   EXPECT_EQ(config.at("primes").at("cliffwalk"), "smooth");
 }
 
+// Issue 15: a cell saved under another's name replaced that row; a cell claiming 4096
+// bits added a phantom row. A cell file is used only when it belongs to this run and to
+// its file name; any other is computed again, saying so, and never tabulated.
+TEST_F(SeparationCli, CellsThatDoNotBelongAreComputedAgainNeverTabulated) {
+  const std::string grid = " --master-seed 3 --bits 8 --envs sl --agents random,tabular --seeds 1";
+  auto sep = [&](const std::string& out) {
+    return run_pqrl("separation --quiet --json --config " + (root_ / "config.json").string() +
+                    " --out " + (root_ / out).string() + grid);
+  };
+  ASSERT_EQ(sep("run").exit_code, 0);
+  const json truth = results("run");
+  const std::string table = slurp(root_ / "run" / "table.txt");
+  const fs::path cells = root_ / "run" / "cells";
+  const fs::path random_cell = cells / "b0008-sl-random-s00.json";
+  const fs::path tabular_cell = cells / "b0008-sl-tabular-s00.json";
+  const std::string random_text = slurp(random_cell);
+  auto edited = [&](auto&& edit) {
+    json j = json::parse(random_text);
+    edit(j);
+    return j.dump(2);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // The random agent's cell saved under the tabular agent's name.
+      {tabular_cell.string(), random_text},
+      // A cell claiming 4096 bits, under its own file name and under a grid cell's.
+      {random_cell.string(), edited([](json& j) {
+         j["key"]["bits"] = 4096;
+         j["id"] = "b4096-sl-random-s00";
+       })},
+      // Another master seed (its settings hash left as this run's).
+      {random_cell.string(), edited([](json& j) { j["seeds"]["master"] = 4; })},
+      // Another cell's instance seed.
+      {random_cell.string(), edited([](json& j) { j["seeds"]["instance"] = 12345; })},
+  };
+  for (const auto& [file, text] : cases) {
+    std::ofstream(file, std::ios::trunc) << text;
+    // A phantom file of no grid cell is not read at all.
+    std::ofstream(cells / "b4096-sl-random-s00.json", std::ios::trunc) << edited([](json& j) {
+      j["key"]["bits"] = 4096;
+      j["id"] = "b4096-sl-random-s00";
+    });
+    const auto r = sep("run");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(json::parse(r.out).at("ran"), 1u) << file;
+    EXPECT_THAT(r.err, HasSubstr("separation: computed again: cell '" + file + "'"));
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(results("run").dump(), truth.dump()) << file;
+    EXPECT_EQ(slurp(root_ / "run" / "table.txt"), table);
+  }
+  const auto reasons = [&](auto&& edit) {
+    std::ofstream(random_cell, std::ios::trunc) << edited(edit);
+    return sep("run").err;
+  };
+  EXPECT_THAT(reasons([](json& j) { j["seeds"]["master"] = 4; }),
+              HasSubstr("field 'seeds.master' 4 is not this run's master seed 3"));
+  EXPECT_THAT(reasons([](json& j) { j["settings_hash"] = "0123456789abcdef"; }),
+              HasSubstr("computed with other settings (settings hash 0123456789abcdef"));
+  EXPECT_THAT(reasons([](json& j) { j["id"] = "b0008-sl-tabular-s00"; }),
+              HasSubstr("does not match its key"));
+}
+
+// Issue 15: merging directories of different grids silently dropped cells.
+TEST_F(SeparationCli, MergeOfDifferentGridsIsRefusedAndStrayCellsAreNamed) {
+  const std::string common = "separation --quiet --config " + (root_ / "config.json").string() +
+                             " --master-seed 3 --envs sl --agents random --seeds 1 --out ";
+  ASSERT_EQ(run_pqrl(common + (root_ / "a").string() + " --bits 8").exit_code, 0);
+  ASSERT_EQ(run_pqrl(common + (root_ / "b").string() + " --bits 8,10").exit_code, 0);
+  const auto refused = run_pqrl("separation merge " + (root_ / "a").string() + " " +
+                                (root_ / "b").string() + " --out " + (root_ / "m").string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("'" + (root_ / "b").string() + "' has another grid than '" +
+                                     (root_ / "a").string() + "' (bits 8,10 vs 8)"));
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_FALSE(fs::exists(root_ / "m" / "results.json"));
+
+  // A cell file that is no cell of the grid is named, not silently dropped.
+  fs::copy_file(root_ / "b" / "cells" / "b0010-sl-random-s00.json",
+                root_ / "a" / "cells" / "b0010-sl-random-s00.json");
+  const auto merged =
+      run_pqrl("separation merge " + (root_ / "a").string() + " --out " + (root_ / "m").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_THAT(merged.err, HasSubstr("separation merge: left out cell '" +
+                                    (root_ / "a" / "cells" / "b0010-sl-random-s00.json").string() +
+                                    "': not a cell of the grid of this run"));
+  EXPECT_EQ(json::parse(slurp(root_ / "m" / "results.json")).at("cells").size(), 1u);
+}
+
+// Issue 15: duplicates were counted twice, halving the confidence intervals.
+TEST_F(SeparationCli, DuplicatesInTheGridAreRefused) {
+  auto refused = [&](const std::string& args, const std::string& message) {
+    const auto r = run_pqrl("separation --quiet --out " + (root_ / "never").string() + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  refused("--bits 8,10,8", "bits 8 is listed twice");
+  refused("--envs sl,cliffwalk,SL-DLP-v0", "envs lists SL-DLP-v0 twice");
+  refused("--envs Deterministic-DLP-v0,deterministic", "envs lists Deterministic-DLP-v0 twice");
+  refused("--agents random,tabular,random", "agents lists 'random' twice");
+  std::ofstream(root_ / "dup.json") << R"({"bits": [8], "agents": ["dnn", "dnn"]})";
+  refused("--config " + (root_ / "dup.json").string(), "agents lists 'dnn' twice");
+  std::ofstream(root_ / "dup_envs.json") << R"({"envs": ["cliffwalk", "Cliffwalk-DLP-v0"]})";
+  refused("--config " + (root_ / "dup_envs.json").string(), "envs lists Cliffwalk-DLP-v0 twice");
+  EXPECT_FALSE(fs::exists(root_ / "never"));
+}
+
 }  // namespace

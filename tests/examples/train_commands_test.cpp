@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -59,6 +62,12 @@ std::string curve_without_wall(const std::string& path) {
 }
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
+
+std::string fmt_hex8(std::uint64_t x) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%08llx", static_cast<unsigned long long>(x));
+  return text;
+}
 
 TEST(TrainCommand, WritesCurveParamsAndProgress) {
   Scratch s("outputs");
@@ -250,6 +259,130 @@ TEST(TrainCommand, BadInputIsExitTwoWithOneLine) {
   expect_bad("--env CartPole-v1 --model softmax --gamma 2", "gamma 2 outside [0, 1]");
   expect_bad("--model softmax", "--env and --model are required");
   expect_bad("--env CartPole-v1 --model softmax --resume " + s / "nowhere", "drop --env");
+}
+
+// Issue 15: a finished 600-episode run was silently replaced by a 10-episode one.
+TEST(TrainFolder, AFolderHoldingARunIsRefusedUnlessForce) {
+  Scratch s("existing");
+  const std::string out = s / "run";
+  ASSERT_EQ(
+      run_pqrl("train --env CartPole-v1 --model softmax --episodes 30 --seed 1 --quiet --out " +
+               out)
+          .exit_code,
+      0);
+  std::vector<std::string> before;
+  for (const char* name : {"run.json", "checkpoint.json", "curve.csv", "params.json"})
+    before.push_back(slurp(s.dir / "run" / name));
+  const auto refused = run_pqrl(
+      "train --env CartPole-v1 --model softmax --episodes 10 --seed 2 --quiet --out " + out);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("the folder '" + out + "' already holds a run"));
+  EXPECT_THAT(refused.err, HasSubstr("--resume " + out));
+  EXPECT_THAT(refused.err, HasSubstr("--force"));
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  std::size_t k = 0;
+  for (const char* name : {"run.json", "checkpoint.json", "curve.csv", "params.json"})
+    EXPECT_EQ(slurp(s.dir / "run" / name), before[k++]) << name << " was changed";
+
+  // --force replaces the run: every file is the new run's, as in a fresh folder.
+  const auto forced = run_pqrl(
+      "train --env CartPole-v1 --model softmax --episodes 10 --seed 2 --quiet --force --out " +
+      out);
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  ASSERT_EQ(
+      run_pqrl("train --env CartPole-v1 --model softmax --episodes 10 --seed 2 --quiet --out " +
+               s / "fresh")
+          .exit_code,
+      0);
+  EXPECT_EQ(read_json(out + "/run.json").at("seeds").at("seed"), 2);
+  EXPECT_EQ(read_json(out + "/checkpoint.json").at("episodes_done"), 10);
+  EXPECT_EQ(curve_without_wall(out + "/curve.csv"), curve_without_wall(s / "fresh/curve.csv"));
+  EXPECT_EQ(slurp(out + "/params.json"), slurp(s / "fresh/params.json"));
+  EXPECT_EQ(slurp(out + "/run.json"), slurp(s / "fresh/run.json"));
+}
+
+TEST(TrainFolder, RunJsonAndCheckpointOfDifferentRunsAreRefused) {
+  Scratch s("disagree");
+  const std::string common = "train --env CartPole-v1 --model softmax --episodes 20 --quiet";
+  ASSERT_EQ(run_pqrl(common + " --seed 1 --out " + s / "a").exit_code, 0);
+  ASSERT_EQ(run_pqrl(common + " --seed 2 --out " + s / "b").exit_code, 0);
+  // What the old train left when killed before its first checkpoint: the new run.json
+  // beside the old run's checkpoint.
+  pqrl::write_file_atomically(s.dir / "a" / "run.json", slurp(s / "b/run.json"));
+  const auto r = run_pqrl("train --quiet --resume " + s / "a");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("the folder '" + s / "a" +
+                               "' holds a run.json and a checkpoint.json of different runs"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// Issue 15: --resume of a run killed before its first checkpoint was exit 1, "cannot
+// open checkpoint.json"; it now starts the run from run.json, to the same results.
+TEST(TrainFolder, ResumeOfARunKilledBeforeItsFirstCheckpointStartsFromRunJson) {
+  Scratch s("early");
+  // One checkpoint only, at the end: any kill before the end leaves run.json alone.
+  const std::string common =
+      "train --env CartPole-v1 --model softmax --episodes 600 --seed 9 --checkpoint-every 1000 "
+      "--quiet";
+  ASSERT_EQ(run_pqrl(common + " --out " + s / "whole").exit_code, 0);
+  const pid_t pid = pqrl::testing::spawn_pqrl(common + " --out " + s / "killed");
+  ASSERT_GT(pid, 0);
+  while (!fs::exists(s / "killed/run.json")) {
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "pqrl ended before writing run.json";
+    ::usleep(200);
+  }
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  const int status = pqrl::testing::wait_for(pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run finished first";
+  ASSERT_FALSE(fs::exists(s / "killed/checkpoint.json"));
+  const auto resumed = run_pqrl("train --quiet --threads 2 --resume " + s / "killed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(curve_without_wall(s / "killed/curve.csv"), curve_without_wall(s / "whole/curve.csv"));
+  EXPECT_EQ(slurp(s / "killed/params.json"), slurp(s / "whole/params.json"));
+  // A folder with neither file holds no run.
+  fs::create_directories(s.dir / "empty");
+  const auto empty = run_pqrl("train --quiet --resume " + s / "empty");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_THAT(empty.err, HasSubstr("holds no run"));
+}
+
+// 64-bit FNV-1a, written out here as the independent truth of the folder-name hash.
+std::uint64_t fnv1a_64(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+TEST(TrainFolder, DefaultFolderNameHashesEverySetting) {
+  Scratch s("names");
+  auto run_in = [&](const std::string& args) {
+    const std::string command = "cd " + s.dir.string() + " && " + PQRL_CLI_PATH +
+                                " train --env CartPole-v1 --model softmax --episodes 1 --seed 3 "
+                                "--quiet --json " +
+                                args + " >out.json 2>err.txt";
+    EXPECT_EQ(std::system(command.c_str()), 0) << slurp(s / "err.txt");
+    return nlohmann::json::parse(slurp(s / "out.json")).at("out").get<std::string>();
+  };
+  const std::string plain = run_in("");
+  const std::string other_gamma = run_in("--gamma 0.99");
+  const std::string other_checkpoints = run_in("--checkpoint-every 3");
+  EXPECT_NE(plain, other_gamma);
+  EXPECT_NE(plain, other_checkpoints);
+  EXPECT_NE(other_gamma, other_checkpoints);
+  for (const auto& name : {plain, other_gamma, other_checkpoints}) {
+    ASSERT_EQ(name.rfind("train-CartPole-v1-softmax-3-", 0), 0u) << name;
+    const auto run = read_json(s / (name + "/run.json"));
+    EXPECT_EQ(name.substr(std::string("train-CartPole-v1-softmax-3-").size()),
+              fmt_hex8(fnv1a_64(run.dump()) >> 32))
+        << name;
+  }
+  // The same settings again: the same folder, which now holds a run.
+  const std::string command = "cd " + s.dir.string() + " && " + PQRL_CLI_PATH +
+                              " train --env CartPole-v1 --model softmax --episodes 1 --seed 3 "
+                              "--quiet >/dev/null 2>err.txt";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  EXPECT_THAT(slurp(s / "err.txt"), HasSubstr("'" + plain + "' already holds a run"));
 }
 
 }  // namespace
