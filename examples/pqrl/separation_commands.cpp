@@ -2,7 +2,8 @@
 // grid of bits × env × agent × seed cells of the separation experiment and prints
 // the table; `pqrl separation merge DIR…` combines shard directories into the same
 // tables. Output files: DIR/results.json, results.csv, summary.csv, table.txt and one
-// cells/<id>.json per cell.
+// cells/<id>.json per cell. The library locks DIR for the run and checks every cell file
+// against its name and the grid; this file prints the cells it computed again or left out.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -143,7 +144,10 @@ void add_separation_commands(CLI::App& app) {
       ->default_str(std::to_string(defaults.seeds));
   add_integer(sep, "--master-seed", o->master_seed, "master seed every child seed derives from")
       ->default_str(std::to_string(defaults.master_seed));
-  sep->add_option("--out", o->out, "output directory")->capture_default_str();
+  sep->add_option("--out", o->out,
+                  "output directory, locked for the run (a second run on it exits 2); "
+                  "finished cells of this run found there are reused")
+      ->capture_default_str();
   add_integer(sep, "--jobs", o->jobs, "cells run in parallel (results do not depend on it)")
       ->capture_default_str();
   sep->add_option("--shard", o->shard,

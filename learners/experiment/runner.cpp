@@ -23,10 +23,6 @@ namespace pqrl::learners::experiment {
 namespace agents = learners::agents;
 using nlohmann::json;
 
-std::string CellKey::id() const {
-  return fmt::format("b{:04d}-{}-{}-s{:02d}", bits, agents::env_kind_name(env), agent, seed_index);
-}
-
 std::vector<CellKey> grid(const ExperimentConfig& config) {
   std::vector<CellKey> cells;
   for (long bits : config.bits) {
@@ -60,14 +56,6 @@ agents::AgentClass agent_class(const std::string& name) {
 
 namespace {
 
-json ci_json(const agents::MeanCi& ci) {
-  return {{"mean", ci.mean},
-          {"half_width", ci.half_width},
-          {"low", ci.low},
-          {"high", ci.high},
-          {"samples", ci.samples}};
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -76,8 +64,8 @@ double as_double(const dlp::BigInt& x) { return NTL::conv<double>(x); }
 
 }  // namespace
 
-json run_cell(const ExperimentConfig& config, const CellKey& key, const InstanceFactory& factory,
-              const std::string& version) {
+CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
+                    const InstanceFactory& factory, const std::string& version) {
   const auto start = std::chrono::steady_clock::now();
   const CellSeeds seeds = cell_seeds(config, key);
   auto instance = factory(config, key, seeds.instance);
@@ -89,7 +77,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
   check.agent_class = agent_class(key.agent);
   check.dlp_hard = instance->dlp_hard();
   check.dlp_easy = instance->dlp_easy();
-  json result;
+  CellResult cell;
+  CellOutcome& result = cell.result;
   json agent_info;
   double learn_seconds = 0.0;
   double eval_seconds = 0.0;
@@ -119,8 +108,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng);
     check.value = evaluation.value;
     check.accuracy = evaluation.accuracy;
-    result["value"] = ci_json(evaluation.value);
-    if (evaluation.accuracy) result["accuracy"] = ci_json(*evaluation.accuracy);
+    result.value = evaluation.value;
+    result.accuracy = evaluation.accuracy;
     check.coverage = std::min(1.0, static_cast<double>(train_steps) / order);
     if (sl) {
       check.gamma = config.sl.gamma;
@@ -137,8 +126,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
           const auto exact = envs::cliffwalk_exact_values(correct, check.gamma, check.delta);
           check.exact_value = exact.initial_value;
           check.exact_accuracy = exact.accuracy;
-          result["exact_value"] = exact.initial_value;
-          result["exact_accuracy"] = exact.accuracy;
+          result.exact_value = exact.initial_value;
+          result.exact_accuracy = exact.accuracy;
         }
       }
     }
@@ -172,8 +161,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     check.value = agents::wilson_ci95(wins, returns.size());
     check.accuracy = check.value;
     check.gamma = 1.0;
-    result["value"] = ci_json(check.value);
-    result["accuracy"] = ci_json(check.value);
+    result.value = check.value;
+    result.accuracy = check.value;
     if (exact_known) {
       std::uint64_t ones = 0;
       double sum = 0.0;
@@ -182,56 +171,30 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
         sum += v;
       }
       check.fraction_value_one = agents::wilson_ci95(ones, exact.size());
-      result["exact_value"] = sum / static_cast<double>(exact.size());
-      result["fraction_value_one"] = ci_json(*check.fraction_value_one);
+      result.exact_value = sum / static_cast<double>(exact.size());
+      result.fraction_value_one = check.fraction_value_one;
     }
     const double k = static_cast<double>(instance->describe().value("chain", std::uint64_t{0}));
     check.coverage = std::min(1.0, k / order);
   }
 
   const auto reference = agents::reference_values(key.env, check.gamma, check.sl_horizon);
-  result["v_rand"] = reference.v_rand;
-  result["v_opt"] = reference.v_opt;
-  result["coverage"] = check.coverage;
-  json checks = json::array();
-  bool violated = false;
-  for (const auto& c : agents::lemma_checks(check)) {
-    checks.push_back({{"name", c.name},
-                      {"statement", c.statement},
-                      {"bound", c.bound},
-                      {"kind", c.lower ? "lower" : "upper"},
-                      {"measured", c.measured},
-                      {"violated", c.violated}});
-    violated = violated || c.violated;
-  }
-  result["checks"] = checks;
-  result["violated"] = violated;
+  result.v_rand = reference.v_rand;
+  result.v_opt = reference.v_opt;
+  result.coverage = check.coverage;
+  result.checks = agents::lemma_checks(check);
+  for (const auto& c : result.checks) result.violated = result.violated || c.violated;
 
-  return {
-      {"key",
-       {{"bits", key.bits},
-        {"env", std::string(agents::env_kind_name(key.env))},
-        {"agent", key.agent},
-        {"seed_index", key.seed_index}}},
-      {"id", key.id()},
-      {"seeds",
-       {{"master", config.master_seed},
-        {"instance", seeds.instance},
-        {"agent", seeds.agent},
-        {"learn", seeds.learn},
-        {"eval", seeds.eval}}},
-      {"instance", instance->describe()},
-      {"agent", agent_info},
-      {"agent_class", key.agent == "quantum" ? "quantum" : "classical"},
-      {"result", result},
-      {"settings_hash", settings_hash(config)},
-      {"version", version},
-      {"timing",
-       {{"setup_seconds", setup_seconds},
-        {"learn_seconds", learn_seconds},
-        {"eval_seconds", eval_seconds},
-        {"total_seconds", seconds_since(start)}}},
-  };
+  cell.key = key;
+  cell.master_seed = config.master_seed;
+  cell.seeds = seeds;
+  cell.instance = instance->describe();
+  cell.agent = agent_info;
+  cell.agent_class = key.agent == "quantum" ? "quantum" : "classical";
+  cell.settings_hash = settings_hash(config);
+  cell.version = version;
+  cell.timing = {setup_seconds, learn_seconds, eval_seconds, seconds_since(start)};
+  return cell;
 }
 
 std::pair<int, int> parse_shard(const std::string& text) {
@@ -258,126 +221,54 @@ std::filesystem::path cell_path(const std::filesystem::path& out, const CellKey&
   return out / "cells" / (key.id() + ".json");
 }
 
-// A number, or null where the value was not finite when written (nlohmann writes NaN as null).
-void read_number_or_null(JsonFields& f, const char* key) {
-  if (const auto* j = f.child(key); j && !j->is_null())
-    (void)read_json_value<double>(*j, f.context(), f.path_of(key));
-}
-
-// A mean with its confidence interval (ci_json).
-void check_ci(JsonFields& parent, const char* key, bool required) {
-  const auto* j = required ? &parent.required_child(key) : parent.child(key);
-  if (!j) return;
-  JsonFields f(*j, parent.context(), parent.path_of(key));
-  (void)f.required<double>("mean");
-  (void)f.required<double>("half_width");
-  read_number_or_null(f, "low");
-  read_number_or_null(f, "high");
-  (void)f.required<std::uint64_t>("samples");
-  f.finish();
-}
-
-// Refuses a cell whose fields are not those run_cell writes, with the types the tables
-// read, or whose key is not the one its file is named after.
-void check_cell(const json& cell, const std::string& source, const std::string& file_id,
-                const ExperimentConfig& config) {
-  JsonFields top(cell, source);
-  JsonFields key(top.required_child("key"), source, "key");
-  CellKey k;
-  k.bits = key.required<long>("bits", 8, 4096);
-  k.env = with_json_context(
-      source, [&] { return agents::parse_env_kind(key.required<std::string>("env")); });
-  k.agent = key.required<std::string>("agent");
-  k.seed_index = key.required<int>("seed_index", 0, std::numeric_limits<int>::max());
-  key.finish();
-  const auto id = top.required<std::string>("id");
-  if (id != k.id() || id != file_id) {
-    top.fail("id", fmt::format("'{}' does not match its key ({}) and file name ({})", id, k.id(),
-                               file_id));
+// Refuses a cell (read by cell_result_from_json) that is not the one its file is named
+// after, or not this run's: its settings hash and its seeds (a function of the master
+// seed and the key) must be this config's.
+void check_belongs(const CellResult& cell, const std::string& source, const std::string& file_id,
+                   const ExperimentConfig& config, const std::string& hash) {
+  if (cell.key.id() != file_id) {
+    throw std::invalid_argument(fmt::format("{}: holds the cell {}, not the cell {} of its name",
+                                            source, cell.key.id(), file_id));
   }
-  // The seeds are a function of the master seed and the key: a cell whose seeds are not
-  // this run's was computed for another instance, whatever its file claims.
-  JsonFields seeds(top.required_child("seeds"), source, "seeds");
-  const CellSeeds expected = cell_seeds(config, k);
-  const std::pair<const char*, std::uint64_t> expected_seeds[] = {{"master", config.master_seed},
-                                                                  {"instance", expected.instance},
-                                                                  {"agent", expected.agent},
-                                                                  {"learn", expected.learn},
-                                                                  {"eval", expected.eval}};
-  for (const auto& [name, value] : expected_seeds) {
-    const auto seed = seeds.required<std::uint64_t>(name);
-    if (seed != value) {
-      seeds.fail(name, fmt::format("{} is not this run's {} seed {}", seed, name, value));
-    }
+  if (cell.settings_hash != hash) {
+    throw std::invalid_argument(
+        fmt::format("{}: computed with other settings (settings hash {}, this run {})", source,
+                    cell.settings_hash, hash));
   }
-  seeds.finish();
-  // What the instance and the agent describe differs between them; only its shape is fixed.
-  for (const char* name : {"instance", "agent"}) {
-    if (!top.required_child(name).is_object())
-      pqrl::detail::json_wrong_type(source, name, "an object", top.required_child(name));
+  if (cell.master_seed != config.master_seed) {
+    throw std::invalid_argument(
+        fmt::format("{}: field 'seeds.master' {} is not this run's master seed {}", source,
+                    cell.master_seed, config.master_seed));
   }
-  (void)top.required<std::string>("agent_class");
-  JsonFields result(top.required_child("result"), source, "result");
-  check_ci(result, "value", true);
-  check_ci(result, "accuracy", false);
-  check_ci(result, "fraction_value_one", false);
-  for (const char* name : {"exact_value", "exact_accuracy"}) read_number_or_null(result, name);
-  for (const char* name : {"v_rand", "v_opt", "coverage"}) (void)result.required<double>(name);
-  (void)result.required<bool>("violated");
-  const json& checks = result.required_child("checks");
-  if (!checks.is_array())
-    pqrl::detail::json_wrong_type(source, "result.checks", "an array", checks);
-  for (std::size_t i = 0; i < checks.size(); ++i) {
-    JsonFields c(checks[i], source, fmt::format("result.checks[{}]", i));
-    (void)c.required<std::string>("name");
-    (void)c.required<std::string>("statement");
-    read_number_or_null(c, "bound");
-    const auto kind = c.required<std::string>("kind");
-    if (kind != "lower" && kind != "upper") c.fail("kind", "must be lower or upper");
-    read_number_or_null(c, "measured");
-    (void)c.required<bool>("violated");
-    c.finish();
+  if (cell.seeds != cell_seeds(config, cell.key)) {
+    throw std::invalid_argument(
+        fmt::format("{}: field 'seeds' is not this cell's seeds under master seed {}", source,
+                    config.master_seed));
   }
-  result.finish();
-  (void)top.required<std::string>("settings_hash");
-  (void)top.required<std::string>("version");
-  JsonFields timing(top.required_child("timing"), source, "timing");
-  for (const char* name : {"setup_seconds", "learn_seconds", "eval_seconds", "total_seconds"})
-    read_number_or_null(timing, name);
-  timing.finish();
-  top.finish();
 }
 
 // What load_cell found in a cell file.
 struct LoadedCell {
   /// The cell, when the file holds a finished cell of this run.
-  std::optional<json> cell;
+  std::optional<CellResult> cell;
   /// Why the file is not used, when it exists but does not belong ("" when missing).
   std::string problem;
 };
 
 // A finished cell of this config, or why not: missing, not JSON (torn), beyond the size
-// or depth limits, not shaped as run_cell writes it, another config's (settings hash,
-// seeds), or another cell's (its key or id against its file name). Such a file is
-// never tabulated; the runner computes the cell again and replaces the file.
+// or depth limits, not shaped as to_json(CellResult) writes it, another config's
+// (settings hash, seeds), or another cell's (its key against its file name). Such a
+// file is never tabulated; the runner computes the cell again and replaces the file.
 LoadedCell load_cell(const std::filesystem::path& path, const ExperimentConfig& config,
                      const std::string& hash) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return {};
   try {
     // A cell is a few kilobytes; 16 MiB is far beyond any real one.
-    json cell = parse_json_file(path, "cell", JsonLimits{std::size_t{16} << 20, 32});
+    const json j = parse_json_file(path, "cell", JsonLimits{std::size_t{16} << 20, 32});
     const std::string source = json_file_source(path, "cell");
-    if (!cell.is_object() || !cell.contains("settings_hash") ||
-        !cell.at("settings_hash").is_string()) {
-      throw std::invalid_argument(source + ": no settings_hash");
-    }
-    if (const auto theirs = cell.at("settings_hash").get<std::string>(); theirs != hash) {
-      throw std::invalid_argument(
-          fmt::format("{}: computed with other settings (settings hash {}, this run {})", source,
-                      theirs, hash));
-    }
-    check_cell(cell, source, path.stem().string(), config);
+    CellResult cell = cell_result_from_json(j, source);
+    check_belongs(cell, source, path.stem().string(), config, hash);
     return {std::move(cell), ""};
   } catch (const std::exception& e) {
     return {std::nullopt, e.what()};
@@ -465,21 +356,20 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
 
   std::mutex mutex;
   parallel_for(todo.size(), options.jobs, [&](std::size_t i, int) {
-    const json cell = run_cell(config, todo[i], factory, options.version);
-    pqrl::write_file_atomically(cell_path(options.out, todo[i]), cell.dump(2) + "\n");
+    const CellResult cell = run_cell(config, todo[i], factory, options.version);
+    pqrl::write_file_atomically(cell_path(options.out, todo[i]), to_json(cell).dump(2) + "\n");
     std::lock_guard lock(mutex);
     ++done;
     ++summary.ran;
     if (options.progress) {
-      options.progress(done, mine.size(), todo[i], cell["timing"]["total_seconds"].get<double>(),
-                       false);
+      options.progress(done, mine.size(), todo[i], cell.timing.total_seconds, false);
     }
   });
 
   std::vector<json> cells;
   for (const auto& key : mine) {
     if (auto loaded = load_cell(cell_path(options.out, key), config, hash); loaded.cell)
-      cells.push_back(std::move(*loaded.cell));
+      cells.push_back(to_json(*loaded.cell));
   }
   summary.complete = cells.size() == mine.size();
   summary.document = results_document(config, std::move(cells));
@@ -522,7 +412,7 @@ MergeSummary merge_results(const std::vector<std::filesystem::path>& dirs,
       in_grid[key.id()] = true;
       auto loaded = load_cell(cell_path(dir, key), *config, hash);
       if (!loaded.problem.empty()) summary.left_out.push_back(loaded.problem);
-      if (loaded.cell) cells.emplace(key.id(), std::move(*loaded.cell));
+      if (loaded.cell) cells.emplace(key.id(), to_json(*loaded.cell));
     }
     // Cell files of no cell of the grid: said, not silently dropped.
     std::error_code ec;

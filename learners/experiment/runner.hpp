@@ -27,31 +27,15 @@
 #include "pqrl/envs/dlp/dlp_env.hpp"
 #include "pqrl/learners/agents/agent.hpp"
 #include "pqrl/learners/agents/lemma_checks.hpp"
+#include "pqrl/learners/experiment/cell_result.hpp"
 #include "pqrl/learners/experiment/config.hpp"
 
 namespace pqrl::learners::experiment {
-
-/// One cell of the grid.
-struct CellKey {
-  long bits = 8;
-  agents::EnvKind env = agents::EnvKind::sl;
-  std::string agent;
-  int seed_index = 0;
-  /// File-name id, e.g. "b032-cliffwalk-quantum-s01".
-  std::string id() const;
-  friend bool operator==(const CellKey&, const CellKey&) = default;
-};
 
 /// Every cell of the config's grid in canonical order (bits, env, agent, seed).
 std::vector<CellKey> grid(const ExperimentConfig& config);
 
 /// The child seeds of one cell (see the file comment).
-struct CellSeeds {
-  std::uint64_t instance = 0;
-  std::uint64_t agent = 0;
-  std::uint64_t learn = 0;
-  std::uint64_t eval = 0;
-};
 CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key);
 
 /// One environment instance family of a cell: a group (p, g) and a concept s, fixed
@@ -90,9 +74,9 @@ using InstanceFactory = std::function<std::unique_ptr<Instance>(
 /// agent.
 agents::AgentClass agent_class(const std::string& name);
 
-/// Runs one cell and returns its result (see the file comment for what it holds).
-nlohmann::json run_cell(const ExperimentConfig& config, const CellKey& key,
-                        const InstanceFactory& factory, const std::string& version);
+/// Runs one cell and returns its result (to_json(CellResult) is its file's content).
+CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
+                    const InstanceFactory& factory, const std::string& version);
 
 /// Options of run_experiment.
 struct RunOptions {

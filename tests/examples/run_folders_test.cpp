@@ -6,9 +6,9 @@
 #include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/file.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -81,10 +81,9 @@ TEST_F(RunFolders, ConcurrentSeparationRunsNeverMixMasterSeeds) {
   const std::string out = path("sep");
   for (int round = 0; round < 5; ++round) {
     fs::remove_all(out);
-    const auto results =
-        run_together({tiny_separation + " --master-seed 1 --out " + out,
-                      tiny_separation + " --master-seed 2 --out " + out},
-                     root_);
+    const auto results = run_together({tiny_separation + " --master-seed 1 --out " + out,
+                                       tiny_separation + " --master-seed 2 --out " + out},
+                                      root_);
     const int zeros = (results[0].exit_code == 0) + (results[1].exit_code == 0);
     ASSERT_EQ(zeros, 1) << "round " << round << ": " << results[0].err << " | " << results[1].err;
     const auto& loser = results[0].exit_code == 0 ? results[1] : results[0];
@@ -112,8 +111,8 @@ TEST_F(RunFolders, ConcurrentTrainRunsNeverMixSeeds) {
   const std::string common = "train --env CartPole-v1 --model softmax --episodes 20 --quiet";
   for (int round = 0; round < 5; ++round) {
     fs::remove_all(out);
-    const auto results = run_together(
-        {common + " --seed 1 --out " + out, common + " --seed 2 --out " + out}, root_);
+    const auto results =
+        run_together({common + " --seed 1 --out " + out, common + " --seed 2 --out " + out}, root_);
     const int zeros = (results[0].exit_code == 0) + (results[1].exit_code == 0);
     ASSERT_EQ(zeros, 1) << "round " << round << ": " << results[0].err << " | " << results[1].err;
     const auto& loser = results[0].exit_code == 0 ? results[1] : results[0];
@@ -135,10 +134,9 @@ TEST_F(RunFolders, ConcurrentTrainRunsNeverMixSeeds) {
 TEST_F(RunFolders, ALockedFolderIsRefusedByEveryCommand) {
   const std::string sep = path("sep"), train = path("train");
   ASSERT_EQ(run_pqrl(tiny_separation + " --out " + sep).exit_code, 0);
-  ASSERT_EQ(
-      run_pqrl("train --env CartPole-v1 --model softmax --episodes 10 --quiet --out " + train)
-          .exit_code,
-      0);
+  ASSERT_EQ(run_pqrl("train --env CartPole-v1 --model softmax --episodes 10 --quiet --out " + train)
+                .exit_code,
+            0);
   const std::string results = slurp(fs::path(sep) / "results.json");
   const std::string checkpoint = slurp(fs::path(train) / "checkpoint.json");
   {
