@@ -18,7 +18,12 @@ run() {  # name seed args...
   name=$1; seed=$2; shift 2
   dir="$out/$name-s$seed"
   if [ ! -f "$dir/params.json" ]; then
-    $pqrl train "$@" --episodes "$episodes" --seed "$seed" --out "$dir" --quiet --json >"$dir.summary.json"
+    # A run stopped part-way is continued (pqrl train refuses to overwrite a folder holding a run).
+    if [ -f "$dir/run.json" ] || [ -f "$dir/checkpoint.json" ]; then
+      $pqrl train --resume "$dir" --quiet --json >"$dir.summary.json"
+    else
+      $pqrl train "$@" --episodes "$episodes" --seed "$seed" --out "$dir" --quiet --json >"$dir.summary.json"
+    fi
   fi
   echo "$name seed $seed: $(cat "$dir.summary.json" 2>/dev/null)"
 }

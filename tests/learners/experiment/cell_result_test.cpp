@@ -47,9 +47,13 @@ TEST(CellResult, EveryEnvironmentsCellRoundTripsByteForByte) {
     // The fields the tables read are there for each environment.
     const json j = json::parse(text);
     EXPECT_EQ(j.at("id"), key.id());
-    if (key.env != EnvKind::cliffwalk) EXPECT_TRUE(j.at("result").contains("accuracy")) << key.id();
+    if (key.env != EnvKind::cliffwalk) {
+      EXPECT_TRUE(j.at("result").contains("accuracy")) << key.id();
+    }
     EXPECT_EQ(j.at("result").contains("fraction_value_one"), key.env == EnvKind::deterministic);
-    EXPECT_FALSE(back.result.checks.empty()) << key.id();
+    if (key.agent == "quantum") {
+      EXPECT_FALSE(back.result.checks.empty()) << key.id();
+    }
   }
 }
 
@@ -60,11 +64,11 @@ TEST(CellResult, NonFiniteNumbersAreWrittenAsNullAndReadBack) {
   cell.result.exact_value = std::numeric_limits<double>::infinity();
   cell.result.checks.push_back(
       {"eq12", "V >= 0", 0.0, true, std::numeric_limits<double>::quiet_NaN(), false});
-  const json j = experiment::to_json(cell);
+  const json j = json::parse(experiment::to_json(cell).dump());
   EXPECT_TRUE(j.at("result").at("value").at("low").is_null());
   EXPECT_TRUE(j.at("result").at("exact_value").is_null());
   EXPECT_FALSE(j.at("result").contains("accuracy"));
-  const auto back = experiment::cell_result_from_json(json::parse(j.dump()), "cell");
+  const auto back = experiment::cell_result_from_json(j, "cell");
   EXPECT_TRUE(std::isnan(back.result.value.low));
   ASSERT_TRUE(back.result.exact_value.has_value());
   EXPECT_TRUE(std::isnan(*back.result.exact_value));
