@@ -114,20 +114,17 @@ constexpr const char* run_files[] = {"checkpoint.json", "curve.csv", "params.jso
 
 // The run description of a run folder being resumed, and its checkpoint (null when the
 // run was killed before its first one: it then starts from run.json). Refuses a folder
-// whose run.json and checkpoint describe different runs.
+// whose run.json and checkpoint describe different runs; a folder with neither file is
+// refused as "cannot read checkpoint …: no such file".
 rl::RunSpec read_run_folder(const fs::path& out, nlohmann::json& checkpoint) {
   const fs::path checkpoint_file = out / "checkpoint.json";
   const fs::path run_file = out / "run.json";
   std::error_code ec;
   const bool has_checkpoint = fs::exists(checkpoint_file, ec);
   const bool has_run = fs::exists(run_file, ec);
-  if (!has_checkpoint && !has_run) {
-    throw UsageError(fmt::format(
-        "train: --resume '{}' holds no run (neither checkpoint.json nor run.json)", out.string()));
-  }
   nlohmann::json run;
   if (has_run) run = read_json_file(run_file, "run file");
-  if (!has_checkpoint) {
+  if (has_run && !has_checkpoint) {
     return interpret_file(run_file, "run file", [&] { return rl::run_spec_from_json(run); });
   }
   checkpoint = read_json_file(checkpoint_file, "checkpoint");

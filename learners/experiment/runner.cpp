@@ -275,7 +275,8 @@ LoadedCell load_cell(const std::filesystem::path& path, const ExperimentConfig& 
   }
 }
 
-// The grid lists of a config, as a user writes them: "bits 8,16", "envs sl", ...
+// How the grid lists of two configs differ, as a user writes them ("bits 8,10 vs 8; seeds
+// 2 vs 1"); "" when they are the same grid.
 std::string grid_difference(const ExperimentConfig& a, const ExperimentConfig& b) {
   const json ja = to_json(a), jb = to_json(b);
   std::string what;

@@ -340,11 +340,12 @@ TEST(TrainFolder, ResumeOfARunKilledBeforeItsFirstCheckpointStartsFromRunJson) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(curve_without_wall(s / "killed/curve.csv"), curve_without_wall(s / "whole/curve.csv"));
   EXPECT_EQ(slurp(s / "killed/params.json"), slurp(s / "whole/params.json"));
-  // A folder with neither file holds no run.
+  // A folder with neither file holds no run: its checkpoint is named as missing.
   fs::create_directories(s.dir / "empty");
   const auto empty = run_pqrl("train --quiet --resume " + s / "empty");
   EXPECT_EQ(empty.exit_code, 2);
-  EXPECT_THAT(empty.err, HasSubstr("holds no run"));
+  EXPECT_THAT(empty.err, HasSubstr("cannot read checkpoint '" + s / "empty/checkpoint.json" +
+                                   "': no such file"));
 }
 
 // 64-bit FNV-1a, written out here as the independent truth of the folder-name hash.
