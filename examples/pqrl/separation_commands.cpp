@@ -2,7 +2,8 @@
 // grid of bits × env × agent × seed cells of the separation experiment and prints
 // the table; `pqrl separation merge DIR…` combines shard directories into the same
 // tables. Output files: DIR/results.json, results.csv, summary.csv, table.txt and one
-// cells/<id>.json per cell.
+// cells/<id>.json per cell. The library locks DIR for the run and checks every cell file
+// against its name and the grid; this file prints the cells it computed again or left out.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -144,7 +145,10 @@ void add_separation_commands(CLI::App& app) {
       ->default_str(std::to_string(defaults.seeds));
   add_integer(sep, "--master-seed", o->master_seed, "master seed every child seed derives from")
       ->default_str(std::to_string(defaults.master_seed));
-  sep->add_option("--out", o->out, "output directory")->capture_default_str();
+  sep->add_option("--out", o->out,
+                  "output directory, locked for the run (a second run on it exits 2); "
+                  "finished cells of this run found there are reused")
+      ->capture_default_str();
   add_integer(
       sep, "--jobs", o->jobs,
       fmt::format("cells run in parallel, at most {} (results do not depend on it)", max_threads))
@@ -172,7 +176,10 @@ void add_separation_commands(CLI::App& app) {
       const auto file = dir / "config.json";
       if (std::filesystem::exists(file)) check_run_config(file);
     }
-    const auto document = experiment::merge_results(dirs, out);
+    const auto merged = experiment::merge_results(dirs, out);
+    for (const auto& note : merged.left_out)
+      std::cerr << fmt::format("separation merge: left out {}\n", note);
+    const auto& document = merged.document;
     const std::size_t expected =
         experiment::grid(experiment::config_from_json(document.at("config"))).size();
     const std::size_t found = document.at("cells").size();
@@ -205,6 +212,9 @@ void add_separation_commands(CLI::App& app) {
     const auto summary =
         experiment::run_experiment(config, experiment::default_instance_factory(), run);
     const auto& document = summary.document;
+    // Said even with --quiet: a file the user may have put there was not used.
+    for (const auto& note : summary.replaced)
+      std::cerr << fmt::format("separation: computed again: {}\n", note);
     if (!summary.complete && !o->quiet) {
       std::cerr << fmt::format(
           "separation: stopped with {} of {} cells of this shard done; run again to resume\n",

@@ -13,6 +13,7 @@
 #include "pqrl/core/json_read.hpp"
 #include "pqrl/core/parallel.hpp"
 #include "pqrl/core/random.hpp"
+#include "pqrl/core/run_folder.hpp"
 #include "pqrl/envs/dlp/cliffwalk_value.hpp"
 #include "pqrl/learners/agents/evaluation.hpp"
 #include "pqrl/learners/experiment/tables.hpp"
@@ -21,10 +22,6 @@ namespace pqrl::learners::experiment {
 
 namespace agents = learners::agents;
 using nlohmann::json;
-
-std::string CellKey::id() const {
-  return fmt::format("b{:04d}-{}-{}-s{:02d}", bits, agents::env_kind_name(env), agent, seed_index);
-}
 
 std::vector<CellKey> grid(const ExperimentConfig& config) {
   std::vector<CellKey> cells;
@@ -59,14 +56,6 @@ agents::AgentClass agent_class(const std::string& name) {
 
 namespace {
 
-json ci_json(const agents::MeanCi& ci) {
-  return {{"mean", ci.mean},
-          {"half_width", ci.half_width},
-          {"low", ci.low},
-          {"high", ci.high},
-          {"samples", ci.samples}};
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -75,8 +64,8 @@ double as_double(const dlp::BigInt& x) { return NTL::conv<double>(x); }
 
 }  // namespace
 
-json run_cell(const ExperimentConfig& config, const CellKey& key, const InstanceFactory& factory,
-              const std::string& version) {
+CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
+                    const InstanceFactory& factory, const std::string& version) {
   const auto start = std::chrono::steady_clock::now();
   const CellSeeds seeds = cell_seeds(config, key);
   auto instance = factory(config, key, seeds.instance);
@@ -88,7 +77,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
   check.agent_class = agent_class(key.agent);
   check.dlp_hard = instance->dlp_hard();
   check.dlp_easy = instance->dlp_easy();
-  json result;
+  CellResult cell;
+  CellOutcome& result = cell.result;
   json agent_info;
   double learn_seconds = 0.0;
   double eval_seconds = 0.0;
@@ -118,8 +108,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng);
     check.value = evaluation.value;
     check.accuracy = evaluation.accuracy;
-    result["value"] = ci_json(evaluation.value);
-    if (evaluation.accuracy) result["accuracy"] = ci_json(*evaluation.accuracy);
+    result.value = evaluation.value;
+    result.accuracy = evaluation.accuracy;
     check.coverage = std::min(1.0, static_cast<double>(train_steps) / order);
     if (sl) {
       check.gamma = config.sl.gamma;
@@ -136,8 +126,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
           const auto exact = envs::cliffwalk_exact_values(correct, check.gamma, check.delta);
           check.exact_value = exact.initial_value;
           check.exact_accuracy = exact.accuracy;
-          result["exact_value"] = exact.initial_value;
-          result["exact_accuracy"] = exact.accuracy;
+          result.exact_value = exact.initial_value;
+          result.exact_accuracy = exact.accuracy;
         }
       }
     }
@@ -171,8 +161,8 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
     check.value = agents::wilson_ci95(wins, returns.size());
     check.accuracy = check.value;
     check.gamma = 1.0;
-    result["value"] = ci_json(check.value);
-    result["accuracy"] = ci_json(check.value);
+    result.value = check.value;
+    result.accuracy = check.value;
     if (exact_known) {
       std::uint64_t ones = 0;
       double sum = 0.0;
@@ -181,56 +171,30 @@ json run_cell(const ExperimentConfig& config, const CellKey& key, const Instance
         sum += v;
       }
       check.fraction_value_one = agents::wilson_ci95(ones, exact.size());
-      result["exact_value"] = sum / static_cast<double>(exact.size());
-      result["fraction_value_one"] = ci_json(*check.fraction_value_one);
+      result.exact_value = sum / static_cast<double>(exact.size());
+      result.fraction_value_one = check.fraction_value_one;
     }
     const double k = static_cast<double>(instance->describe().value("chain", std::uint64_t{0}));
     check.coverage = std::min(1.0, k / order);
   }
 
   const auto reference = agents::reference_values(key.env, check.gamma, check.sl_horizon);
-  result["v_rand"] = reference.v_rand;
-  result["v_opt"] = reference.v_opt;
-  result["coverage"] = check.coverage;
-  json checks = json::array();
-  bool violated = false;
-  for (const auto& c : agents::lemma_checks(check)) {
-    checks.push_back({{"name", c.name},
-                      {"statement", c.statement},
-                      {"bound", c.bound},
-                      {"kind", c.lower ? "lower" : "upper"},
-                      {"measured", c.measured},
-                      {"violated", c.violated}});
-    violated = violated || c.violated;
-  }
-  result["checks"] = checks;
-  result["violated"] = violated;
+  result.v_rand = reference.v_rand;
+  result.v_opt = reference.v_opt;
+  result.coverage = check.coverage;
+  result.checks = agents::lemma_checks(check);
+  for (const auto& c : result.checks) result.violated = result.violated || c.violated;
 
-  return {
-      {"key",
-       {{"bits", key.bits},
-        {"env", std::string(agents::env_kind_name(key.env))},
-        {"agent", key.agent},
-        {"seed_index", key.seed_index}}},
-      {"id", key.id()},
-      {"seeds",
-       {{"master", config.master_seed},
-        {"instance", seeds.instance},
-        {"agent", seeds.agent},
-        {"learn", seeds.learn},
-        {"eval", seeds.eval}}},
-      {"instance", instance->describe()},
-      {"agent", agent_info},
-      {"agent_class", key.agent == "quantum" ? "quantum" : "classical"},
-      {"result", result},
-      {"settings_hash", settings_hash(config)},
-      {"version", version},
-      {"timing",
-       {{"setup_seconds", setup_seconds},
-        {"learn_seconds", learn_seconds},
-        {"eval_seconds", eval_seconds},
-        {"total_seconds", seconds_since(start)}}},
-  };
+  cell.key = key;
+  cell.master_seed = config.master_seed;
+  cell.seeds = seeds;
+  cell.instance = instance->describe();
+  cell.agent = agent_info;
+  cell.agent_class = key.agent == "quantum" ? "quantum" : "classical";
+  cell.settings_hash = settings_hash(config);
+  cell.version = version;
+  cell.timing = {setup_seconds, learn_seconds, eval_seconds, seconds_since(start)};
+  return cell;
 }
 
 std::pair<int, int> parse_shard(const std::string& text) {
@@ -257,98 +221,80 @@ std::filesystem::path cell_path(const std::filesystem::path& out, const CellKey&
   return out / "cells" / (key.id() + ".json");
 }
 
-// A number, or null where the value was not finite when written (nlohmann writes NaN as null).
-void read_number_or_null(JsonFields& f, const char* key) {
-  if (const auto* j = f.child(key); j && !j->is_null())
-    (void)read_json_value<double>(*j, f.context(), f.path_of(key));
+// Refuses a cell (read by cell_result_from_json) that is not the one its file is named
+// after, or not this run's: its settings hash and its seeds (a function of the master
+// seed and the key) must be this config's.
+void check_belongs(const CellResult& cell, const std::string& source, const std::string& file_id,
+                   const ExperimentConfig& config, const std::string& hash) {
+  if (cell.key.id() != file_id) {
+    throw std::invalid_argument(fmt::format("{}: holds the cell {}, not the cell {} of its name",
+                                            source, cell.key.id(), file_id));
+  }
+  if (cell.settings_hash != hash) {
+    throw std::invalid_argument(
+        fmt::format("{}: computed with other settings (settings hash {}, this run {})", source,
+                    cell.settings_hash, hash));
+  }
+  if (cell.master_seed != config.master_seed) {
+    throw std::invalid_argument(
+        fmt::format("{}: field 'seeds.master' {} is not this run's master seed {}", source,
+                    cell.master_seed, config.master_seed));
+  }
+  if (cell.seeds != cell_seeds(config, cell.key)) {
+    throw std::invalid_argument(
+        fmt::format("{}: field 'seeds' is not this cell's seeds under master seed {}", source,
+                    config.master_seed));
+  }
 }
 
-// A mean with its confidence interval (ci_json).
-void check_ci(JsonFields& parent, const char* key, bool required) {
-  const auto* j = required ? &parent.required_child(key) : parent.child(key);
-  if (!j) return;
-  JsonFields f(*j, parent.context(), parent.path_of(key));
-  (void)f.required<double>("mean");
-  (void)f.required<double>("half_width");
-  read_number_or_null(f, "low");
-  read_number_or_null(f, "high");
-  (void)f.required<std::uint64_t>("samples");
-  f.finish();
-}
+// What load_cell found in a cell file.
+struct LoadedCell {
+  /// The cell, when the file holds a finished cell of this run.
+  std::optional<CellResult> cell;
+  /// Why the file is not used, when it exists but does not belong ("" when missing).
+  std::string problem;
+};
 
-// Refuses a cell whose fields are not those run_cell writes, with the types the tables
-// read, or whose key is not the one its file is named after.
-void check_cell(const json& cell, const std::string& source, const std::string& file_id) {
-  JsonFields top(cell, source);
-  JsonFields key(top.required_child("key"), source, "key");
-  CellKey k;
-  k.bits = key.required<long>("bits", 8, 4096);
-  k.env = with_json_context(
-      source, [&] { return agents::parse_env_kind(key.required<std::string>("env")); });
-  k.agent = key.required<std::string>("agent");
-  k.seed_index = key.required<int>("seed_index", 0, std::numeric_limits<int>::max());
-  key.finish();
-  const auto id = top.required<std::string>("id");
-  if (id != k.id() || id != file_id) {
-    top.fail("id", fmt::format("'{}' does not match its key ({}) and file name ({})", id, k.id(),
-                               file_id));
-  }
-  JsonFields seeds(top.required_child("seeds"), source, "seeds");
-  for (const char* name : {"master", "instance", "agent", "learn", "eval"})
-    (void)seeds.required<std::uint64_t>(name);
-  seeds.finish();
-  // What the instance and the agent describe differs between them; only its shape is fixed.
-  for (const char* name : {"instance", "agent"}) {
-    if (!top.required_child(name).is_object())
-      pqrl::detail::json_wrong_type(source, name, "an object", top.required_child(name));
-  }
-  (void)top.required<std::string>("agent_class");
-  JsonFields result(top.required_child("result"), source, "result");
-  check_ci(result, "value", true);
-  check_ci(result, "accuracy", false);
-  check_ci(result, "fraction_value_one", false);
-  for (const char* name : {"exact_value", "exact_accuracy"}) read_number_or_null(result, name);
-  for (const char* name : {"v_rand", "v_opt", "coverage"}) (void)result.required<double>(name);
-  (void)result.required<bool>("violated");
-  const json& checks = result.required_child("checks");
-  if (!checks.is_array())
-    pqrl::detail::json_wrong_type(source, "result.checks", "an array", checks);
-  for (std::size_t i = 0; i < checks.size(); ++i) {
-    JsonFields c(checks[i], source, fmt::format("result.checks[{}]", i));
-    (void)c.required<std::string>("name");
-    (void)c.required<std::string>("statement");
-    read_number_or_null(c, "bound");
-    const auto kind = c.required<std::string>("kind");
-    if (kind != "lower" && kind != "upper") c.fail("kind", "must be lower or upper");
-    read_number_or_null(c, "measured");
-    (void)c.required<bool>("violated");
-    c.finish();
-  }
-  result.finish();
-  (void)top.required<std::string>("settings_hash");
-  (void)top.required<std::string>("version");
-  JsonFields timing(top.required_child("timing"), source, "timing");
-  for (const char* name : {"setup_seconds", "learn_seconds", "eval_seconds", "total_seconds"})
-    read_number_or_null(timing, name);
-  timing.finish();
-  top.finish();
-}
-
-// A finished cell of this config, or nullopt: missing, not JSON (torn), beyond the size
-// or depth limits, not shaped as run_cell writes it, or another config's. Such a file
-// is never used; the cell is run again and the file replaced.
-std::optional<json> load_cell(const std::filesystem::path& path, const std::string& hash) {
+// A finished cell of this config, or why not: missing, not JSON (torn), beyond the size
+// or depth limits, not shaped as to_json(CellResult) writes it, another config's
+// (settings hash, seeds), or another cell's (its key against its file name). Such a
+// file is never tabulated; the runner computes the cell again and replaces the file.
+LoadedCell load_cell(const std::filesystem::path& path, const ExperimentConfig& config,
+                     const std::string& hash) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return std::nullopt;
+  if (!std::filesystem::exists(path, ec)) return {};
   try {
     // A cell is a few kilobytes; 16 MiB is far beyond any real one.
-    json cell = parse_json_file(path, "cell", JsonLimits{std::size_t{16} << 20, 32});
-    if (cell.value("settings_hash", "") != hash) return std::nullopt;
-    check_cell(cell, json_file_source(path, "cell"), path.stem().string());
-    return cell;
-  } catch (const std::exception&) {
-    return std::nullopt;
+    const json j = parse_json_file(path, "cell", JsonLimits{std::size_t{16} << 20, 32});
+    const std::string source = json_file_source(path, "cell");
+    CellResult cell = cell_result_from_json(j, source);
+    check_belongs(cell, source, path.stem().string(), config, hash);
+    return {std::move(cell), ""};
+  } catch (const std::exception& e) {
+    return {std::nullopt, e.what()};
   }
+}
+
+// How the grid lists of two configs differ, as a user writes them ("bits 8,10 vs 8; seeds
+// 2 vs 1"); "" when they are the same grid.
+std::string grid_difference(const ExperimentConfig& a, const ExperimentConfig& b) {
+  const json ja = to_json(a), jb = to_json(b);
+  std::string what;
+  for (const char* name : {"bits", "envs", "agents", "seeds"}) {
+    if (ja.at(name) == jb.at(name)) continue;
+    auto list = [](const json& j) {
+      if (!j.is_array()) return j.dump();
+      std::string text;
+      for (const auto& item : j) {
+        if (!text.empty()) text += ",";
+        text += item.is_string() ? item.get<std::string>() : item.dump();
+      }
+      return text;
+    };
+    if (!what.empty()) what += "; ";
+    what += fmt::format("{} {} vs {}", name, list(ja.at(name)), list(jb.at(name)));
+  }
+  return what;
 }
 
 }  // namespace
@@ -363,6 +309,11 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
     throw std::invalid_argument(
         fmt::format("separation: shard {}/{} invalid", options.shard_index, options.shard_count));
   }
+  // One run per folder: a second run (same or other settings) is refused while this one
+  // writes, so the cells and config.json of a folder always come from one run.
+  const pqrl::FolderLock lock(options.out);
+  RunSummary summary;
+  summary.removed_temporaries = pqrl::remove_stale_temporaries(lock);
   const std::string hash = settings_hash(config);
   const auto config_file = options.out / "config.json";
   if (std::filesystem::exists(config_file)) {
@@ -386,13 +337,14 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
     if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
       mine.push_back(all[i]);
   }
-  RunSummary summary;
   summary.cells_in_shard = mine.size();
 
   std::vector<CellKey> todo;
   std::size_t done = 0;
   for (const auto& key : mine) {
-    if (load_cell(cell_path(options.out, key), hash)) {
+    auto loaded = load_cell(cell_path(options.out, key), config, hash);
+    if (!loaded.problem.empty()) summary.replaced.push_back(loaded.problem);
+    if (loaded.cell) {
       ++summary.reused;
       ++done;
       if (options.progress) options.progress(done, mine.size(), key, 0.0, true);
@@ -405,20 +357,20 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
 
   std::mutex mutex;
   parallel_for(todo.size(), options.jobs, [&](std::size_t i, int) {
-    const json cell = run_cell(config, todo[i], factory, options.version);
-    pqrl::write_file_atomically(cell_path(options.out, todo[i]), cell.dump(2) + "\n");
+    const CellResult cell = run_cell(config, todo[i], factory, options.version);
+    pqrl::write_file_atomically(cell_path(options.out, todo[i]), to_json(cell).dump(2) + "\n");
     std::lock_guard lock(mutex);
     ++done;
     ++summary.ran;
     if (options.progress) {
-      options.progress(done, mine.size(), todo[i], cell["timing"]["total_seconds"].get<double>(),
-                       false);
+      options.progress(done, mine.size(), todo[i], cell.timing.total_seconds, false);
     }
   });
 
   std::vector<json> cells;
   for (const auto& key : mine) {
-    if (auto cell = load_cell(cell_path(options.out, key), hash)) cells.push_back(std::move(*cell));
+    if (auto loaded = load_cell(cell_path(options.out, key), config, hash); loaded.cell)
+      cells.push_back(to_json(*loaded.cell));
   }
   summary.complete = cells.size() == mine.size();
   summary.document = results_document(config, std::move(cells));
@@ -426,12 +378,13 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
   return summary;
 }
 
-json merge_results(const std::vector<std::filesystem::path>& dirs,
-                   const std::filesystem::path& out) {
+MergeSummary merge_results(const std::vector<std::filesystem::path>& dirs,
+                           const std::filesystem::path& out) {
   if (dirs.empty()) throw std::invalid_argument("separation merge: no directories");
   std::optional<ExperimentConfig> config;
   std::string hash;
   std::map<std::string, json> cells;
+  MergeSummary summary;
   for (const auto& dir : dirs) {
     const auto file = dir / "config.json";
     if (!std::filesystem::exists(file)) {
@@ -440,20 +393,41 @@ json merge_results(const std::vector<std::filesystem::path>& dirs,
     }
     const json saved = json::parse(pqrl::read_file(file));
     const std::string this_hash = saved.value("settings_hash", "");
+    const ExperimentConfig this_config = config_from_json(saved.at("config"));
     if (!config) {
-      config = config_from_json(saved.at("config"));
+      config = this_config;
       hash = this_hash;
     } else if (this_hash != hash) {
       throw std::invalid_argument(
           fmt::format("separation merge: '{}' was run with other settings (hash "
                       "{} vs {} of '{}')",
                       dir.string(), this_hash, hash, dirs.front().string()));
+    } else if (const auto difference = grid_difference(this_config, *config); !difference.empty()) {
+      // Shards of one run share its grid; the union of two grids is no run's table.
+      throw std::invalid_argument(fmt::format(
+          "separation merge: '{}' has another grid than '{}' ({}); merge the shards of one run",
+          dir.string(), dirs.front().string(), difference));
     }
+    std::map<std::string, bool> in_grid;
     for (const auto& key : grid(*config)) {
-      if (auto cell = load_cell(cell_path(dir, key), hash))
-        cells.emplace(key.id(), std::move(*cell));
+      in_grid[key.id()] = true;
+      auto loaded = load_cell(cell_path(dir, key), *config, hash);
+      if (!loaded.problem.empty()) summary.left_out.push_back(loaded.problem);
+      if (loaded.cell) cells.emplace(key.id(), to_json(*loaded.cell));
+    }
+    // Cell files of no cell of the grid: said, not silently dropped.
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(dir / "cells", ec), end; !ec && it != end;
+         it.increment(ec)) {
+      const auto& path = it->path();
+      if (path.extension() != ".json" || in_grid.count(path.stem().string()) > 0) continue;
+      summary.left_out.push_back(
+          fmt::format("cell '{}': not a cell of the grid of this run", path.string()));
     }
   }
+  // Merging writes into `out`: no other run may write there at the same time.
+  const pqrl::FolderLock lock(out);
+  pqrl::remove_stale_temporaries(lock);
   std::vector<json> list;
   for (auto& [id, cell] : cells) list.push_back(std::move(cell));
   json document = results_document(*config, std::move(list));
@@ -468,10 +442,12 @@ json merge_results(const std::vector<std::filesystem::path>& dirs,
   // The merged directory is itself a complete run directory (it can be merged or resumed again).
   for (const auto& cell : document.at("cells")) {
     const auto path = out / "cells" / (cell.at("id").get<std::string>() + ".json");
-    if (!load_cell(path, hash)) pqrl::write_file_atomically(path, cell.dump(2) + "\n");
+    if (!load_cell(path, *config, hash).cell)
+      pqrl::write_file_atomically(path, cell.dump(2) + "\n");
   }
   write_tables(document, out);
-  return document;
+  summary.document = std::move(document);
+  return summary;
 }
 
 }  // namespace pqrl::learners::experiment

@@ -156,6 +156,10 @@ RunSpec paper_run_spec(const RunRequest& request);
 
 /// The run description ("pqrl-train-run-1"): env, model, trainer, seeds, checkpointing.
 nlohmann::json to_json(const RunSpec& spec);
+/// 8 hex digits of the FNV-1a hash of to_json(spec).dump(): every setting of the run
+/// enters it (the seed included), so runs differing in any setting get different
+/// hashes. Names the default run folder of `pqrl train`.
+std::string run_settings_hash(const RunSpec& spec);
 /// Inverse of to_json(RunSpec), every field read through JsonFields (core/json_read.hpp):
 /// throws std::invalid_argument "CONTEXT: …" for another format, a missing, mistyped,
 /// fractional or out-of-range field (no number is narrowed), an unknown field, or bad
