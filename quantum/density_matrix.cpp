@@ -21,9 +21,9 @@ using kernels::v2d;
 // anything of 4^n entries is allocated).
 int vectorised_qubits(int n) {
   if (n > max_density_qubits) {
-    throw std::invalid_argument(fmt::format(
-        "density matrix simulator: {} qubits, at most {} (the matrix has 4^n entries)", n,
-        max_density_qubits));
+    throw std::invalid_argument(
+        fmt::format("density matrix simulator: {} qubits, at most {} (the matrix has 4^n entries)",
+                    n, max_density_qubits));
   }
   return 2 * n;
 }

@@ -62,8 +62,8 @@ NoiseModel NoiseModel::parse(std::string_view spec) {
     static constexpr const char* names[4] = {"depolarizing1", "depolarizing2", "amplitude-damping",
                                              "readout"};
     if (seen[slot]) {
-      throw std::invalid_argument(fmt::format("noise model: '{}' sets {} a second time", item,
-                                              names[slot]));
+      throw std::invalid_argument(
+          fmt::format("noise model: '{}' sets {} a second time", item, names[slot]));
     }
     seen[slot] = true;
   };
@@ -74,8 +74,8 @@ NoiseModel NoiseModel::parse(std::string_view spec) {
     const std::string_view name = trim(item.substr(0, colon));
     if (name != "depolarizing" && name != "depolarizing1" && name != "depolarizing2" &&
         name != "amplitude-damping" && name != "readout") {
-      throw std::invalid_argument(fmt::format("noise model: unknown channel '{}' in '{}' (expected {})",
-                                              name, item, channel_list));
+      throw std::invalid_argument(fmt::format(
+          "noise model: unknown channel '{}' in '{}' (expected {})", name, item, channel_list));
     }
     if (colon == std::string_view::npos) {
       throw std::invalid_argument(fmt::format(
@@ -180,6 +180,8 @@ NoisyTrajectorySimulator::NoisyTrajectorySimulator(Circuit circuit, NoiseModel n
       parameters_bound_(simulator_.circuit().num_parameters() == 0),
       input_bound_(simulator_.circuit().input_dim() == 0) {
   check_noise_model(noise_, "noisy trajectory simulator");
+  sqrt_gamma_ = std::sqrt(noise_.amplitude_damping);
+  sqrt_keep_ = std::sqrt(1.0 - noise_.amplitude_damping);
 }
 
 void NoisyTrajectorySimulator::bind_parameters(std::span<const double> parameters) {
@@ -216,27 +218,32 @@ void NoisyTrajectorySimulator::damp(double* a, unsigned b, Rng& rng) noexcept {
   using kernels::v2d;
   const double gamma = noise_.amplitude_damping;
   const std::uint64_t dim = state_.dimension();
-  // The state is kept unnormalised (the no-jump branch K0 is not renormalised gate by
-  // gate, which would cost a pass over every amplitude), so the branch probability
-  // γ·P(1) = γ·s1 / (s0 + s1) takes both sums from the same pass.
-  double s0 = 0.0, s1 = 0.0;
-  kernels::for_pairs(a, dim, b, [&](double* p, double* q) {
-    const v2d x = load(p), y = load(q);
-    s0 += x[0] * x[0] + x[1] * x[1];
+  // The state is kept unnormalised with its norm² tracked (renormalising the no-jump
+  // branch K0 gate by gate would cost a pass over every amplitude), so the branch
+  // probability γ·P(1) = γ·s1 / norm² needs only the bit-1 half of the amplitudes.
+  double s1 = 0.0;
+  kernels::for_pairs(a, dim, b, [&](double*, double* q) {
+    const v2d y = load(q);
     s1 += y[0] * y[0] + y[1] * y[1];
   });
-  const double total = s0 + s1;
-  if (uniform01(rng) * total < gamma * s1) {
-    const double r = std::sqrt(gamma);
+  const double jump = gamma * s1;
+  if (uniform01(rng) * norm_squared_ < jump) {
+    const double r = sqrt_gamma_;
     kernels::for_pairs(a, dim, b, [&](double* p, double* q) {
       store(p, r * load(q));
       store(q, v2d{0.0, 0.0});
     });
-    if (gamma * s1 < 1e-200) normalise(state_);  // keep the unnormalised state from underflow
+    norm_squared_ = jump;
   } else {
-    const double r = std::sqrt(1.0 - gamma);
+    const double r = sqrt_keep_;
     kernels::for_pairs(a, dim, b, [&](double*, double* q) { store(q, r * load(q)); });
-    if (s0 + (1.0 - gamma) * s1 < 1e-200) normalise(state_);
+    norm_squared_ -= jump;
+  }
+  // After a large relative loss the subtraction has lost digits, and a tiny norm would
+  // underflow: renormalise exactly (rare; never in a run where γ·P(1) stays small).
+  if (norm_squared_ < 1e-3) {
+    normalise(state_);
+    norm_squared_ = 1.0;
   }
 }
 
@@ -246,16 +253,21 @@ void NoisyTrajectorySimulator::run_trajectory(Rng& rng) {
   }
   if (!input_bound_) throw std::logic_error("noisy trajectory simulator: run: input never bound");
   state_.set_zero_state();
+  norm_squared_ = 1.0;
   double* a = state_.real_data();
   const int n = simulator_.num_qubits();
   const auto& ops = simulator_.circuit().ops();
   const bool damping = noise_.amplitude_damping > 0.0;
+  const std::uint64_t dim = state_.dimension();
   for (std::size_t k = 0; k < ops.size(); ++k) {
-    simulator_.apply_op(k, a, false);
     const Op& op = ops[k];
     const unsigned b0 = bit_of(n, op.qubit0);
-    if (is_two_qubit(op.gate)) {
-      const unsigned b1 = bit_of(n, op.qubit1);
+    const bool two = is_two_qubit(op.gate);
+    const unsigned b1 = two ? bit_of(n, op.qubit1) : 0u;
+    // The dispatch Simulator::apply_op uses, inlined here (a call per gate is a
+    // measurable share of a 4-qubit pass); the same kernels and bound cos/sin.
+    kernels::apply_gate(a, dim, op.gate, b0, b1, simulator_.cos_half(k), simulator_.sin_half(k));
+    if (two) {
       if (noise_.depolarizing2 > 0.0) depolarize2(a, b0, b1, rng);
       if (damping) {
         damp(a, b0, rng);
@@ -297,8 +309,7 @@ TrajectoryEstimate NoisyTrajectorySimulator::expectation(const DiagonalObservabl
   TrajectoryEstimate out;
   out.mean = mean;
   out.trajectories = trajectories;
-  out.standard_error =
-      trajectories > 1 ? std::sqrt(m2 / (trajectories - 1) / trajectories) : 0.0;
+  out.standard_error = trajectories > 1 ? std::sqrt(m2 / (trajectories - 1) / trajectories) : 0.0;
   return out;
 }
 

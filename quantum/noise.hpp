@@ -128,6 +128,10 @@ class NoisyTrajectorySimulator {
   ShotSampler sampler_;
   std::vector<std::uint64_t> one_shot_;
   bool parameters_bound_, input_bound_;
+  // Σ|a|² of the unnormalised trajectory state (amplitude damping keeps it unnormalised).
+  double norm_squared_ = 1.0;
+  // √γ and √(1-γ) of the damping Kraus operators, computed once.
+  double sqrt_gamma_ = 0.0, sqrt_keep_ = 1.0;
 };
 
 /// Throws std::invalid_argument unless every probability of `noise` is in [0, 1];

@@ -33,10 +33,9 @@ std::vector<Matrix> depolarizing1_kraus(int n, int q, double p) {
   using pqrl::testing::on_qubit;
   using pqrl::testing::pauli;
   const Eigen::Index dim = Eigen::Index{1} << n;
-  return {std::sqrt(1 - p) * Matrix::Identity(dim, dim),
-          std::sqrt(p / 3) * on_qubit(n, q, pauli('X')),
-          std::sqrt(p / 3) * on_qubit(n, q, pauli('Y')),
-          std::sqrt(p / 3) * on_qubit(n, q, pauli('Z'))};
+  return {
+      std::sqrt(1 - p) * Matrix::Identity(dim, dim), std::sqrt(p / 3) * on_qubit(n, q, pauli('X')),
+      std::sqrt(p / 3) * on_qubit(n, q, pauli('Y')), std::sqrt(p / 3) * on_qubit(n, q, pauli('Z'))};
 }
 
 std::vector<Matrix> depolarizing2_kraus(int n, int a, int b, double p) {
@@ -120,7 +119,7 @@ TEST(NoiseDensityMatrix, MatchesTheDenseKrausReferenceOnRandomCircuits) {
     for (int trial = 0; trial < 4; ++trial) {
       const Circuit c = pqrl::testing::random_circuit(n, 14, 3, rng);
       const Bound b = random_binding(c, rng);
-      const NoiseModel noise = trial == 0 ? NoiseModel{0.2, 0.3, 0.0, 0.0}
+      const NoiseModel noise = trial == 0   ? NoiseModel{0.2, 0.3, 0.0, 0.0}
                                : trial == 1 ? NoiseModel{0.0, 0.0, 0.35, 0.1}
                                             : all_channels;
       DensityMatrixSimulator dm(c, noise);
@@ -128,7 +127,7 @@ TEST(NoiseDensityMatrix, MatchesTheDenseKrausReferenceOnRandomCircuits) {
       dm.run();
       const Matrix want = dense_noisy_rho(c, b.p, b.x, noise);
       EXPECT_LT((dm.matrix() - want).cwiseAbs().maxCoeff(), 1e-12) << "n=" << n << "\n"
-                                                                    << c.to_string();
+                                                                   << c.to_string();
       EXPECT_NEAR(dm.matrix().trace().real(), 1.0, 1e-12);
       const Eigen::VectorXd read = dense_readout(want.diagonal().real(), n, noise.readout);
       EXPECT_LT((dm.probabilities() - read).cwiseAbs().maxCoeff(), 1e-12);
@@ -353,12 +352,14 @@ TEST(NoiseModelSpec, RefusesBadSpecsNamingTheValue) {
             "noise model: depolarizing probability 1.5 is outside [0, 1]");
   EXPECT_EQ(parse_error("readout:-0.1"), "noise model: readout probability -0.1 is outside [0, 1]");
   EXPECT_EQ(parse_error("readout:nan"), "noise model: readout probability nan is outside [0, 1]");
-  EXPECT_THAT(parse_error("bitflip:0.1"),
-              HasSubstr("noise model: unknown channel 'bitflip' in 'bitflip:0.1' (expected "
-                        "depolarizing, depolarizing1, depolarizing2, amplitude-damping or readout)"));
+  EXPECT_THAT(
+      parse_error("bitflip:0.1"),
+      HasSubstr("noise model: unknown channel 'bitflip' in 'bitflip:0.1' (expected "
+                "depolarizing, depolarizing1, depolarizing2, amplitude-damping or readout)"));
   EXPECT_THAT(parse_error("depolarizing"), HasSubstr("'depolarizing' has no probability"));
-  EXPECT_THAT(parse_error("readout:0.1x"),
-              HasSubstr("readout probability '0.1x' is not a number (expected a number in [0, 1])"));
+  EXPECT_THAT(
+      parse_error("readout:0.1x"),
+      HasSubstr("readout probability '0.1x' is not a number (expected a number in [0, 1])"));
   EXPECT_THAT(parse_error("depolarizing:0.1,depolarizing2:0.2"),
               HasSubstr("'depolarizing2:0.2' sets depolarizing2 a second time"));
   EXPECT_THAT(parse_error("readout:0.1,"), HasSubstr("unknown channel ''"));
