@@ -10,6 +10,7 @@
 
 #include <vector>
 
+#include "ansatz.hpp"
 #include "pqrl/learners/policies/pqc_policy.hpp"
 #include "pqrl/quantum/density_matrix.hpp"
 #include "pqrl/quantum/noise.hpp"
@@ -21,16 +22,7 @@ namespace {
 using namespace pqrl::learners;
 namespace quantum = pqrl::quantum;
 
-policies::PqcModel ansatz_model(int qubits) {
-  if (qubits == 4) return policies::preset_model("cartpole-softmax", 5);
-  policies::PqcModel m;
-  m.qubits = qubits;
-  m.depth = 5;
-  m.topology = policies::Topology::circular;
-  m.trainable_entanglement = true;
-  m.observables = {{{{0, 1}, 1.0, 0}}, {{{0, 1}, -1.0, 0}}};
-  return m;
-}
+using pqrl::benchmarks::ansatz_model;
 
 struct Setup {
   explicit Setup(int qubits)

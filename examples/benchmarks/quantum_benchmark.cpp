@@ -14,6 +14,7 @@
 #include <cstring>
 #include <vector>
 
+#include "ansatz.hpp"
 #include "pqrl/learners/policies/pqc_policy.hpp"
 #include "pqrl/quantum/adjoint.hpp"
 #include "pqrl/quantum/batch.hpp"
@@ -26,16 +27,7 @@ namespace {
 using namespace pqrl::learners;
 namespace quantum = pqrl::quantum;
 
-policies::PqcModel ansatz_model(int qubits) {
-  if (qubits == 4) return policies::preset_model("cartpole-softmax", 5);
-  policies::PqcModel m;
-  m.qubits = qubits;
-  m.depth = 5;
-  m.topology = policies::Topology::circular;
-  m.trainable_entanglement = true;
-  m.observables = {{{{0, 1}, 1.0, 0}}, {{{0, 1}, -1.0, 0}}};
-  return m;
-}
+using pqrl::benchmarks::ansatz_model;
 
 struct Fixture {
   explicit Fixture(int qubits)
