@@ -163,25 +163,7 @@ class CoreDlpVecEnv {
   }
 
   py::tuple step(const py::array_t<long long, py::array::c_style | py::array::forcecast>& actions) {
-    const auto n = static_cast<py::ssize_t>(core_.size());
-    if (actions.ndim() != 1 || actions.shape(0) != n) {
-      throw py::value_error(fmt::format("step: expected {} actions in a 1-D array", n));
-    }
-    VectorCore<envs::DlpObservation>::Batch b;
-    {
-      py::gil_scoped_release release;
-      b = core_.step(actions.data());
-    }
-    py::array_t<double> rewards(n);
-    py::array_t<bool> terminated(n), truncated(n);
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      rewards.mutable_data()[i] = b.rewards[k];
-      terminated.mutable_data()[i] = b.terminated[k] != 0;
-      truncated.mutable_data()[i] = b.truncated[k] != 0;
-    }
-    return py::make_tuple(observe_batch(b.observations, bits_), rewards, terminated, truncated,
-                          py::dict());
+    return step_vector(core_, actions, [&](const auto& o) { return observe_batch(o, bits_); });
   }
 
   py::list journal() const { return core_.journal(); }

@@ -153,24 +153,7 @@ class CoreVecEnv {
   }
 
   py::tuple step(const py::array_t<long long, py::array::c_style | py::array::forcecast>& actions) {
-    const auto n = static_cast<py::ssize_t>(core_.size());
-    if (actions.ndim() != 1 || actions.shape(0) != n) {
-      throw py::value_error(fmt::format("step: expected {} actions in a 1-D array", n));
-    }
-    VectorCore<Eigen::VectorXd>::Batch b;
-    {
-      py::gil_scoped_release release;
-      b = core_.step(actions.data());
-    }
-    py::array_t<double> rewards(n);
-    py::array_t<bool> terminated(n), truncated(n);
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      rewards.mutable_data()[i] = b.rewards[k];
-      terminated.mutable_data()[i] = b.terminated[k] != 0;
-      truncated.mutable_data()[i] = b.truncated[k] != 0;
-    }
-    return py::make_tuple(stack(b.observations), rewards, terminated, truncated, py::dict());
+    return step_vector(core_, actions, [&](const auto& o) { return stack(o); });
   }
 
   py::list journal() const { return core_.journal(); }

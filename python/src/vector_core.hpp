@@ -155,4 +155,34 @@ class VectorCore {
   std::vector<char> needs_reset_;
 };
 
+/// One vector step from Python, shared by both vector environments: checks that `actions`
+/// is a 1-D array of one action per copy, steps with the GIL released, and returns
+/// Gymnasium's (observations, rewards, terminated, truncated, infos) with the observations
+/// batched by `batch_observations`.
+template <class Obs, class BatchObservations>
+py::tuple step_vector(
+    VectorCore<Obs>& core,
+    const py::array_t<long long, py::array::c_style | py::array::forcecast>& actions,
+    BatchObservations&& batch_observations) {
+  const auto n = static_cast<py::ssize_t>(core.size());
+  if (actions.ndim() != 1 || actions.shape(0) != n) {
+    throw py::value_error(fmt::format("step: expected {} actions in a 1-D array", n));
+  }
+  typename VectorCore<Obs>::Batch b;
+  {
+    py::gil_scoped_release release;
+    b = core.step(actions.data());
+  }
+  py::array_t<double> rewards(n);
+  py::array_t<bool> terminated(n), truncated(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    rewards.mutable_data()[i] = b.rewards[k];
+    terminated.mutable_data()[i] = b.terminated[k] != 0;
+    truncated.mutable_data()[i] = b.truncated[k] != 0;
+  }
+  return py::make_tuple(batch_observations(b.observations), rewards, terminated, truncated,
+                        py::dict());
+}
+
 }  // namespace pqrl::python
