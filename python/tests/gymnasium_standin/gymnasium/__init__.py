@@ -18,13 +18,10 @@ PQRL_TEST_STANDIN = True
 __all__ = ["Env", "EnvSpec", "make", "register", "registry", "spaces"]
 
 
-class Env:
-    """gymnasium.Env's seeding part: reset(seed=...) reseeds np_random (Gymnasium's
-    ``super().reset(seed=seed)`` idiom); np_random is created on first use otherwise."""
+class _Seeding:
+    """The seeding part Env and vector.VectorEnv share: reset(seed=...) reseeds np_random,
+    which is otherwise created on first use."""
 
-    metadata = {"render_modes": []}
-    render_mode = None
-    spec = None
     _np_random = None
     _np_random_seed = None
 
@@ -44,6 +41,15 @@ class Env:
     def np_random(self, value):
         self._np_random = value
         self._np_random_seed = -1
+
+
+class Env(_Seeding):
+    """gymnasium.Env's seeding part: reset(seed=...) reseeds np_random (Gymnasium's
+    ``super().reset(seed=seed)`` idiom); np_random is created on first use otherwise."""
+
+    metadata = {"render_modes": []}
+    render_mode = None
+    spec = None
 
     @property
     def unwrapped(self):

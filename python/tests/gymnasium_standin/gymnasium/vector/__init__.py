@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from enum import Enum
 
-import numpy as np
+from .. import _Seeding
 
 __all__ = ["AutoresetMode", "VectorEnv"]
 
@@ -18,27 +18,13 @@ class AutoresetMode(Enum):
     DISABLED = "Disabled"
 
 
-class VectorEnv:
+class VectorEnv(_Seeding):
     """gymnasium.vector.VectorEnv's attributes and seeding: reset(seed=...) reseeds np_random."""
 
     metadata: dict = {}
     spec = None
     render_mode = None
     closed = False
-    _np_random = None
-    _np_random_seed = None
-
-    def reset(self, *, seed=None, options=None):
-        if seed is not None:
-            self._np_random = np.random.default_rng(seed)
-            self._np_random_seed = seed
-
-    @property
-    def np_random(self):
-        if self._np_random is None:
-            self._np_random = np.random.default_rng()
-            self._np_random_seed = -1
-        return self._np_random
 
     @property
     def unwrapped(self):
