@@ -106,6 +106,17 @@ class _GymnasiumParts:
         if _gym is not None:  # pragma: no cover - keeps gymnasium.Env's np_random in step
             _gym.Env.reset(self, seed=seed)
 
+    def _episode_seed(self, seed):
+        """The seed reset() passes on: the one given, a fresh random one for the first
+        unseeded reset, or None (continue the generator) afterwards."""
+        seed = _check_seed(seed)
+        if seed is None and not self._seeded:
+            seed = secrets.randbits(64)
+        if seed is not None:
+            self._seeded = True
+            self._seed_gymnasium(seed)
+        return seed
+
     def __str__(self):
         return f"<{type(self).__name__}<{self.spec.id}>>"
 
@@ -124,12 +135,7 @@ def _make_classic_class(name, env_id, doc):
 
     def reset(self, *, seed=None, options=None):
         """Starts an episode; returns (observation, info). See the module docstring for seeds."""
-        seed = _check_seed(seed)
-        if seed is None and not self._seeded:
-            seed = secrets.randbits(64)
-        if seed is not None:
-            self._seeded = True
-            self._seed_gymnasium(seed)
+        seed = self._episode_seed(seed)
         return self._reset(seed), {}
 
     def _get(self):
@@ -297,12 +303,7 @@ class _DlpEnv(_GymnasiumParts, *_EnvBases):
 
     def reset(self, *, seed=None, options=None):
         """Starts an episode; returns (observation, info)."""
-        seed = _check_seed(seed)
-        if seed is None and not self._seeded:
-            seed = secrets.randbits(64)
-        if seed is not None:
-            self._seeded = True
-            self._seed_gymnasium(seed)
+        seed = self._episode_seed(seed)
         return self._obs(self._core._reset(seed)), {}
 
     def step(self, action):
