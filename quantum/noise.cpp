@@ -247,6 +247,53 @@ void NoisyTrajectorySimulator::damp(double* a, unsigned b, Rng& rng) noexcept {
   }
 }
 
+void NoisyTrajectorySimulator::set_shift(std::size_t op, double shift) {
+  const auto& ops = simulator_.circuit().ops();
+  if (op >= ops.size()) {
+    throw std::out_of_range(
+        fmt::format("noisy trajectory simulator: op {} outside [0, {})", op, ops.size()));
+  }
+  if (!is_rotation(ops[op].gate)) {
+    throw std::invalid_argument(
+        fmt::format("noisy trajectory simulator: op {} is not a rotation", op));
+  }
+  const double half = 0.5 * (simulator_.angle(op) + shift);
+  shifted_cos_ = std::cos(half);
+  shifted_sin_ = std::sin(half);
+  shifted_op_ = op;
+}
+
+void NoisyTrajectorySimulator::expectations(std::span<const DiagonalObservable> observables,
+                                            int trajectories, Rng& rng, Eigen::VectorXd& means) {
+  if (trajectories < 1) {
+    throw std::invalid_argument(fmt::format(
+        "noisy trajectory simulator: {} trajectories (expected at least 1)", trajectories));
+  }
+  std::vector<Eigen::VectorXd> diagonals;
+  diagonals.reserve(observables.size());
+  for (const auto& o : observables) {
+    if (o.num_qubits() != simulator_.num_qubits()) {
+      throw std::invalid_argument(
+          fmt::format("noisy trajectory simulator: observable on {} qubits, the circuit has {}",
+                      o.num_qubits(), simulator_.num_qubits()));
+    }
+    diagonals.push_back(
+        noise_.readout > 0.0
+            ? readout_diagonal(o.diagonal(), simulator_.num_qubits(), noise_.readout)
+            : o.diagonal());
+  }
+  means = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(observables.size()));
+  for (int t = 0; t < trajectories; ++t) {
+    run_trajectory(rng);
+    for (std::size_t i = 0; i < diagonals.size(); ++i) {
+      means[static_cast<Eigen::Index>(i)] += expectation_diagonal(
+          state_, std::span<const double>(diagonals[i].data(),
+                                          static_cast<std::size_t>(diagonals[i].size())));
+    }
+  }
+  means /= static_cast<double>(trajectories);
+}
+
 void NoisyTrajectorySimulator::run_trajectory(Rng& rng) {
   if (!parameters_bound_) {
     throw std::logic_error("noisy trajectory simulator: run: parameters never bound");
@@ -266,7 +313,9 @@ void NoisyTrajectorySimulator::run_trajectory(Rng& rng) {
     const unsigned b1 = two ? bit_of(n, op.qubit1) : 0u;
     // The dispatch Simulator::apply_op uses, inlined here (a call per gate is a
     // measurable share of a 4-qubit pass); the same kernels and bound cos/sin.
-    kernels::apply_gate(a, dim, op.gate, b0, b1, simulator_.cos_half(k), simulator_.sin_half(k));
+    const bool shifted = k == shifted_op_;
+    kernels::apply_gate(a, dim, op.gate, b0, b1, shifted ? shifted_cos_ : simulator_.cos_half(k),
+                        shifted ? shifted_sin_ : simulator_.sin_half(k));
     if (two) {
       if (noise_.depolarizing2 > 0.0) depolarize2(a, b0, b1, rng);
       if (damping) {

@@ -103,6 +103,14 @@ class NoisyTrajectorySimulator {
   /// Binds the input (as Simulator::bind_input).
   void bind_input(std::span<const double> input);
 
+  /// Shifts the angle of op `op` by `shift` radians in every following trajectory (the
+  /// parameter-shift rule under noise: the channels do not depend on the angle, so the
+  /// two-term rule holds for the noisy expectation too) until clear_shift(). Throws
+  /// std::out_of_range for a bad op index, std::invalid_argument for a fixed gate.
+  void set_shift(std::size_t op, double shift);
+  /// Back to the bound angles.
+  void clear_shift() noexcept { shifted_op_ = no_shift; }
+
   /// One trajectory from |0…0⟩: state() is the normalised pure state it ends in.
   /// Throws std::logic_error when parameters or input were never bound.
   void run_trajectory(Rng& rng);
@@ -113,6 +121,11 @@ class NoisyTrajectorySimulator {
   /// error applied exactly to the diagonal (readout_diagonal). Throws
   /// std::invalid_argument for trajectories < 1 or a qubit-count mismatch.
   TrajectoryEstimate expectation(const DiagonalObservable& observable, int trajectories, Rng& rng);
+  /// ⟨M_a⟩ of every observable averaged over the same `trajectories` runs (readout
+  /// error applied exactly, as expectation()), into `means` (resized). Throws as
+  /// expectation().
+  void expectations(std::span<const DiagonalObservable> observables, int trajectories, Rng& rng,
+                    Eigen::VectorXd& means);
   /// `shots` measured bitstrings, one trajectory per shot, each bit then flipped with
   /// the readout probability. Throws std::invalid_argument for shots < 1.
   void sample(int shots, Rng& rng, std::vector<std::uint64_t>& outcomes);
@@ -122,8 +135,13 @@ class NoisyTrajectorySimulator {
   void depolarize2(double* a, unsigned b0, unsigned b1, Rng& rng) noexcept;
   void damp(double* a, unsigned b, Rng& rng) noexcept;
 
+  static constexpr std::size_t no_shift = static_cast<std::size_t>(-1);
+
   Simulator simulator_;
   NoiseModel noise_;
+  // The op whose angle set_shift() moved, and its cos/sin of the half shifted angle.
+  std::size_t shifted_op_ = no_shift;
+  double shifted_cos_ = 1.0, shifted_sin_ = 0.0;
   StateVector state_;
   ShotSampler sampler_;
   std::vector<std::uint64_t> one_shot_;

@@ -50,6 +50,30 @@ double parameter_shift_gradient(Simulator& simulator, std::span<const double> di
   return expectation_diagonal(simulator.state(), diagonal);
 }
 
+int num_trainable_ops(const Circuit& circuit) noexcept {
+  int count = 0;
+  for (const auto& op : circuit.ops()) count += trainable(op) ? 1 : 0;
+  return count;
+}
+
+void parameter_shift_jacobian(const Simulator& simulator, Eigen::Index num_observables,
+                              const ShiftedEstimate& estimate, Eigen::MatrixXd& jacobian) {
+  jacobian = Eigen::MatrixXd::Zero(num_observables, simulator.circuit().num_parameters());
+  Eigen::VectorXd values(num_observables);
+  constexpr double shift = std::numbers::pi / 2;
+  const auto& ops = simulator.circuit().ops();
+  for (std::size_t k = 0; k < ops.size(); ++k) {
+    if (!trainable(ops[k])) continue;
+    const double factor = 0.5 * chain_factor(simulator, ops[k]);
+    const auto p = static_cast<Eigen::Index>(ops[k].angle.parameter);
+    for (const double sign : {1.0, -1.0}) {
+      estimate(k, sign * shift, values);
+      for (Eigen::Index a = 0; a < num_observables; ++a)
+        jacobian(a, p) += sign * factor * values[a];
+    }
+  }
+}
+
 void shot_parameter_shift_jacobian(Simulator& simulator, ShotSampler& sampler,
                                    std::span<const DiagonalObservable> observables, int shots,
                                    Rng& rng, Eigen::MatrixXd& jacobian, Eigen::VectorXd& values) {
@@ -65,29 +89,22 @@ void shot_parameter_shift_jacobian(Simulator& simulator, ShotSampler& sampler,
     }
   }
   const auto na = static_cast<Eigen::Index>(observables.size());
-  jacobian = Eigen::MatrixXd::Zero(na, simulator.circuit().num_parameters());
-  values.resize(na);
   std::vector<std::uint64_t> outcomes;
-  constexpr double shift = std::numbers::pi / 2;
-  const auto& ops = simulator.circuit().ops();
-  for (std::size_t k = 0; k < ops.size(); ++k) {
-    if (!trainable(ops[k])) continue;
-    const double factor = 0.5 * chain_factor(simulator, ops[k]);
-    const auto p = static_cast<Eigen::Index>(ops[k].angle.parameter);
-    for (const double sign : {1.0, -1.0}) {
-      simulator.run_shifted(k, sign * shift);
-      sampler.sample(simulator.state(), shots, rng, outcomes);
-      for (Eigen::Index a = 0; a < na; ++a) {
-        jacobian(a, p) +=
-            sign * factor *
-            estimate_diagonal(outcomes, observables[static_cast<std::size_t>(a)].span());
-      }
-    }
-  }
+  const auto measure = [&](Eigen::VectorXd& out) {
+    sampler.sample(simulator.state(), shots, rng, outcomes);
+    for (Eigen::Index a = 0; a < na; ++a)
+      out[a] = estimate_diagonal(outcomes, observables[static_cast<std::size_t>(a)].span());
+  };
+  parameter_shift_jacobian(
+      simulator, na,
+      [&](std::size_t op, double shift, Eigen::VectorXd& out) {
+        simulator.run_shifted(op, shift);
+        measure(out);
+      },
+      jacobian);
   simulator.run();
-  sampler.sample(simulator.state(), shots, rng, outcomes);
-  for (Eigen::Index a = 0; a < na; ++a)
-    values[a] = estimate_diagonal(outcomes, observables[static_cast<std::size_t>(a)].span());
+  values.resize(na);
+  measure(values);
 }
 
 }  // namespace pqrl::quantum

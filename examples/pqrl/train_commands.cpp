@@ -28,6 +28,7 @@
 #include "pqrl/learners/policies/presets.hpp"
 #include "pqrl/learners/rl/reinforce.hpp"
 #include "pqrl/learners/rl/run_spec.hpp"
+#include "pqrl/quantum/noise.hpp"
 
 namespace pqrl::cli {
 
@@ -45,6 +46,7 @@ struct TrainArgs {
   std::string resume;
   std::vector<std::string> learning_rates;  // group=rate items
   std::vector<std::string> obs_scale;       // numbers, or the one word "none"
+  std::string noise;                        // a spec string or a JSON file
   int threads = 1;
   bool force = false;
   bool json = false;
@@ -96,6 +98,29 @@ rl::RunSpec resolve_run(TrainArgs& a, const CLI::App& cmd) {
     }
     r.observation_scale = scale;
   }
+  if (!a.noise.empty()) {
+    // A file when it names one (or ends in .json), else a spec string.
+    if (a.noise.ends_with(".json") || fs::is_regular_file(a.noise)) {
+      const auto json = read_json_file(a.noise, "noise model");
+      r.noise = quantum::NoiseModel::from_json(json, fmt::format("noise model '{}'", a.noise));
+    } else {
+      try {
+        r.noise = quantum::NoiseModel::parse(a.noise);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(fmt::format("train: --noise: {}", e.what()));
+      }
+    }
+  }
+  if (cmd.count("--trajectories") > 0 && (!r.noise || r.noise->noiseless()))
+    throw UsageError("train: --trajectories applies under --noise only");
+  if (r.gradient == rl::GradientMethod::adjoint && (r.shots || (r.noise && !r.noise->noiseless())))
+    throw UsageError(fmt::format(
+        "train: --gradient adjoint (exact) cannot be combined with {}; use --gradient "
+        "parameter-shift or drop --gradient",
+        r.shots ? fmt::format("--shots {}", *r.shots) : fmt::format("--noise {}", a.noise)));
+  if (a.model == "dnn" && (r.shots || r.noise || r.gradient))
+    throw UsageError(
+        "train: --shots, --noise and --gradient apply to PQC models, not to --model dnn");
   return rl::paper_run_spec(r);
 }
 
@@ -107,9 +132,10 @@ void print_progress(const rl::BatchReport& report, long start_episodes,
       static_cast<double>(report.episodes_done - start_episodes) / std::max(seconds, 1e-9);
   const double eta =
       static_cast<double>(report.episodes_total - report.episodes_done) / std::max(rate, 1e-9);
-  std::cerr << fmt::format("episode {}/{}  mean(last 10) {:.2f}  {:.1f} episodes/s  ETA {:.0f} s\n",
-                           report.episodes_done, report.episodes_total, report.mean_last_10, rate,
-                           eta);
+  std::cerr << fmt::format(
+      "episode {}/{}  mean(last 10) {:.2f}  {:.1f} episodes/s  ETA {:.0f} s{}\n",
+      report.episodes_done, report.episodes_total, report.mean_last_10, rate, eta,
+      report.shots_used > 0 ? fmt::format("  shots {}", report.shots_used) : std::string());
 }
 
 // The files a run keeps in its folder.
@@ -263,12 +289,29 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
   double best = curve.front().mean_last_10;
   for (const auto& r : curve) best = std::max(best, r.mean_last_10);
   if (a.json) {
-    print_json({{"out", out.string()},
-                {"episodes", curve.size()},
-                {"final_mean_last_10", curve.back().mean_last_10},
-                {"best_mean_last_10", best},
-                {"wall_seconds", curve.back().wall_seconds},
-                {"num_parameters", trainer.policy().num_parameters()}});
+    nlohmann::json summary = {{"out", out.string()},
+                              {"episodes", curve.size()},
+                              {"final_mean_last_10", curve.back().mean_last_10},
+                              {"best_mean_last_10", best},
+                              {"wall_seconds", curve.back().wall_seconds},
+                              {"num_parameters", trainer.policy().num_parameters()}};
+    if (trainer.circuits_per_step() > 0) {
+      // The measurement budget (curve.csv's "shots" column has it per episode).
+      long long steps = 0;
+      for (const auto& r : curve) steps += r.length;
+      summary["gradient"] = "parameter-shift";
+      summary["circuits_per_step"] = trainer.circuits_per_step();
+      summary["steps"] = steps;
+      summary["shots_per_circuit"] = spec.trainer.estimation.shots;
+      summary["shots_per_step"] = trainer.shots_per_step();
+      summary["shots_per_episode_mean"] =
+          static_cast<double>(trainer.shots_used()) / static_cast<double>(curve.size());
+      summary["shots_total"] = trainer.shots_used();
+      summary["noise"] = spec.trainer.estimation.noise.to_string();
+      if (spec.trainer.estimation.shots == 0 && !spec.trainer.estimation.noise.noiseless())
+        summary["trajectories_per_circuit"] = spec.trainer.estimation.trajectories;
+    }
+    print_json(summary);
   } else {
     std::cout << fmt::format("{}", curve.back().mean_last_10) << '\n';
   }
@@ -371,6 +414,28 @@ void add_train_commands(CLI::App& app) {
           [](std::string& item) { return item == "none" ? std::string() : finite_number()(item); },
           "", "scale"));
   cmd->add_flag("--amsgrad", r.amsgrad, "use AMSGrad");
+  add_integer(cmd, "--shots", r.shots,
+              fmt::format("PQC: estimate pi and its gradient from R measurements of every "
+                          "circuit (1 <= R <= {}; the gradient by parameter shift, each shifted "
+                          "circuit measured R times; default: exact expectations)",
+                          rl::max_shots))
+      ->check(bounded(1, rl::max_shots, "0 would be exact: drop --shots"));
+  cmd->add_option_function<std::string>(
+         "--gradient",
+         [args](const std::string& v) { args->request.gradient = rl::parse_gradient_method(v); },
+         "PQC: adjoint (exact, the default without --shots/--noise) or parameter-shift (the "
+         "default, and the only method, with --shots or --noise)")
+      ->check(CLI::IsMember({"adjoint", "parameter-shift"}));
+  cmd->add_option("--noise", args->noise,
+                  "PQC: noise on every circuit, e.g. depolarizing:0.01 or "
+                  "depolarizing1:0.01,amplitude-damping:0.02,readout:0.03, or a JSON file; "
+                  "runs the policy on the trajectory simulator (gradient by parameter shift)")
+      ->type_name("SPEC|FILE.json");
+  add_integer(cmd, "--trajectories", r.trajectories,
+              fmt::format("with --noise and no --shots: trajectories averaged per circuit (1..{})",
+                          rl::max_trajectories))
+      ->default_str("1")
+      ->check(bounded(1, rl::max_trajectories));
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   cmd->callback([args, cmd] { run_train(*args, *cmd); });

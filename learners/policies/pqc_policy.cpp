@@ -43,8 +43,115 @@ PqcPolicy::PqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters,
       class_name_(class_name),
       simulator_(build_circuit(model)),
       adjoint_(model.qubits),
-      diagonal_(std::size_t{1} << model.qubits, 0.0) {
+      diagonal_(std::size_t{1} << model.qubits, 0.0),
+      sampler_(model.qubits) {
   set_parameters(parameters);
+}
+
+void check_estimation(const EstimationOptions& options, std::string_view what) {
+  if (options.shots < 0)
+    throw std::invalid_argument(fmt::format("{}: shots {} must be >= 0", what, options.shots));
+  if (options.trajectories < 1) {
+    throw std::invalid_argument(
+        fmt::format("{}: trajectories {} must be at least 1", what, options.trajectories));
+  }
+  quantum::check_noise_model(options.noise, what);
+}
+
+void PqcPolicy::set_estimation(const EstimationOptions& options) {
+  check_estimation(options, class_name_);
+  estimation_ = options;
+  noisy_.reset();
+  estimated_ = false;
+  if (!options.noise.noiseless()) {
+    noisy_.emplace(simulator_.circuit(), options.noise);
+    noisy_->bind_parameters(std::span<const double>(
+        parameters_.data(), static_cast<std::size_t>(layout_.circuit_size)));
+    cached_ = false;  // the next forward() binds the input to both simulators
+  }
+}
+
+long PqcPolicy::circuits_per_step() const noexcept {
+  return 1 + 2 * static_cast<long>(quantum::num_trainable_ops(simulator_.circuit()));
+}
+
+std::unique_ptr<Policy> PqcPolicy::with_estimation(std::unique_ptr<PqcPolicy> clone) const {
+  if (!(estimation_ == EstimationOptions{})) clone->set_estimation(estimation_);
+  return clone;
+}
+
+void PqcPolicy::estimate_base(std::size_t op, double shift, Rng& rng, Eigen::VectorXd& values) {
+  const auto observables = base_observables();
+  const auto count = static_cast<Eigen::Index>(observables.size());
+  values.resize(count);
+  const int shots = estimation_.shots;
+  const auto from_outcomes = [&] {
+    for (Eigen::Index k = 0; k < count; ++k)
+      values[k] =
+          quantum::estimate_diagonal(outcomes_, observables[static_cast<std::size_t>(k)].span());
+  };
+  if (noisy_) {
+    if (op == unshifted) {
+      noisy_->clear_shift();
+    } else {
+      noisy_->set_shift(op, shift);
+    }
+    if (shots > 0) {
+      noisy_->sample(shots, rng, outcomes_);
+      from_outcomes();
+    } else {
+      noisy_->expectations(observables, estimation_.trajectories, rng, values);
+    }
+    noisy_->clear_shift();
+    return;
+  }
+  if (op != unshifted) {
+    simulator_.run_shifted(op, shift);
+    cached_ = false;  // the state is no longer U(p, s)|0…0>
+  }
+  if (shots > 0) {
+    sampler_.sample(simulator_.state(), shots, rng, outcomes_);
+    from_outcomes();
+  } else {
+    for (Eigen::Index k = 0; k < count; ++k) {
+      values[k] = quantum::expectation_diagonal(simulator_.state(),
+                                                observables[static_cast<std::size_t>(k)].span());
+    }
+  }
+}
+
+void PqcPolicy::estimated_probabilities(const Eigen::VectorXd& s, Rng& rng,
+                                        Eigen::VectorXd& probabilities) {
+  forward(s, "estimated_probabilities");
+  estimate_base(unshifted, 0.0, rng, estimated_values_);
+  ShotEstimate e;
+  combine(estimated_values_, nullptr, -1, estimation_.shots, e);
+  probabilities = e.probabilities;
+  estimated_input_ = s;
+  estimated_ = true;
+}
+
+double PqcPolicy::estimated_grad_log_prob(const Eigen::VectorXd& s, int action, Rng& rng,
+                                          Eigen::VectorXd& gradient) {
+  check_action(action, "estimated_grad_log_prob");
+  if (!estimated_ || estimated_input_.size() != s.size() || estimated_input_ != s) {
+    throw std::logic_error(fmt::format(
+        "{}: estimated_grad_log_prob needs estimated_probabilities of the same input first",
+        class_name_));
+  }
+  // Binds s (the chain factors of the encoding angles read the simulator's input).
+  forward(s, "estimated_grad_log_prob");
+  Eigen::MatrixXd jacobian;
+  quantum::parameter_shift_jacobian(
+      simulator_, static_cast<Eigen::Index>(base_observables().size()),
+      [&](std::size_t op, double shift, Eigen::VectorXd& values) {
+        estimate_base(op, shift, rng, values);
+      },
+      jacobian);
+  ShotEstimate e;
+  combine(estimated_values_, &jacobian, action, estimation_.shots, e);
+  gradient = std::move(e.grad_log_prob);
+  return e.log_prob;
 }
 
 void PqcPolicy::set_parameters(const Eigen::VectorXd& parameters) {
@@ -53,9 +160,12 @@ void PqcPolicy::set_parameters(const Eigen::VectorXd& parameters) {
                                             parameters.size(), layout_.total));
   }
   parameters_ = parameters;
-  simulator_.bind_parameters(
-      std::span<const double>(parameters_.data(), static_cast<std::size_t>(layout_.circuit_size)));
+  const std::span<const double> circuit_parameters(parameters_.data(),
+                                                   static_cast<std::size_t>(layout_.circuit_size));
+  simulator_.bind_parameters(circuit_parameters);
+  if (noisy_) noisy_->bind_parameters(circuit_parameters);
   cached_ = false;
+  estimated_ = false;
 }
 
 void PqcPolicy::forward(const Eigen::VectorXd& s, const char* where) {
@@ -71,7 +181,9 @@ void PqcPolicy::forward(const Eigen::VectorXd& s, const char* where) {
   }
   const auto bound = simulator_.input();
   if (cached_ && std::equal(bound.begin(), bound.end(), s.data())) return;
-  simulator_.bind_input(std::span<const double>(s.data(), static_cast<std::size_t>(s.size())));
+  const std::span<const double> input(s.data(), static_cast<std::size_t>(s.size()));
+  simulator_.bind_input(input);
+  if (noisy_) noisy_->bind_input(input);
   simulator_.run();
   cached_ = true;
 }
@@ -192,19 +304,24 @@ void SoftmaxPqcPolicy::set_beta(double beta) {
 }
 
 std::unique_ptr<Policy> SoftmaxPqcPolicy::clone() const {
-  return std::make_unique<SoftmaxPqcPolicy>(model_, parameters_);
+  return with_estimation(std::make_unique<SoftmaxPqcPolicy>(model_, parameters_));
 }
 
 ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
                                                    Rng& rng) {
   check_action(action, "estimate_with_shots");
   forward(s, "estimate_with_shots");
-  quantum::ShotSampler sampler(model_.qubits);
   Eigen::MatrixXd jac;  // ∂<Z_k>~/∂p
   Eigen::VectorXd z;    // <Z_k>~
-  quantum::shot_parameter_shift_jacobian(simulator_, sampler, z_strings_, shots, rng, jac, z);
-  const double beta = model_.beta;
+  quantum::shot_parameter_shift_jacobian(simulator_, sampler_, z_strings_, shots, rng, jac, z);
   ShotEstimate e;
+  combine(z, &jac, action, shots, e);
+  return e;
+}
+
+void SoftmaxPqcPolicy::combine(const Eigen::VectorXd& z, const Eigen::MatrixXd* jac, int action,
+                               int /*shots*/, ShotEstimate& e) const {
+  const double beta = model_.beta;
   e.expectations = Eigen::VectorXd::Zero(num_actions());
   for (const Term& t : terms_) {
     const double w = t.weight >= 0 ? parameters_[layout_.w(t.weight)] : 1.0;
@@ -212,8 +329,12 @@ ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int
   }
   const double top = (beta * e.expectations).maxCoeff();
   e.probabilities = (beta * e.expectations.array() - top).exp();
-  e.log_prob = beta * e.expectations[action] - top - std::log(e.probabilities.sum());
+  if (jac != nullptr)
+    e.log_prob = beta * e.expectations[action] - top - std::log(e.probabilities.sum());
   e.probabilities /= e.probabilities.sum();
+  if (jac == nullptr) return;
+  // ∇log π~(a) = β(∇<O_a>~ − Σ_a' π~(a')∇<O_a'>~) (Lemma 3), with ∇<O_a'>~ = Σ_k
+  // coefficient·w·∇<Z_k>~ for the circuit parameters and coefficient·<Z_k>~ for w.
   e.grad_log_prob = Eigen::VectorXd::Zero(layout_.total);
   Eigen::VectorXd alpha = Eigen::VectorXd::Zero(z.size());
   for (const Term& t : terms_) {
@@ -223,8 +344,7 @@ ShotEstimate SoftmaxPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int
     alpha[t.mask] += coef * w;
     if (t.weight >= 0) e.grad_log_prob[layout_.w(t.weight)] += coef * z[t.mask];
   }
-  e.grad_log_prob.head(layout_.circuit_size) = jac.transpose() * alpha;
-  return e;
+  e.grad_log_prob.head(layout_.circuit_size) = jac->transpose() * alpha;
 }
 
 // ---- RAW-PQC ---------------------------------------------------------------------
@@ -271,20 +391,27 @@ double RawPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action,
 }
 
 std::unique_ptr<Policy> RawPqcPolicy::clone() const {
-  return std::make_unique<RawPqcPolicy>(model_, parameters_);
+  return with_estimation(std::make_unique<RawPqcPolicy>(model_, parameters_));
 }
 
 ShotEstimate RawPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
                                                Rng& rng) {
   check_action(action, "estimate_with_shots");
   forward(s, "estimate_with_shots");
-  quantum::ShotSampler sampler(model_.qubits);
   Eigen::MatrixXd jac;
   Eigen::VectorXd values;
-  quantum::shot_parameter_shift_jacobian(simulator_, sampler, projectors_, shots, rng, jac, values);
+  quantum::shot_parameter_shift_jacobian(simulator_, sampler_, projectors_, shots, rng, jac,
+                                         values);
   ShotEstimate e;
+  combine(values, &jac, action, shots, e);
+  return e;
+}
+
+void RawPqcPolicy::combine(const Eigen::VectorXd& values, const Eigen::MatrixXd* jac, int action,
+                           int shots, ShotEstimate& e) const {
   e.expectations = values;
   e.probabilities = values;
+  if (jac == nullptr) return;
   const double p = values[action];
   if (!(p > 0.0)) {
     throw std::domain_error(
@@ -294,8 +421,7 @@ ShotEstimate RawPqcPolicy::estimate_with_shots(const Eigen::VectorXd& s, int act
   }
   e.log_prob = std::log(p);
   e.grad_log_prob = Eigen::VectorXd::Zero(layout_.total);
-  e.grad_log_prob.head(layout_.circuit_size) = jac.row(action).transpose() / p;
-  return e;
+  e.grad_log_prob.head(layout_.circuit_size) = jac->row(action).transpose() / p;
 }
 
 // ---- factories -------------------------------------------------------------------

@@ -18,8 +18,12 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <span>
+#include <string_view>
 #include <vector>
 
 #include "pqrl/core/random.hpp"
@@ -27,6 +31,7 @@
 #include "pqrl/learners/policies/presets.hpp"
 #include "pqrl/learners/policy.hpp"
 #include "pqrl/quantum/adjoint.hpp"
+#include "pqrl/quantum/noise.hpp"
 #include "pqrl/quantum/observable.hpp"
 #include "pqrl/quantum/shots.hpp"
 #include "pqrl/quantum/simulator.hpp"
@@ -53,6 +58,24 @@ struct ShotEstimate {
   Eigen::VectorXd grad_log_prob;  ///< flat layout
   double log_prob = 0.0;
 };
+
+/// How estimated_probabilities() and estimated_grad_log_prob() measure their circuits:
+/// the policy as it would run on hardware (Lemmas 2–3), optionally under noise.
+struct EstimationOptions {
+  /// Measurements per circuit; 0: exact expectations (noiseless) or trajectory means
+  /// (under noise).
+  int shots = 0;
+  /// Noise on every circuit; noiseless: the state-vector simulator. Under noise with
+  /// shots, every shot is one trajectory (quantum/noise.hpp's sample()).
+  quantum::NoiseModel noise;
+  /// Under noise without shots: trajectories averaged per circuit (≥ 1).
+  int trajectories = 1;
+  friend bool operator==(const EstimationOptions&, const EstimationOptions&) = default;
+};
+
+/// Throws std::invalid_argument "WHAT: …" naming the value: shots < 0, trajectories < 1,
+/// a noise probability outside [0, 1].
+void check_estimation(const EstimationOptions& options, std::string_view what);
 
 /// Common part of both PQC policies: model, layout, circuit workspace, parameters.
 class PqcPolicy : public learners::Policy {
@@ -86,8 +109,39 @@ class PqcPolicy : public learners::Policy {
   /// The state U(p, s)|0…0> (runs the circuit unless cached).
   const quantum::StateVector& state(const Eigen::VectorXd& s);
 
+  /// Sets how the estimated_* methods measure (kept by clone()); throws as
+  /// check_estimation().
+  void set_estimation(const EstimationOptions& options);
+  /// The current estimation options (default: exact, noiseless).
+  const EstimationOptions& estimation() const noexcept { return estimation_; }
+  /// π~(·|s) from the estimated expectations of the unshifted circuit (shots and noise as
+  /// set_estimation() says; exact when noiseless without shots), kept for the next
+  /// estimated_grad_log_prob(s, …). Draws from `rng`. Throws as probabilities().
+  void estimated_probabilities(const Eigen::VectorXd& s, Rng& rng, Eigen::VectorXd& probabilities);
+  /// Lemma 3's estimator of ∇log π(a|s): the expectations and π~ of the preceding
+  /// estimated_probabilities(s, …) and the derivatives by the parameter-shift rule,
+  /// every one of the 2·num_trainable_ops shifted circuits measured as set (R shots each;
+  /// exact shifts when noiseless without shots: then equal to grad_log_prob() to
+  /// rounding). Returns log π~(a|s). Throws std::logic_error unless
+  /// estimated_probabilities() was called last with this s and these parameters,
+  /// std::out_of_range for a bad action, std::domain_error where π~(a|s) = 0 (RAW).
+  double estimated_grad_log_prob(const Eigen::VectorXd& s, int action, Rng& rng,
+                                 Eigen::VectorXd& gradient);
+  /// Circuits measured per estimated step (π~ and its gradient): 1 + 2·num_trainable_ops.
+  long circuits_per_step() const noexcept;
+
  protected:
   PqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters, const char* class_name);
+  /// The observables measured on every circuit: Z strings (SOFTMAX) or projectors (RAW).
+  virtual std::span<const quantum::DiagonalObservable> base_observables() const noexcept = 0;
+  /// From estimates `values` of base_observables() (and their Jacobian ∂/∂p of the
+  /// circuit parameters, when given) to `out`: expectations and probabilities always;
+  /// with a Jacobian also log π(action|s) and ∇log π(action|s). `shots` names the
+  /// budget in a RAW-PQC domain error.
+  virtual void combine(const Eigen::VectorXd& values, const Eigen::MatrixXd* jacobian, int action,
+                       int shots, ShotEstimate& out) const = 0;
+  /// Copies the estimation options into a clone.
+  std::unique_ptr<Policy> with_estimation(std::unique_ptr<PqcPolicy> clone) const;
   /// Binds s and runs the circuit unless the state for (s, parameters) is cached.
   void forward(const Eigen::VectorXd& s, const char* where);
   void check_action(int action, const char* where) const;
@@ -103,6 +157,20 @@ class PqcPolicy : public learners::Policy {
   quantum::AdjointDifferentiator adjoint_;
   std::vector<double> diagonal_;  // the observable of the current backward pass
   bool cached_ = false;
+  quantum::ShotSampler sampler_;
+  std::vector<std::uint64_t> outcomes_;
+
+ private:
+  static constexpr std::size_t unshifted = static_cast<std::size_t>(-1);
+  // Estimates of base_observables() on the circuit with op `op` shifted by `shift`
+  // (unshifted: the forward state), measured as estimation_ says.
+  void estimate_base(std::size_t op, double shift, Rng& rng, Eigen::VectorXd& values);
+
+  EstimationOptions estimation_;
+  std::optional<quantum::NoisyTrajectorySimulator> noisy_;
+  Eigen::VectorXd estimated_values_;  // of the last estimated_probabilities()
+  Eigen::VectorXd estimated_input_;
+  bool estimated_ = false;
 };
 
 /// SOFTMAX-PQC: π(a|s) = softmax_β(<O_a>).
@@ -122,6 +190,13 @@ class SoftmaxPqcPolicy final : public PqcPolicy {
   void expectations(const Eigen::VectorXd& s, Eigen::VectorXd& out) override;
   ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
                                    Rng& rng) override;
+
+ protected:
+  std::span<const quantum::DiagonalObservable> base_observables() const noexcept override {
+    return z_strings_;
+  }
+  void combine(const Eigen::VectorXd& values, const Eigen::MatrixXd* jacobian, int action,
+               int shots, ShotEstimate& out) const override;
 
  private:
   struct Term {
@@ -149,6 +224,13 @@ class RawPqcPolicy final : public PqcPolicy {
   void expectations(const Eigen::VectorXd& s, Eigen::VectorXd& out) override;
   ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
                                    Rng& rng) override;
+
+ protected:
+  std::span<const quantum::DiagonalObservable> base_observables() const noexcept override {
+    return projectors_;
+  }
+  void combine(const Eigen::VectorXd& values, const Eigen::MatrixXd* jacobian, int action,
+               int shots, ShotEstimate& out) const override;
 
  private:
   std::vector<int> label_;  // action of each basis state

@@ -27,8 +27,24 @@ constexpr const char* checkpoint_format = "pqrl-reinforce-checkpoint-1";
 
 // Stream ids of the children of the master seed.
 constexpr std::uint64_t master_stream = 1;
+// Stream of an episode's action seed that seeds its measurements (parameter-shift path):
+// derived, not drawn, so the master sequence — and every exact run — stays as it was.
+constexpr std::uint64_t measurement_stream = 1;
+
+bool estimated(const TrainerConfig& c) { return c.gradient == GradientMethod::parameter_shift; }
 
 }  // namespace
+
+std::string_view gradient_method_name(GradientMethod method) noexcept {
+  return method == GradientMethod::adjoint ? "adjoint" : "parameter-shift";
+}
+
+GradientMethod parse_gradient_method(std::string_view name) {
+  if (name == "adjoint") return GradientMethod::adjoint;
+  if (name == "parameter-shift") return GradientMethod::parameter_shift;
+  throw std::invalid_argument(
+      fmt::format("gradient method '{}' (expected adjoint or parameter-shift)", name));
+}
 
 void validate(const TrainerConfig& c) {
   if (c.episodes < 1) bad_config(fmt::format("episodes {} must be at least 1", c.episodes));
@@ -51,9 +67,35 @@ void validate(const TrainerConfig& c) {
                              c.observation_scale[i]));
     }
   }
+  const auto& e = c.estimation;
+  if (e.shots < 0 || e.shots > max_shots)
+    bad_config(fmt::format("shots {} outside [0, {}] (0: exact expectations)", e.shots, max_shots));
+  if (e.trajectories < 1 || e.trajectories > max_trajectories) {
+    bad_config(fmt::format("trajectories {} outside [1, {}]", e.trajectories, max_trajectories));
+  }
+  quantum::check_noise_model(e.noise, "trainer config: noise");
+  const bool noisy = !e.noise.noiseless();
+  // An exact gradient beside finite shots or noise would silently be the wrong answer.
+  if (c.gradient == GradientMethod::adjoint && e.shots > 0) {
+    bad_config(fmt::format(
+        "gradient 'adjoint' (exact) cannot be combined with shots = {}; use 'parameter-shift'",
+        e.shots));
+  }
+  if (c.gradient == GradientMethod::adjoint && noisy) {
+    bad_config(
+        fmt::format("gradient 'adjoint' (noiseless) cannot be combined with noise '{}'; use "
+                    "'parameter-shift'",
+                    e.noise.to_string()));
+  }
+  if (e.trajectories != 1 && !(noisy && e.shots == 0)) {
+    bad_config(
+        fmt::format("trajectories {} apply only under noise without shots (with shots, "
+                    "every shot is one trajectory)",
+                    e.trajectories));
+  }
 }
 
-nlohmann::json to_json(const TrainerConfig& c) {
+nlohmann::json to_json_without_estimation(const TrainerConfig& c) {
   nlohmann::json rates = nlohmann::json::object();
   for (const auto& [name, rate] : c.learning_rates) rates[name] = rate;
   return {{"episodes", c.episodes},
@@ -72,6 +114,23 @@ nlohmann::json to_json(const TrainerConfig& c) {
           {"observation_scale", to_json_array(c.observation_scale)},
           {"seed", c.seed},
           {"max_episode_steps", c.max_episode_steps}};
+}
+
+namespace {
+// The parameter-shift path's fields, present only on it: exact runs keep their run.json,
+// settings hash and checkpoints.
+nlohmann::json with_estimation(nlohmann::json j, const TrainerConfig& c) {
+  if (!estimated(c)) return j;
+  j["gradient"] = std::string(gradient_method_name(c.gradient));
+  j["shots"] = c.estimation.shots;
+  j["noise"] = c.estimation.noise.to_string();
+  j["trajectories"] = c.estimation.trajectories;
+  return j;
+}
+}  // namespace
+
+nlohmann::json to_json(const TrainerConfig& c) {
+  return with_estimation(to_json_without_estimation(c), c);
 }
 
 TrainerConfig trainer_config_from_json(const nlohmann::json& j, std::string_view context) {
@@ -95,6 +154,14 @@ TrainerConfig trainer_config_from_json(const nlohmann::json& j, std::string_view
   c.observation_scale = f.required<Eigen::VectorXd>("observation_scale");
   c.seed = f.required<std::uint64_t>("seed");
   c.max_episode_steps = f.required<int>("max_episode_steps");
+  std::string gradient;
+  if (f.read("gradient", gradient)) {
+    c.gradient = with_json_context(where, [&] { return parse_gradient_method(gradient); });
+    c.estimation.shots = f.required<int>("shots", 0, max_shots);
+    c.estimation.noise = with_json_context(
+        where, [&] { return quantum::NoiseModel::parse(f.required<std::string>("noise")); });
+    c.estimation.trajectories = f.required<int>("trajectories", 1, max_trajectories);
+  }
   f.finish();
   with_json_context(where, [&] {
     validate(c);
@@ -113,11 +180,13 @@ std::vector<double> discounted_returns(const std::vector<double>& rewards, doubl
   return g;
 }
 
-std::string curve_csv(const std::vector<EpisodeRecord>& curve) {
-  std::string out = "episode,return,length,mean_last_10,beta,wall_seconds\n";
+std::string curve_csv(const std::vector<EpisodeRecord>& curve, long long shots_per_step) {
+  std::string out = "episode,return,length,mean_last_10,beta,wall_seconds";
+  out += shots_per_step > 0 ? ",shots\n" : "\n";
   for (const auto& r : curve) {
-    out += fmt::format("{},{},{},{},{},{}\n", r.episode, r.episode_return, r.length, r.mean_last_10,
+    out += fmt::format("{},{},{},{},{},{}", r.episode, r.episode_return, r.length, r.mean_last_10,
                        r.beta, r.wall_seconds);
+    out += shots_per_step > 0 ? fmt::format(",{}\n", r.length * shots_per_step) : "\n";
   }
   return out;
 }
@@ -140,6 +209,8 @@ nlohmann::json read_checkpoint(const std::filesystem::path& file) {
 /// Per-thread buffers (no allocation per step once warm).
 struct ReinforceTrainer::Worker {
   Policy* policy = nullptr;
+  // The same policy as a PQC policy on the parameter-shift path, else null.
+  policies::PqcPolicy* pqc = nullptr;
   envs::Env* env = nullptr;
   Eigen::VectorXd probabilities;
   std::vector<Eigen::VectorXd> step_gradients;  // ∇ log π(a_t|s_t), reused across episodes
@@ -185,6 +256,16 @@ ReinforceTrainer::ReinforceTrainer(const envs::Env& env, const Policy& policy, T
     envs_.push_back(env.clone());
     auto worker = std::make_unique<Worker>();
     worker->policy = policies_.back().get();
+    if (estimated(config_)) {
+      worker->pqc = dynamic_cast<policies::PqcPolicy*>(worker->policy);
+      if (worker->pqc == nullptr) {
+        throw std::invalid_argument(
+            "REINFORCE: gradient 'parameter-shift' (shots, noise) needs a PQC policy; the DNN "
+            "policy has no circuit");
+      }
+      worker->pqc->set_estimation(config_.estimation);
+      circuits_per_step_ = worker->pqc->circuits_per_step();
+    }
     worker->env = envs_.back().get();
     workers_.push_back(std::move(worker));
   }
@@ -207,6 +288,7 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   Policy& policy = *worker.policy;
   envs::Env& env = *worker.env;
   Rng rng(slot.action_seed);
+  Rng measurement_rng(derive_seed(slot.action_seed, measurement_stream));
   slot.states.clear();
   slot.actions.clear();
   slot.rewards.clear();
@@ -218,12 +300,24 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   for (; t < static_cast<std::size_t>(config_.max_episode_steps); ++t) {
     Eigen::VectorXd s =
         scaled ? Eigen::VectorXd(obs.cwiseQuotient(config_.observation_scale)) : obs;
-    const int action = sample_action(policy, s, rng, worker.probabilities);
     if (worker.step_gradients.size() <= t) worker.step_gradients.emplace_back();
-    policy.grad_log_prob(s, action, worker.step_gradients[t]);
+    if (worker.pqc != nullptr) {
+      // π~ from the measured circuit, the action drawn from it, then ∇log π~ from the
+      // shifted circuits (Lemma 3's estimator).
+      worker.pqc->estimated_probabilities(s, measurement_rng, worker.probabilities);
+      const int action = sample_categorical(
+          rng, std::span<const double>(worker.probabilities.data(),
+                                       static_cast<std::size_t>(worker.probabilities.size())));
+      worker.pqc->estimated_grad_log_prob(s, action, measurement_rng, worker.step_gradients[t]);
+      slot.actions.push_back(action);
+    } else {
+      const int action = sample_action(policy, s, rng, worker.probabilities);
+      policy.grad_log_prob(s, action, worker.step_gradients[t]);
+      slot.actions.push_back(action);
+    }
+    const int action = slot.actions.back();
     envs::StepResult step = env.step(action);
     slot.states.push_back(std::move(s));
-    slot.actions.push_back(action);
     slot.rewards.push_back(step.reward);
     if (step.done()) {
       ++t;
@@ -357,8 +451,14 @@ BatchReport ReinforceTrainer::train_batch() {
     ++episodes_done_;
   }
   ++batches_done_;
-  return BatchReport{episodes_done_, config_.episodes, curve_.back().mean_last_10, wall,
-                     std::move(gradient)};
+  return BatchReport{episodes_done_, config_.episodes,   curve_.back().mean_last_10, shots_used(),
+                     wall,           std::move(gradient)};
+}
+
+long long ReinforceTrainer::shots_used() const noexcept {
+  long long steps = 0;
+  for (const auto& r : curve_) steps += r.length;
+  return steps * shots_per_step();
 }
 
 void ReinforceTrainer::run(const RunOptions& options) {
@@ -372,7 +472,7 @@ void ReinforceTrainer::run(const RunOptions& options) {
       pqrl::write_file_atomically(options.checkpoint_file,
                                   checkpoint_json(options.run_description).dump());
       if (!options.curve_file.empty())
-        pqrl::write_file_atomically(options.curve_file, curve_csv(curve_));
+        pqrl::write_file_atomically(options.curve_file, curve_csv(curve_, shots_per_step()));
     }
     if (options.on_batch) options.on_batch(report);
   }

@@ -31,6 +31,7 @@
 
 #include "pqrl/core/random.hpp"
 #include "pqrl/envs/env.hpp"
+#include "pqrl/learners/policies/pqc_policy.hpp"
 #include "pqrl/learners/policy.hpp"
 #include "pqrl/learners/rl/adam.hpp"
 #include "pqrl/learners/rl/baseline.hpp"
@@ -41,6 +42,19 @@ namespace pqrl::learners::rl {
 /// (about 100 bytes an episode), and one million episodes keep it well inside the
 /// 256 MiB that checkpoints are read with (JsonLimits), so every run stays resumable.
 constexpr long max_episodes = 1'000'000;
+
+/// The most shots per circuit a run accepts (a CartPole step measures 177 circuits).
+constexpr int max_shots = 10'000'000;
+/// The most noisy trajectories averaged per circuit.
+constexpr int max_trajectories = 100'000;
+
+/// How ∇log π is computed: the adjoint pass (exact expectations only) or the
+/// parameter-shift rule (PQC policies; the only method with finite shots or noise).
+enum class GradientMethod { adjoint, parameter_shift };
+/// "adjoint", "parameter-shift".
+std::string_view gradient_method_name(GradientMethod method) noexcept;
+/// Inverse of gradient_method_name(); throws std::invalid_argument naming the value.
+GradientMethod parse_gradient_method(std::string_view name);
 
 /// Hyperparameters of a REINFORCE run (defaults: the paper's CartPole SOFTMAX-PQC row,
 /// with a single learning rate).
@@ -76,6 +90,13 @@ struct TrainerConfig {
   /// Safety cap on episode length for environments without a time limit: an episode
   /// reaching it is cut (treated as truncated). ≥ 1.
   int max_episode_steps = 100000;
+  /// Gradient method. parameter_shift measures π and ∇log π as `estimation` says (PQC
+  /// policies only); adjoint requires the default (exact, noiseless) estimation.
+  GradientMethod gradient = GradientMethod::adjoint;
+  /// Shots (0: exact expectations, else in [1, max_shots]), noise and trajectories (in
+  /// [1, max_trajectories]; other than 1 only under noise without shots) of the
+  /// parameter-shift path.
+  policies::EstimationOptions estimation;
 };
 
 /// Throws std::invalid_argument naming the first bad field of `config`.
@@ -134,6 +155,8 @@ struct BatchReport {
   long episodes_done = 0;
   long episodes_total = 0;
   double mean_last_10 = 0.0;
+  /// Shots measured so far in the run (0 without finite shots).
+  long long shots_used = 0;
   double wall_seconds = 0.0;
   /// The gradient estimate g of the batch (before Adam).
   Eigen::VectorXd gradient;
@@ -187,6 +210,16 @@ class ReinforceTrainer {
 
   /// The learning curve so far.
   const std::vector<EpisodeRecord>& curve() const { return curve_; }
+  /// Circuits measured per environment step: 1 + 2·(trainable ops) on the
+  /// parameter-shift path (π~ and the two shifted circuits of every trainable op), 0 on
+  /// the adjoint path.
+  long circuits_per_step() const noexcept { return circuits_per_step_; }
+  /// Shots per environment step: shots × circuits_per_step() (0 without finite shots).
+  long long shots_per_step() const noexcept {
+    return static_cast<long long>(config_.estimation.shots) * circuits_per_step_;
+  }
+  /// Shots measured by the episodes so far: Σ_episodes length × shots_per_step().
+  long long shots_used() const noexcept;
   /// The policy being trained (its parameters are the current ones).
   const Policy& policy() const { return *policies_.front(); }
   const TrainerConfig& config() const { return config_; }
@@ -222,6 +255,7 @@ class ReinforceTrainer {
   long batches_done_ = 0;
   double wall_offset_ = 0.0;  // seconds carried over from a checkpoint
   double clock_start_ = 0.0;  // steady clock at construction/restore
+  long circuits_per_step_ = 0;
   std::vector<EpisodeRecord> curve_;
 };
 
@@ -229,8 +263,10 @@ class ReinforceTrainer {
 std::vector<double> discounted_returns(const std::vector<double>& rewards, double gamma);
 
 /// The learning curve as CSV: a header "episode,return,length,mean_last_10,beta,wall_seconds"
-/// and one row per episode (numbers in their shortest round-trip form).
-std::string curve_csv(const std::vector<EpisodeRecord>& curve);
+/// and one row per episode (numbers in their shortest round-trip form). With
+/// shots_per_step > 0 a last column "shots" holds each episode's shots (length ×
+/// shots_per_step).
+std::string curve_csv(const std::vector<EpisodeRecord>& curve, long long shots_per_step = 0);
 
 /// Reads a checkpoint file with parse_json_file (size and depth limits) and checks its
 /// format; throws std::runtime_error when unreadable, std::invalid_argument naming the

@@ -162,6 +162,26 @@ RunSpec paper_run_spec(const RunRequest& r) {
       r.observation_scale ? *r.observation_scale : d.observation_scale;
   config.observation_scale =
       Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size()));
+  if (r.shots && *r.shots < 1)
+    bad_run(fmt::format("shots {} must be at least 1 (leave it unset for exact expectations)",
+                        *r.shots));
+  const bool noisy = r.noise && !r.noise->noiseless();
+  if (r.gradient == GradientMethod::adjoint && (r.shots || noisy)) {
+    bad_run(
+        fmt::format("gradient 'adjoint' (exact) cannot be combined with {}; use "
+                    "'parameter-shift' or leave the gradient unset",
+                    r.shots ? fmt::format("shots = {}", *r.shots)
+                            : fmt::format("noise '{}'", r.noise->to_string())));
+  }
+  if (r.trajectories && !noisy)
+    bad_run(fmt::format("trajectories {} apply only under noise", *r.trajectories));
+  if (spec.model.dnn && (r.shots || noisy || r.gradient == GradientMethod::parameter_shift))
+    bad_run("shots, noise and the parameter-shift gradient apply to PQC models, not to the dnn");
+  config.gradient = r.gradient.value_or(r.shots || noisy ? GradientMethod::parameter_shift
+                                                         : GradientMethod::adjoint);
+  config.estimation.shots = r.shots.value_or(0);
+  if (r.noise) config.estimation.noise = *r.noise;
+  config.estimation.trajectories = r.trajectories.value_or(1);
   // Child seeds of the run's seed: 0 initialises the policy, 1 drives the trainer.
   spec.seed = r.seed;
   spec.init_seed = derive_seed(r.seed, 0);

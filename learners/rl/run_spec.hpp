@@ -108,6 +108,17 @@ struct RunRequest {
   std::string activation = "relu";
   /// Checkpoint every this many batches (≥ 1).
   int checkpoint_every_batches = 10;
+  /// Finite shots per circuit (≥ 1; unset: exact expectations). Implies the
+  /// parameter-shift gradient.
+  std::optional<int> shots;
+  /// Noise on every circuit (unset or noiseless: none). Implies the parameter-shift
+  /// gradient; the policy then runs on the trajectory simulator.
+  std::optional<quantum::NoiseModel> noise;
+  /// Under noise without shots: trajectories averaged per circuit (unset: 1).
+  std::optional<int> trajectories;
+  /// Gradient method (unset: parameter-shift with shots or noise, else adjoint). An
+  /// explicit adjoint with shots or noise is refused, never answered exactly.
+  std::optional<GradientMethod> gradient;
 };
 
 /// The environment of a run (the "env" object of the run description).
