@@ -76,9 +76,9 @@ long long hoeffding_shots(double precision, double bound, double delta, long lon
   require_probability(delta, where);
   if (estimates < 1)
     throw std::invalid_argument(fmt::format("{}: estimates = {} must be >= 1", where, estimates));
-  const double r = std::ceil(2.0 * bound * bound *
-                             std::log(2.0 * static_cast<double>(estimates) / delta) /
-                             (precision * precision));
+  const double r =
+      std::ceil(2.0 * bound * bound * std::log(2.0 * static_cast<double>(estimates) / delta) /
+                (precision * precision));
   if (!(r <= 4.6e18)) {
     throw std::overflow_error(fmt::format(
         "{}: precision {} with bound {} needs more than 2^62 shots", where, precision, bound));

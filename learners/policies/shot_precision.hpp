@@ -85,7 +85,6 @@ ShotProposal propose_shots(SoftmaxPqcPolicy& policy, const Eigen::VectorXd& s, d
 
 /// Shots per circuit so that Σ_a|π~ − π| ≤ `total_variation` with probability ≥ 1 − δ
 /// (Lemma 2 at lemma2_expectation_precision(tv, β), Hoeffding over the A expectations).
-long long shots_for_total_variation(SoftmaxPqcPolicy& policy, double total_variation,
-                                    double delta);
+long long shots_for_total_variation(SoftmaxPqcPolicy& policy, double total_variation, double delta);
 
 }  // namespace pqrl::learners::policies

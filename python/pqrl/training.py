@@ -135,6 +135,10 @@ def run_spec(
     hidden: Sequence[int] = (16, 16, 16, 16),
     activation: str = "relu",
     checkpoint_every: int = 10,
+    shots: int | None = None,
+    noise: str | dict[str, float] | None = None,
+    trajectories: int | None = None,
+    gradient: str | None = None,
 ) -> RunSpec:
     """The :class:`RunSpec` of the paper's settings for `env` and `model` (learners/rl's
     paper_run_spec, as `pqrl train` resolves its flags), with these overrides.
@@ -144,8 +148,12 @@ def run_spec(
     takes the paper's value; ``observation_scale=[]`` turns the scaling off. ``channels``
     (CognitiveRadio, default 2), ``reward`` (MountainCar-v0: "height", the default, or
     "standard"), ``pqc_seed``/``margin`` (SL-PQC, Cliffwalk-PQC), ``hidden``/``activation``
-    (dnn). Raises ValueError naming a bad value (unknown environment or model, an option for
-    another environment).
+    (dnn). ``shots`` (R >= 1: the policy and its parameter-shift gradient estimated from R
+    measurements of every circuit), ``noise`` (a spec string such as "depolarizing:0.01" or a
+    dict {"depolarizing": 0.01, ...}; the policy then runs on the trajectory simulator) and
+    ``trajectories`` (under noise without shots) imply ``gradient="parameter-shift"``;
+    ``gradient="adjoint"`` together with shots or noise is refused. Raises ValueError naming
+    a bad value (unknown environment or model, an option for another environment).
 
     >>> spec = run_spec("CartPole-v1", "softmax", episodes=200, seed=1)
     >>> spec.trainer["batch_size"], spec.trainer["learning_rates"]["w"]
@@ -175,6 +183,10 @@ def run_spec(
         "hidden": [int(h) for h in hidden],
         "activation": str(activation),
         "checkpoint_every_batches": int(checkpoint_every),
+        "shots": None if shots is None else int(shots),
+        "noise": noise,
+        "trajectories": None if trajectories is None else int(trajectories),
+        "gradient": gradient,
     }
     if isinstance(model, dict):
         request["pqc_model"] = model

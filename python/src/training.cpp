@@ -19,6 +19,7 @@
 #include "pqrl/learners/policies/pqc_policy.hpp"
 #include "pqrl/learners/rl/reinforce.hpp"
 #include "pqrl/learners/rl/run_spec.hpp"
+#include "pqrl/quantum/noise.hpp"
 
 namespace pqrl::python {
 
@@ -71,6 +72,21 @@ rl::RunRequest request_from_json(const nlohmann::json& j) {
   get("hidden", r.hidden);
   get("activation", r.activation);
   get("checkpoint_every_batches", r.checkpoint_every_batches);
+  get_optional("shots", r.shots);
+  get_optional("trajectories", r.trajectories);
+  if (has("gradient")) {
+    std::string name;
+    get("gradient", name);
+    r.gradient = rl::parse_gradient_method(name);
+  }
+  if (has("noise")) {
+    const auto& noise = j.at("noise");
+    if (noise.is_string()) {
+      r.noise = quantum::NoiseModel::parse(noise.get<std::string>());
+    } else {
+      r.noise = quantum::NoiseModel::from_json(noise, "run_spec: noise");
+    }
+  }
   return r;
 }
 

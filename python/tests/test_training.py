@@ -105,10 +105,17 @@ RUNS = [
     (["--env", "CartPole-v1", "--model", "dnn", "--episodes", 10, "--hidden", "8,4", "--activation", "tanh",
       "--max-steps", 50],
      dict(env="CartPole-v1", model="dnn", episodes=10, hidden=[8, 4], activation="tanh", max_steps=50)),
+    (["--env", "CartPole-v1", "--model", "softmax", "--depth", 1, "--episodes", 2, "--batch-size", 2,
+      "--shots", 10],
+     dict(env="CartPole-v1", model="softmax", depth=1, episodes=2, batch_size=2, shots=10)),
+    (["--env", "CartPole-v1", "--model", "raw", "--depth", 1, "--episodes", 2, "--batch-size", 2,
+      "--noise", "depolarizing:0.01", "--trajectories", 2],
+     dict(env="CartPole-v1", model="raw", depth=1, episodes=2, batch_size=2, noise={"depolarizing": 0.01},
+          trajectories=2)),
 ]
 
 
-@pytest.mark.parametrize("flags,kwargs", RUNS, ids=[r[1]["env"] + "-" + r[1]["model"] for r in RUNS])
+@pytest.mark.parametrize("flags,kwargs", RUNS, ids=[r[1]["env"] + "-" + r[1]["model"] + ("-shots" if "shots" in r[1] else "-noise" if "noise" in r[1] else "") for r in RUNS])
 def test_run_spec_is_the_cli_run_description(cli, tmp_path, flags, kwargs):
     cli("train", *flags, "--out", tmp_path / "run", "--quiet")
     want = json.loads((tmp_path / "run" / "run.json").read_text())
@@ -170,3 +177,17 @@ def test_a_python_checkpoint_resumes_in_the_cli_and_refuses_another_run(cli, tmp
     assert want_returns.tolist() == whole["curve"]["return"].tolist()
     with pytest.raises(ValueError, match="another run"):
         pqrl.train("CartPole-v1", "softmax", episodes=40, seed=7, depth=1, checkpoint=checkpoint)
+
+
+def test_run_spec_refuses_an_exact_gradient_with_shots_or_noise():
+    with pytest.raises(ValueError, match="'adjoint' \\(exact\\) cannot be combined with shots = 10"):
+        pqrl.run_spec("CartPole-v1", shots=10, gradient="adjoint")
+    with pytest.raises(ValueError, match="noise 'depolarizing:0.01'"):
+        pqrl.run_spec("CartPole-v1", noise="depolarizing:0.01", gradient="adjoint")
+    with pytest.raises(ValueError, match="shots 0 must be at least 1"):
+        pqrl.run_spec("CartPole-v1", shots=0)
+    with pytest.raises(ValueError, match="unknown channel"):
+        pqrl.run_spec("CartPole-v1", noise="bitflip:0.1")
+    spec = pqrl.run_spec("CartPole-v1", shots=100)
+    assert spec.trainer["shots"] == 100 and spec.trainer["gradient"] == "parameter-shift"
+    assert "shots" not in pqrl.run_spec("CartPole-v1").trainer

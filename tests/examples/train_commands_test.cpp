@@ -387,3 +387,105 @@ TEST(TrainFolder, DefaultFolderNameHashesEverySetting) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue 14 §1: training from shots, with the measurement budget reported.
+TEST(TrainCli, ShotsRunReportsTheShotBudget) {
+  Scratch s("shots");
+  const auto r = run_pqrl(
+      "train --env CartPole-v1 --model softmax --depth 1 --episodes 4 --batch-size 2 --seed 4 "
+      "--shots 20 --json --quiet --out " +
+      s / "a");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const long long circuits = j.at("circuits_per_step");
+  // cartpole-softmax at depth 1: 16 φ, 6 θ (all-to-all Rzz), 8 λ; 1 + 2·30 circuits.
+  EXPECT_EQ(circuits, 61);
+  EXPECT_EQ(j.at("shots_per_step"), 20 * circuits);
+  long long steps = 0, column_total = 0;
+  const auto rows = read_csv(s / "a/curve.csv");
+  ASSERT_EQ(rows.front().cells.back(), "shots");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    steps += std::stoll(rows[i].cells[2]);
+    column_total += std::stoll(rows[i].cells.back());
+  }
+  EXPECT_EQ(j.at("steps"), steps);
+  EXPECT_EQ(j.at("shots_total"), steps * 20 * circuits);
+  EXPECT_EQ(column_total, steps * 20 * circuits);
+  const auto run = nlohmann::json::parse(slurp(s / "a/run.json"));
+  EXPECT_EQ(run.at("trainer").at("shots"), 20);
+  EXPECT_EQ(run.at("trainer").at("gradient"), "parameter-shift");
+  // The same seed with --threads 2 trains the same agent.
+  ASSERT_EQ(run_pqrl("train --env CartPole-v1 --model softmax --depth 1 --episodes 4 "
+                     "--batch-size 2 --seed 4 --shots 20 --threads 2 --quiet --out " +
+                     s / "b")
+                .exit_code,
+            0);
+  EXPECT_EQ(slurp(s / "a/params.json"), slurp(s / "b/params.json"));
+  // Every column but wall_seconds (the sixth; "shots" comes after it).
+  const auto b_rows = read_csv(s / "b/curve.csv");
+  ASSERT_EQ(b_rows.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    auto a_cells = rows[i].cells, b_cells = b_rows[i].cells;
+    ASSERT_EQ(a_cells.size(), 7u);
+    a_cells.erase(a_cells.begin() + 5);
+    b_cells.erase(b_cells.begin() + 5);
+    EXPECT_EQ(a_cells, b_cells) << i;
+  }
+}
+
+TEST(TrainCli, ShotsAndNoiseBadValuesAreExitTwoWithOneLine) {
+  Scratch s("shots_bad");
+  auto expect_bad = [&](const std::string& args, const std::string& message) {
+    const auto r =
+        run_pqrl("train --env CartPole-v1 --episodes 1 --quiet " + args + " --out " + s / "x");
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  expect_bad("--model softmax --shots 0", "--shots: 0 outside [1, 10000000]");
+  expect_bad("--model softmax --shots -3", "--shots: -3 outside [1, 10000000]");
+  expect_bad("--model softmax --shots 2.5", "--shots: '2.5' is not a decimal integer");
+  expect_bad("--model softmax --shots 10 --gradient adjoint",
+             "--gradient adjoint (exact) cannot be combined with --shots 10");
+  expect_bad("--model softmax --noise depolarizing:0.01 --gradient adjoint",
+             "--gradient adjoint (exact) cannot be combined with --noise depolarizing:0.01");
+  expect_bad("--model softmax --noise depolarizing:1.5", "probability 1.5 is outside [0, 1]");
+  expect_bad("--model softmax --noise bitflip:0.1", "unknown channel 'bitflip'");
+  expect_bad("--model softmax --noise " + s / "missing.json", "missing.json");
+  expect_bad("--model softmax --trajectories 3", "--trajectories applies under --noise only");
+  expect_bad("--model softmax --noise depolarizing:0.01 --trajectories 0",
+             "--trajectories: 0 outside [1, 100000]");
+  expect_bad("--model dnn --shots 5", "apply to PQC models, not to --model dnn");
+  EXPECT_FALSE(fs::exists(s / "x"));
+}
+
+// Issue 14 §2: training under noise, the model given as a spec string or a JSON file.
+TEST(TrainCli, NoiseFromASpecOrAFileTrainsTheSameAgent) {
+  Scratch s("noise");
+  pqrl::write_file_atomically(s / "noise.json", R"({"depolarizing": 0.02})");
+  const std::string common =
+      "train --env CartPole-v1 --model softmax --depth 1 --episodes 2 --batch-size 2 --seed 6 "
+      "--trajectories 2 --quiet --json ";
+  const auto a = run_pqrl(common + "--noise depolarizing:0.02 --out " + s / "a");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(
+      run_pqrl(common + "--noise " + s / "noise.json" + " --threads 2 --out " + s / "b").exit_code,
+      0);
+  EXPECT_EQ(slurp(s / "a/params.json"), slurp(s / "b/params.json"));
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j.at("noise"), "depolarizing:0.02");
+  EXPECT_EQ(j.at("trajectories_per_circuit"), 2);
+  const auto run = nlohmann::json::parse(slurp(s / "a/run.json"));
+  EXPECT_EQ(run.at("trainer").at("noise"), "depolarizing:0.02");
+  // The noiseless parameter-shift run of the same seed is another agent.
+  ASSERT_EQ(run_pqrl("train --env CartPole-v1 --model softmax --depth 1 --episodes 2 "
+                     "--batch-size 2 --seed 6 --gradient parameter-shift --quiet --out " +
+                     s / "c")
+                .exit_code,
+            0);
+  EXPECT_NE(slurp(s / "a/params.json"), slurp(s / "c/params.json"));
+}
+
+}  // namespace

@@ -21,7 +21,8 @@ TEST(Lemma3, PrecisionSplitAndHoeffdingByHand) {
   EXPECT_DOUBLE_EQ(p.expectation, 0.1 / (4 * 2.0 * 0.5));
   // R = ⌈2·b²·ln(2m/δ)/t²⌉: b = 1, m = 1, δ = 0.05, t = 0.1 → ⌈200·ln 40⌉ = ⌈737.78⌉.
   EXPECT_EQ(hoeffding_shots(0.1, 1.0, 0.05, 1), 738);
-  EXPECT_EQ(hoeffding_shots(0.1, 2.0, 0.05, 1), static_cast<long long>(std::ceil(800 * std::log(40.0))));
+  EXPECT_EQ(hoeffding_shots(0.1, 2.0, 0.05, 1),
+            static_cast<long long>(std::ceil(800 * std::log(40.0))));
   EXPECT_DOUBLE_EQ(lemma2_total_variation_bound(1.5, 0.02), 2 * std::sinh(0.06));
   EXPECT_NEAR(lemma2_total_variation_bound(3.0, lemma2_expectation_precision(0.2, 3.0)), 0.2,
               1e-15);

@@ -202,7 +202,8 @@ TEST(NoisyTraining, TrajectoryEstimatesMatchTheDensityMatrix) {
   auto policy = make_pqc_policy(m, p);
   Eigen::VectorXd s(m.qubits);
   s << 0.4, -0.8, 0.3, 0.9;
-  pqrl::quantum::NoiseModel noise = pqrl::quantum::NoiseModel::parse("depolarizing:0.05,readout:0.02");
+  pqrl::quantum::NoiseModel noise =
+      pqrl::quantum::NoiseModel::parse("depolarizing:0.05,readout:0.02");
   const auto dm_pi0 = [&](const Eigen::VectorXd& q) {
     pqrl::quantum::DensityMatrixSimulator dm(build_circuit(m), noise);
     dm.bind_parameters(std::span<const double>(q.data(), static_cast<std::size_t>(l.circuit_size)));

@@ -78,8 +78,8 @@ TEST(ShotTraining, ShotBudgetIsShotsTimesCircuitsPerStep) {
   EXPECT_EQ(t.shots_used, steps * 25 * t.circuits_per_step);
   const std::string csv = curve_csv(t.curve, 25LL * t.circuits_per_step);
   EXPECT_THAT(csv, HasSubstr("wall_seconds,shots\n"));
-  EXPECT_THAT(csv, HasSubstr("," + std::to_string(t.curve[0].length * 25LL * t.circuits_per_step) +
-                                 "\n"));
+  EXPECT_THAT(
+      csv, HasSubstr("," + std::to_string(t.curve[0].length * 25LL * t.circuits_per_step) + "\n"));
   EXPECT_THAT(curve_csv(t.curve), Not(HasSubstr("shots")));
 }
 
@@ -110,24 +110,26 @@ TEST(ShotTraining, AnExactGradientWithShotsOrNoiseIsRefused) {
     paper_run_spec(r);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("gradient 'adjoint' (exact) cannot be combined with shots = 10"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("gradient 'adjoint' (exact) cannot be combined with shots = 10"));
   }
   r.shots.reset();
   r.noise = pqrl::quantum::NoiseModel::parse("depolarizing:0.01");
-  EXPECT_THAT([&] { paper_run_spec(r); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("noise 'depolarizing:0.01'")));
+  EXPECT_THAT([&] { paper_run_spec(r); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                              HasSubstr("noise 'depolarizing:0.01'")));
   TrainerConfig c;
   c.estimation.shots = 5;
-  EXPECT_THAT([&] { validate(c); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr(
-                                        "gradient 'adjoint' (exact) cannot be combined with shots = 5")));
+  EXPECT_THAT([&] { validate(c); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("gradient 'adjoint' (exact) cannot be combined with shots = 5")));
   c.gradient = GradientMethod::parameter_shift;
   c.estimation.shots = -2;
-  EXPECT_THAT([&] { validate(c); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("shots -2 outside [0, 10000000]")));
+  EXPECT_THAT([&] { validate(c); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                        HasSubstr("shots -2 outside [0, 10000000]")));
   c.estimation.shots = 5;
   c.estimation.trajectories = 4;
-  EXPECT_THAT([&] { validate(c); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("trajectories 4 apply only")));
+  EXPECT_THAT([&] { validate(c); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                        HasSubstr("trajectories 4 apply only")));
   RunRequest d = small_request();
   d.model = "dnn";
   d.shots = 10;
@@ -135,8 +137,8 @@ TEST(ShotTraining, AnExactGradientWithShotsOrNoiseIsRefused) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("not to the dnn")));
   RunRequest z = small_request();
   z.shots = 0;
-  EXPECT_THAT([&] { paper_run_spec(z); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("shots 0 must be at least 1")));
+  EXPECT_THAT([&] { paper_run_spec(z); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                              HasSubstr("shots 0 must be at least 1")));
 }
 
 TEST(ShotTraining, RunDescriptionRoundTripsAndResumesExactly) {
@@ -197,8 +199,8 @@ TEST(NoisyTraining, SameSeedSameRunAndTheNoiseMatters) {
   r.shots.reset();
   r.noise.reset();
   r.trajectories = 3;
-  EXPECT_THAT([&] { paper_run_spec(r); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("trajectories 3 apply only under noise")));
+  EXPECT_THAT([&] { paper_run_spec(r); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                              HasSubstr("trajectories 3 apply only under noise")));
 }
 
 }  // namespace
