@@ -3,7 +3,8 @@
 # on one core, and plots them (mean ± std over seeds, like Fig. 3 of the paper).
 #   examples/reproduce_rl.sh BUILD_DIR OUT_DIR
 # SEEDS (default "1 2 3 4 5 6 7 8 9 10") and ACROBOT_SEEDS (default: SEEDS; Acrobot is the slow one)
-# choose the seeds; EPISODES (default 1000) the length of every run.
+# choose the seeds; EPISODES (default 1000) the length of every run; SHOTS_SEEDS (default
+# none) adds the finite-shot and noisy CartPole runs of issue 14.
 set -eu
 build=${1:?usage: reproduce_rl.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: reproduce_rl.sh BUILD_DIR OUT_DIR}
@@ -54,6 +55,16 @@ done
 for s in $acrobot_seeds; do
   run acrobot-softmax "$s" --env Acrobot-v1 --model softmax
   run acrobot-raw "$s" --env Acrobot-v1 --model raw
+done
+# Issue 14: CartPole from 1,000 shots per circuit and under depolarizing noise (237
+# circuits per step: about 200 times the exact run's CPU), for the seeds in SHOTS_SEEDS
+# only (default: none) and SHOTS_EPISODES episodes (default 200).
+for s in ${SHOTS_SEEDS:-}; do
+  episodes_before=$episodes; episodes=${SHOTS_EPISODES:-200}
+  run cartpole-softmax-shots1000 "$s" --env CartPole-v1 --model softmax --shots 1000
+  run cartpole-softmax-depolarizing "$s" --env CartPole-v1 --model softmax \
+    --noise depolarizing:0.01 --trajectories 10
+  episodes=$episodes_before
 done
 
 plot() {  # png title label name [label name ...]
