@@ -98,7 +98,7 @@ void add_qsvm_commands(CLI::App& app) {
               "training-set size |X| (default: the proposed one)");
   add_integer(train, "--shots", o->config.shots,
               "circuit evaluations R per inner product (default: the proposed R)");
-  train->add_option("--noise", o->noise, "noise model: shots, bounded or none")
+  train->add_option("--noise", o->noise, "noise model: shots, bounded, adversarial or none")
       ->capture_default_str();
   train->add_option("--engine", o->engine, "overlap engine: analytic or statevector (bits <= 20)")
       ->capture_default_str();
@@ -118,6 +118,31 @@ void add_qsvm_commands(CLI::App& app) {
                                result.training_loss, result.test_accuracy)
                 << '\n';
     }
+  });
+
+  auto* noise = qsvm->add_subcommand(
+      "noise",
+      "Argmin training under the mild uniform (bounded), binomial (shots) and adversarial "
+      "noise models of Appendix J.3 side by side: mean accuracies over seeds 0..N-1");
+  struct NoiseOptions {
+    svm::QsvmRunConfig config;
+    std::vector<std::uint64_t> shots{1000, 100000, 10000000};
+    int seeds = 10;
+  };
+  auto n = std::make_shared<NoiseOptions>();
+  add_integer(noise, "--bits", n->config.bits, "bits of the safe prime p (>= 3)")->required();
+  add_integer(noise, "--shots", n->shots, "comma-separated R values")->capture_default_str();
+  add_integer(noise, "--seeds", n->seeds, "seeds 0..N-1 per row (>= 1)")
+      ->check(bounded(1, 10000))
+      ->capture_default_str();
+  add_number(noise, "--t", n->config.t, "k = floor(n - t log2 n) (default: the proposed k)");
+  add_integer(noise, "--train-size", n->config.train_size,
+              "training-set size |X| (default: the proposed one)");
+  add_integer(noise, "--test-size", n->config.test_size, "number of test states")
+      ->capture_default_str();
+  noise->callback([n] {
+    std::cout << svm::noise_comparison_table(
+        svm::compare_noise_models(n->config, n->shots, n->seeds));
   });
 }
 

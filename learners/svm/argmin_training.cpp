@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <map>
 #include <numeric>
@@ -55,6 +56,20 @@ class ProbabilityCache {
       it = cache_.emplace(intersection, decision_.probability_positive(big_of(intersection))).first;
     return it->second;
   }
+  // The adversarial law: Pr[h̃ = +1 | |I|, label], memoised for both labels.
+  const std::optional<double>& get(const Word& intersection, int label) {
+    auto it = labelled_.find(intersection);
+    if (it == labelled_.end()) {
+      const BigInt big = big_of(intersection);
+      it = labelled_
+               .emplace(
+                   intersection,
+                   std::array<std::optional<double>, 2>{decision_.probability_positive(big, -1),
+                                                        decision_.probability_positive(big, +1)})
+               .first;
+    }
+    return it->second[label > 0 ? 1 : 0];
+  }
 
  private:
   // Thresholds as Words: −1 and 2^k + 1 never occur as |I|, so clamp them into range.
@@ -73,6 +88,10 @@ class ProbabilityCache {
                      std::unordered_map<Word, std::optional<double>>,
                      std::map<Word, std::optional<double>>>
       cache_;
+  std::conditional_t<std::is_same_v<Word, std::uint64_t>,
+                     std::unordered_map<Word, std::array<std::optional<double>, 2>>,
+                     std::map<Word, std::array<std::optional<double>, 2>>>
+      labelled_;
 };
 
 template <class Word>
@@ -108,6 +127,7 @@ class AnalyticKernel {
     const auto& pf = decision_.probability_full();
     const auto& pz = decision_.probability_zero();
     deterministic_ = pf && pz && (*pf == 0.0 || *pf == 1.0) && (*pz == 0.0 || *pz == 1.0);
+    adversarial_ = decision_.model().kind == NoiseKind::adversarial;
   }
 
   std::size_t mistakes(std::size_t j, Rng& rng, ProbabilityCache<Word>& cache) const {
@@ -120,6 +140,19 @@ class AnalyticKernel {
     const std::size_t c_zero =
         count_up_to(b, base, N_ - len_);  // then |I| = 0, then |I| = d − (N − 2^k)
     std::size_t errors = 0;
+    if (adversarial_) {
+      // The law depends on the label as well as |I|: every pair, in index order.
+      Rng local = rng;
+      for (std::size_t i = 0; i < m; ++i) {
+        const std::size_t u = rank_[i] >= base ? rank_[i] - base : rank_[i] + m - base;
+        const Word I = u < c_full                   ? len_
+                       : (u >= c_dec && u < c_zero) ? Word(0)
+                                                    : partial_intersection(logs_[i], b);
+        if (decide(decision_, I, cache.get(I, labels_[i]), local) != labels_[i]) ++errors;
+      }
+      rng = local;
+      return errors;
+    }
     if (deterministic_) {
       const bool full_positive = *decision_.probability_full() == 1.0;
       const bool zero_positive = *decision_.probability_zero() == 1.0;
@@ -194,6 +227,7 @@ class AnalyticKernel {
   std::vector<std::size_t> negatives_;
   Word N_{}, half_{}, len_{};
   bool deterministic_ = false;
+  bool adversarial_ = false;
   static thread_local std::vector<std::size_t> boundary_;
 };
 
@@ -247,10 +281,12 @@ ArgminResult train_argmin(const SimulationOracle& oracle, const std::vector<Trai
         m, config.threads, config.seed, decision,
         [&](std::size_t j, Rng& rng, ProbabilityCache<std::uint64_t>& cache) {
           const std::vector<bool> support = engine.variational_support(xs[j]);
+          const bool adversarial = config.noise.kind == NoiseKind::adversarial;
           std::size_t e = 0;
           for (std::size_t i = 0; i < m; ++i) {
             const std::uint64_t I = engine.common_support(xs[i], support);
-            if (decide(decision, I, cache.get(I), rng) != labels[i]) ++e;
+            const auto& p = adversarial ? cache.get(I, labels[i]) : cache.get(I);
+            if (decide(decision, I, p, rng) != labels[i]) ++e;
           }
           return e;
         });
@@ -296,6 +332,11 @@ QuantumSvmClassifier::QuantumSvmClassifier(const SimulationOracle& oracle, long 
 
 int QuantumSvmClassifier::predict(const BigInt& x, Rng& rng) const {
   return decision_.decide(decision_.geometry().intersection(oracle_->log(x), s_prime_), rng);
+}
+
+int QuantumSvmClassifier::predict(const BigInt& x, int true_label, Rng& rng) const {
+  return decision_.decide(decision_.geometry().intersection(oracle_->log(x), s_prime_), true_label,
+                          rng);
 }
 
 int QuantumSvmClassifier::predict_noiseless(const BigInt& x) const {

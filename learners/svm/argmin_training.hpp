@@ -8,7 +8,8 @@
 /// Randomness contract (what makes the two engines agree bit for bit and the
 /// result independent of the thread count): candidate j draws from
 /// Rng(derive_seed(seed, j)); within a candidate the points are visited in index
-/// order and a point consumes randomness only when Pr[h̃ = +1] ∉ {0, 1}.
+/// order and a point consumes randomness only when Pr[h̃ = +1] ∉ {0, 1}. The
+/// adversarial model is told each point's training label (its law depends on it).
 ///
 /// Speed (analytic engine): the logs are sorted once; for a candidate, the points
 /// with full overlap (|I| = 2^k) and with none (|I| = 0) are two cyclic ranges of
@@ -83,8 +84,12 @@ class QuantumSvmClassifier {
   /// Throws as QsvmGeometry and NoisyDecision do.
   QuantumSvmClassifier(const SimulationOracle& oracle, long k, dlp::BigInt s_prime,
                        NoiseModel noise);
-  /// h̃_{s'}(x) ∈ {+1, −1}; reads log_g x from the oracle.
+  /// h̃_{s'}(x) ∈ {+1, −1}; reads log_g x from the oracle. Throws std::invalid_argument
+  /// for the adversarial noise model, whose law needs the true label.
   int predict(const dlp::BigInt& x, Rng& rng) const;
+  /// h̃_{s'}(x) when the noise is told the true label f_s(x) (±1): the adversarial model
+  /// needs it; the other models ignore it (the same law as predict(x, rng)).
+  int predict(const dlp::BigInt& x, int true_label, Rng& rng) const;
   /// h_{s'}(x), the noiseless classifier.
   int predict_noiseless(const dlp::BigInt& x) const;
   const dlp::BigInt& s_prime() const { return s_prime_; }

@@ -20,6 +20,8 @@ std::string to_string(NoiseKind kind) {
       return "shots";
     case NoiseKind::bounded:
       return "bounded";
+    case NoiseKind::adversarial:
+      return "adversarial";
   }
   return "none";
 }
@@ -28,8 +30,9 @@ NoiseKind parse_noise_kind(const std::string& text) {
   if (text == "none") return NoiseKind::none;
   if (text == "shots") return NoiseKind::shots;
   if (text == "bounded") return NoiseKind::bounded;
+  if (text == "adversarial") return NoiseKind::adversarial;
   throw std::invalid_argument(
-      fmt::format("parse_noise_kind: noise '{}' is not none, shots or bounded", text));
+      fmt::format("parse_noise_kind: noise '{}' is not none, shots, bounded or adversarial", text));
 }
 
 NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model)
@@ -46,6 +49,17 @@ NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model)
   }
   if (model_.kind == NoiseKind::bounded) {
     half_width_ = std::min(geometry_.delta(), std::sqrt(3.0 / static_cast<double>(model_.shots)));
+  }
+  if (model_.kind == NoiseKind::adversarial) {
+    bound_ = model_.bound ? *model_.bound : geometry_.delta();
+    if (!std::isfinite(bound_) || bound_ < 0.0) {
+      throw std::invalid_argument(
+          fmt::format("noisy overlap: adversarial bound {} is not a finite value >= 0", bound_));
+    }
+    // The law depends on the label: no label-free certain bands or bulk probabilities.
+    negative_up_to_ = -1;
+    positive_from_ = geometry_.feature_length() + 1;
+    return;
   }
   // Bisection for the certain bands (the law is monotone in |I|; an unsummable tail
   // counts as uncertain, which it is: it only occurs near the threshold).
@@ -92,6 +106,10 @@ NoisyDecision::NoisyDecision(const QsvmGeometry& geometry, NoiseModel model)
 }
 
 std::optional<double> NoisyDecision::probability_positive(const BigInt& intersection) const {
+  if (model_.kind == NoiseKind::adversarial) {
+    throw std::invalid_argument(
+        "noisy overlap: the adversarial noise model needs the true label of the point");
+  }
   // The certain bands first, so that the law is monotone in |I| by construction
   // even where rounding of the tail sum would wobble at the 1e-16 level.
   if (intersection <= negative_up_to_) return 0.0;
@@ -113,8 +131,66 @@ std::optional<double> NoisyDecision::raw_probability_positive(const BigInt& inte
       const double p = (q + half_width_ - geometry_.delta() / 2.0) / (2.0 * half_width_);
       return std::clamp(p, 0.0, 1.0);
     }
+    case NoiseKind::adversarial:
+      break;  // refused by the public callers
   }
   return 0.0;
+}
+
+namespace {
+
+void check_label(int label) {
+  if (label != 1 && label != -1) {
+    throw std::invalid_argument(fmt::format("noisy overlap: label {} is neither +1 nor -1", label));
+  }
+}
+
+}  // namespace
+
+std::optional<double> NoisyDecision::probability_positive(const BigInt& intersection,
+                                                          int label) const {
+  check_label(label);
+  if (model_.kind != NoiseKind::adversarial) return probability_positive(intersection);
+  const bool h_positive = geometry_.positive(intersection);
+  if (h_positive != (label > 0)) return h_positive ? 1.0 : 0.0;  // kept wrong: e ≡ 0
+  const double flip = adversarial_noise(intersection, label).flip_probability;
+  return h_positive ? 1.0 - flip : flip;
+}
+
+TwoPointNoise NoisyDecision::adversarial_noise(const BigInt& intersection, int label) const {
+  check_label(label);
+  if (model_.kind != NoiseKind::adversarial) {
+    throw std::invalid_argument(fmt::format(
+        "noisy overlap: the {} noise model has no adversarial law", to_string(model_.kind)));
+  }
+  const bool h_positive = geometry_.positive(intersection);
+  if (h_positive != (label > 0)) return {};  // already misclassified: e ≡ 0 keeps it so
+  const double q = geometry_.overlap_of_intersection(intersection);
+  const double threshold = geometry_.delta() / 2.0;
+  // The flip point: the nearest e beyond the threshold at which the decision J.3 writes
+  // (q + e)/Δ ≥ 1/2 flips, found on the doubles: first the nearest flipped estimate t
+  // next to Δ/2, then e = t − q, nudged while rounding of q + e undoes the flip.
+  const double toward = h_positive ? -HUGE_VAL : HUGE_VAL;
+  auto unflipped = [&](double estimate) {
+    return (decide_from_estimate(estimate) > 0) == h_positive;
+  };
+  double t = threshold;
+  for (int step = 0; step < 64 && unflipped(t); ++step) t = std::nextafter(t, toward);
+  double e = t - q;
+  for (int step = 0; step < 64 && unflipped(q + e); ++step) e = std::nextafter(e, toward);
+  const double g = std::fabs(e);
+  if (unflipped(q + e) || g > bound_) return {};
+  if (g == 0.0) return {0.0, 0.0, 1.0};  // q sits on the threshold's wrong side already
+  const double v = 1.0 / static_cast<double>(model_.shots);
+  // Counter point c = min(v/g, b), rounded down until the variance g·c stays ≤ v.
+  double c = std::min(v / g, bound_);
+  while (c > 0.0 && g * c > v) c = std::nextafter(c, 0.0);
+  if (c == 0.0) return {};
+  TwoPointNoise law;
+  law.flip_point = e;
+  law.counter_point = h_positive ? c : -c;
+  law.flip_probability = c / (g + c);
+  return law;
 }
 
 int NoisyDecision::decide(const BigInt& intersection, const std::optional<double>& probability,
@@ -138,8 +214,21 @@ double NoisyDecision::estimate_overlap(double q, Rng& rng) const {
              static_cast<double>(model_.shots);
     case NoiseKind::bounded:
       return q + uniform(rng, -half_width_, half_width_);
+    case NoiseKind::adversarial:
+      throw std::invalid_argument(
+          "noisy overlap: the adversarial noise model needs the true label of the point");
   }
   return q;
+}
+
+double NoisyDecision::estimate_overlap(const BigInt& intersection, int label, Rng& rng) const {
+  check_label(label);
+  const double q = geometry_.overlap_of_intersection(intersection);
+  if (model_.kind != NoiseKind::adversarial) return estimate_overlap(q, rng);
+  const TwoPointNoise law = adversarial_noise(intersection, label);
+  if (law.flip_probability <= 0.0) return q;
+  if (law.flip_probability >= 1.0) return q + law.flip_point;
+  return q + (uniform01(rng) < law.flip_probability ? law.flip_point : law.counter_point);
 }
 
 int NoisyDecision::decide_from_estimate(double estimate) const {

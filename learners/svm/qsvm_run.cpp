@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <vector>
@@ -15,6 +16,15 @@
 #include "pqrl/learners/svm/theorem2.hpp"
 
 namespace pqrl::learners::svm {
+
+namespace {
+
+int f_s_label(const dlp::BigInt& log_x, const dlp::BigInt& s, const dlp::BigInt& order) {
+  dlp::BigInt d = (log_x - s) % order;  // NTL's % has the divisor's sign: d ∈ [0, N)
+  return 2 * d < order ? +1 : -1;
+}
+
+}  // namespace
 
 QsvmRunResult run_qsvm(const QsvmRunConfig& o) {
   if (o.bits < 3) throw std::invalid_argument(fmt::format("qsvm train: bits {} < 3", o.bits));
@@ -69,7 +79,11 @@ QsvmRunResult run_qsvm(const QsvmRunConfig& o) {
   long correct = 0;
   for (long i = 0; i < o.test_size; ++i) {
     const auto obs = env.reset();
-    const int label = classifier.predict(obs.x, test_noise);
+    // The adversary is told the true label f_s(x) (+1 iff log x ∈ [s, s + (p−1)/2)).
+    const int label =
+        noise.kind == NoiseKind::adversarial
+            ? classifier.predict(obs.x, f_s_label(oracle.log(obs.x), s, group.order()), test_noise)
+            : classifier.predict(obs.x, test_noise);
     correct += env.step(envs::action_of_label(label)).reward > 0 ? 1 : 0;
   }
   const QsvmGeometry geometry(group.order(), k);
@@ -119,6 +133,47 @@ nlohmann::json to_json(const QsvmRunResult& r) {
           {"test_accuracy", r.test_accuracy},
           {"noiseless_accuracy", r.noiseless_accuracy},
           {"seconds", r.seconds}};
+}
+
+std::vector<NoiseComparisonRow> compare_noise_models(const QsvmRunConfig& base,
+                                                     const std::vector<std::uint64_t>& shots,
+                                                     int seeds) {
+  if (seeds < 1) throw std::invalid_argument(fmt::format("qsvm noise: seeds {} < 1", seeds));
+  if (shots.empty()) throw std::invalid_argument("qsvm noise: no shot counts given");
+  std::vector<NoiseComparisonRow> rows;
+  for (const std::uint64_t R : shots) {
+    if (R == 0) throw std::invalid_argument("qsvm noise: shots 0 (need R >= 1)");
+    for (const NoiseKind kind : {NoiseKind::bounded, NoiseKind::shots, NoiseKind::adversarial}) {
+      NoiseComparisonRow row;
+      row.shots = R;
+      row.noise = kind;
+      for (int seed = 0; seed < seeds; ++seed) {
+        QsvmRunConfig config = base;
+        config.seed = static_cast<std::uint64_t>(seed);
+        config.noise = kind;
+        config.shots = R;
+        const QsvmRunResult r = run_qsvm(config);
+        row.training_loss += r.training_loss / seeds;
+        row.test_accuracy += r.test_accuracy / seeds;
+        row.noiseless_accuracy += r.noiseless_accuracy / seeds;
+        row.worst_noiseless_accuracy = std::min(row.worst_noiseless_accuracy, r.noiseless_accuracy);
+      }
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+std::string noise_comparison_table(const std::vector<NoiseComparisonRow>& rows) {
+  std::string out =
+      fmt::format("{:>12}  {:<12}  {:>13}  {:>13}  {:>18}  {:>16}\n", "shots R", "noise",
+                  "training loss", "test accuracy", "noiseless accuracy", "worst noiseless");
+  for (const auto& r : rows) {
+    out += fmt::format("{:>12}  {:<12}  {:>13.4f}  {:>13.4f}  {:>18.4f}  {:>16.4f}\n", r.shots,
+                       to_string(r.noise), r.training_loss, r.test_accuracy, r.noiseless_accuracy,
+                       r.worst_noiseless_accuracy);
+  }
+  return out;
 }
 
 }  // namespace pqrl::learners::svm

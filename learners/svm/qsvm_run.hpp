@@ -13,6 +13,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "pqrl/dlp/bigint.hpp"
 #include "pqrl/learners/svm/argmin_training.hpp"
@@ -63,5 +65,28 @@ QsvmRunResult run_qsvm(const QsvmRunConfig& config);
 
 /// The result as one JSON object (also names the child seeds).
 nlohmann::json to_json(const QsvmRunResult& result);
+
+/// One row of the noise comparison: one R, one model, means over the seeds.
+struct NoiseComparisonRow {
+  std::uint64_t shots = 0;
+  NoiseKind noise = NoiseKind::none;
+  /// Means over seeds 0 … seeds−1 of training loss, noisy test accuracy (the noise
+  /// applied at test time too) and the exact noiseless accuracy of the trained s'.
+  double training_loss = 0.0, test_accuracy = 0.0, noiseless_accuracy = 0.0;
+  /// Fewest noiseless accuracy over the seeds.
+  double worst_noiseless_accuracy = 1.0;
+};
+
+/// Argmin training under the mild uniform (`bounded`), binomial `shots` and
+/// `adversarial` models, side by side: for each R in `shots` and each model, run_qsvm
+/// with `base` (its seed, noise and shots replaced) for seeds 0 … seeds−1 — the same
+/// concepts and data for every model. Throws std::invalid_argument for seeds < 1, an
+/// empty or zero R, and as run_qsvm does.
+std::vector<NoiseComparisonRow> compare_noise_models(const QsvmRunConfig& base,
+                                                     const std::vector<std::uint64_t>& shots,
+                                                     int seeds);
+
+/// The comparison as a fixed-width text table (one line per row, a header first).
+std::string noise_comparison_table(const std::vector<NoiseComparisonRow>& rows);
 
 }  // namespace pqrl::learners::svm

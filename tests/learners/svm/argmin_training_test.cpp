@@ -292,3 +292,72 @@ TEST(ArgminTraining, BadInputsNameTheValue) {
 }
 
 }  // namespace
+
+namespace {
+
+// The definition for the adversarial model, pair by pair: the adversary is told each
+// point's training label.
+std::vector<double> adversarial_reference_losses(const Problem& problem,
+                                                 const svm::ArgminConfig& config) {
+  const svm::QsvmGeometry geo(problem.group.order(), config.k);
+  const svm::NoisyDecision decision(geo, config.noise);
+  const std::size_t m = problem.points.size();
+  std::vector<double> losses(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    pqrl::Rng rng(pqrl::derive_seed(config.seed, j));
+    const BigInt sj = problem.oracle.log(problem.points[j].x);
+    int errors = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      const BigInt I = geo.intersection(problem.oracle.log(problem.points[i].x), sj);
+      const int label = problem.points[i].label;
+      errors += decision.decide(I, label, rng) != label;
+    }
+    losses[j] = static_cast<double>(errors) / static_cast<double>(m);
+  }
+  return losses;
+}
+
+TEST(ArgminTraining, AdversarialKernelsEqualPairByPairDefinition) {
+  const auto group = safe_prime_group(14, 6);
+  auto problem = make_problem(group, 80, 7);
+  for (std::uint64_t R : {30ULL, 100000ULL}) {
+    svm::ArgminConfig config;
+    config.k = 7;
+    config.noise = {svm::NoiseKind::adversarial, R};
+    config.seed = 11;
+    config.keep_losses = true;
+    const auto expected = adversarial_reference_losses(problem, config);
+    const auto analytic = svm::train_argmin(problem.oracle, problem.points, config);
+    ASSERT_EQ(analytic.losses, expected) << R;
+    config.engine = svm::OverlapEngine::statevector;
+    config.threads = 1;
+    ASSERT_EQ(svm::train_argmin(problem.oracle, problem.points, config).losses, expected) << R;
+  }
+  pqrl::Rng rng(3);
+  auto prime = pqrl::dlp::random_smooth_prime(90, 1 << 16, rng);
+  const pqrl::dlp::Group big_group(prime.p, prime.p_minus_1);
+  auto big = make_problem(big_group, 40, 4);
+  svm::ArgminConfig config;
+  config.k = 80;
+  config.noise = {svm::NoiseKind::adversarial, 40};
+  config.seed = 5;
+  config.keep_losses = true;
+  ASSERT_EQ(svm::train_argmin(big.oracle, big.points, config).losses,
+            adversarial_reference_losses(big, config));
+}
+
+TEST(ArgminTraining, AdversarialWithZeroBoundEqualsNoiseless) {
+  const auto group = safe_prime_group(20, 1);
+  auto problem = make_problem(group, 150, 2);
+  svm::ArgminConfig config;
+  config.k = 12;
+  config.seed = 99;
+  config.keep_losses = true;
+  const auto noiseless = svm::train_argmin(problem.oracle, problem.points, config);
+  config.noise = {svm::NoiseKind::adversarial, 5, 0.0};
+  const auto adversarial = svm::train_argmin(problem.oracle, problem.points, config);
+  EXPECT_EQ(adversarial.losses, noiseless.losses);
+  EXPECT_EQ(adversarial.index, noiseless.index);
+}
+
+}  // namespace
