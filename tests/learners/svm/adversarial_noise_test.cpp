@@ -29,8 +29,8 @@ TEST(AdversarialNoise, SamplesMeetTheThreeConditions) {
         ASSERT_LE(std::fabs(law.counter_point), b);
         const double pi = law.flip_probability;
         const double mean = pi * law.flip_point + (1 - pi) * law.counter_point;
-        const double var = pi * law.flip_point * law.flip_point +
-                           (1 - pi) * law.counter_point * law.counter_point;
+        const double var =
+            pi * law.flip_point * law.flip_point + (1 - pi) * law.counter_point * law.counter_point;
         EXPECT_NEAR(mean, 0.0, 1e-15 * b);
         EXPECT_LE(var, (1.0 / R) * (1 + 1e-12));
         // Samples.
@@ -49,10 +49,11 @@ TEST(AdversarialNoise, SamplesMeetTheThreeConditions) {
             << R << " " << I;
         EXPECT_NEAR(sum / draws, 0.0, 5 * std::sqrt(sample_var / draws) + 1e-15);
         // The sample mean of e² has standard deviation sqrt((E e⁴ − (E e²)²)/draws).
-        const double f2 = law.flip_point * law.flip_point, c2 = law.counter_point * law.counter_point;
+        const double f2 = law.flip_point * law.flip_point,
+                     c2 = law.counter_point * law.counter_point;
         const double fourth = pi * f2 * f2 + (1 - pi) * c2 * c2;
-        EXPECT_LE(sample_var, 1.0 / R + 5 * std::sqrt(std::max(fourth - var * var, 0.0) / draws) +
-                                  1e-30);
+        EXPECT_LE(sample_var,
+                  1.0 / R + 5 * std::sqrt(std::max(fourth - var * var, 0.0) / draws) + 1e-30);
       }
     }
   }
