@@ -87,6 +87,8 @@ void add_qsvm_commands(CLI::App& app) {
     svm::QsvmRunConfig config;
     std::string noise = "shots";
     std::string engine = "analytic";
+    std::string learner = "explicit";
+    std::string repair = "clip";
     bool json = false;
   };
   auto o = std::make_shared<Options>();
@@ -104,14 +106,34 @@ void add_qsvm_commands(CLI::App& app) {
       ->capture_default_str();
   add_integer(train, "--test-size", o->config.test_size, "number of test states")
       ->capture_default_str();
+  train
+      ->add_option("--learner", o->learner,
+                   "explicit (argmin, Appendix K) or kernel (Liu et al.'s implicit SVM on "
+                   "|<phi(x)|phi(x')>|^2 from shots, Appendix J.1)")
+      ->capture_default_str();
+  train
+      ->add_option("--repair", o->repair,
+                   "kernel learner: Gram matrix repair clip (nearest PSD), shift or none")
+      ->capture_default_str();
+  add_number(train, "--c", o->config.c, "kernel learner: SVM box constraint C (> 0)")
+      ->capture_default_str();
   train->add_flag("--json", o->json, "print one JSON object");
   train->callback([o] {
     svm::QsvmRunConfig config = o->config;
     config.noise = svm::parse_noise_kind(o->noise);
     config.engine = svm::parse_overlap_engine(o->engine);
+    config.learner = svm::parse_qsvm_learner(o->learner);
+    config.repair = svm::parse_psd_repair(o->repair);
     const auto result = svm::run_qsvm(config);
     if (o->json) {
       print_json(svm::to_json(result));
+    } else if (config.learner == svm::QsvmLearner::kernel) {
+      std::cout << fmt::format(
+                       "training_error={:.6g} test_accuracy={:.6g} support_vectors={} "
+                       "min_eigenvalue_before_repair={:.6g} repair={}",
+                       result.training_loss, result.test_accuracy, result.support_vectors,
+                       result.min_eigenvalue_before, svm::to_string(config.repair))
+                << '\n';
     } else {
       std::cout << fmt::format("s'={} distance={:.6g} training_loss={:.6g} test_accuracy={:.6g}",
                                dlp::to_string(result.s_prime), result.distance,
@@ -143,6 +165,36 @@ void add_qsvm_commands(CLI::App& app) {
   noise->callback([n] {
     std::cout << svm::noise_comparison_table(
         svm::compare_noise_models(n->config, n->shots, n->seeds));
+  });
+
+  auto* learners = qsvm->add_subcommand(
+      "learners",
+      "The explicit SVM (argmin) and Liu et al.'s implicit kernel SVM on the same concepts, "
+      "data and test states: accuracy and cost, means over seeds 0..N-1");
+  struct LearnerOptions {
+    svm::QsvmRunConfig config;
+    int seeds = 5;
+    std::string repair = "clip";
+  };
+  auto l = std::make_shared<LearnerOptions>();
+  add_integer(learners, "--bits", l->config.bits, "bits of the safe prime p (>= 3)")->required();
+  add_integer(learners, "--seeds", l->seeds, "seeds 0..N-1 (>= 1)")
+      ->check(bounded(1, 10000))
+      ->capture_default_str();
+  add_number(learners, "--t", l->config.t, "k = floor(n - t log2 n) (default: the proposed k)");
+  add_integer(learners, "--train-size", l->config.train_size,
+              "training-set size |X| (default: the proposed one)");
+  add_integer(learners, "--shots", l->config.shots,
+              "R per overlap or kernel entry (default: the proposed R)");
+  add_integer(learners, "--test-size", l->config.test_size, "number of test states")
+      ->capture_default_str();
+  learners->add_option("--repair", l->repair, "Gram matrix repair: clip, shift or none")
+      ->capture_default_str();
+  add_number(learners, "--c", l->config.c, "SVM box constraint C (> 0)")->capture_default_str();
+  learners->callback([l] {
+    svm::QsvmRunConfig config = l->config;
+    config.repair = svm::parse_psd_repair(l->repair);
+    std::cout << svm::learner_comparison_table(svm::compare_learners(config, l->seeds));
   });
 }
 

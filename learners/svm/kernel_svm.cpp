@@ -32,8 +32,8 @@ PsdRepair parse_psd_repair(const std::string& text) {
 
 RepairedGram repair_psd(const Eigen::MatrixXd& gram, PsdRepair repair) {
   if (gram.rows() == 0 || gram.rows() != gram.cols()) {
-    throw std::invalid_argument(fmt::format("Gram matrix repair: matrix is {}x{}, not square",
-                                            gram.rows(), gram.cols()));
+    throw std::invalid_argument(
+        fmt::format("Gram matrix repair: matrix is {}x{}, not square", gram.rows(), gram.cols()));
   }
   if (!gram.allFinite()) throw std::invalid_argument("Gram matrix repair: non-finite entry");
   const Eigen::MatrixXd sym = (gram + gram.transpose()) / 2.0;
@@ -89,7 +89,8 @@ SvmSolution train_smo(const Eigen::MatrixXd& gram, const std::vector<int>& label
   }
   if (!plus || !minus) throw std::invalid_argument("kernel SVM: the labels have a single class");
   if (!(config.c > 0.0) || !std::isfinite(config.c))
-    throw std::invalid_argument(fmt::format("kernel SVM: C {} is not a finite value > 0", config.c));
+    throw std::invalid_argument(
+        fmt::format("kernel SVM: C {} is not a finite value > 0", config.c));
   if (!(config.tolerance > 0.0))
     throw std::invalid_argument(fmt::format("kernel SVM: tolerance {} <= 0", config.tolerance));
 

@@ -18,9 +18,19 @@
 
 #include "pqrl/dlp/bigint.hpp"
 #include "pqrl/learners/svm/argmin_training.hpp"
+#include "pqrl/learners/svm/kernel_svm.hpp"
 #include "pqrl/learners/svm/noise.hpp"
+#include "pqrl/learners/svm/quantum_kernel.hpp"
 
 namespace pqrl::learners::svm {
+
+/// Which learner: the explicit SVM trained by argmin (Appendices J–K), or Liu et al.'s
+/// implicit kernel SVM (Appendix J.1, quantum_kernel.hpp).
+enum class QsvmLearner { explicit_svm, kernel };
+/// "explicit" or "kernel".
+std::string to_string(QsvmLearner learner);
+/// Inverse of to_string; throws std::invalid_argument naming the text.
+QsvmLearner parse_qsvm_learner(const std::string& text);
 
 /// What to run.
 struct QsvmRunConfig {
@@ -38,6 +48,20 @@ struct QsvmRunConfig {
   OverlapEngine engine = OverlapEngine::analytic;
   /// Number of test states (≥ 1).
   long test_size = 1000;
+  QsvmLearner learner = QsvmLearner::explicit_svm;
+  /// Kernel learner only: the Gram matrix repair and the box constraint C of SMO. Its
+  /// noise is `shots` (R per kernel entry) or `none`.
+  PsdRepair repair = PsdRepair::clip;
+  double c = 1.0;
+};
+
+/// What a run cost (as the state-vector engine would spend it): state preparations,
+/// overlap (kernel) estimates and circuit evaluations, for training and for the test.
+struct QsvmRunCost {
+  KernelCost training;
+  KernelCost test;
+  /// Process CPU seconds of training and of the test.
+  double training_cpu_seconds = 0.0, test_cpu_seconds = 0.0;
 };
 
 /// What came out (big integers as decimal strings in the JSON).
@@ -57,13 +81,19 @@ struct QsvmRunResult {
   double noiseless_accuracy = 0.0;
   /// Wall-clock seconds of the whole run.
   double seconds = 0.0;
+  QsvmRunCost cost;
+  /// Kernel learner only: the repair, the most negative eigenvalue before it, the
+  /// number of support vectors and the noiseless-kernel test accuracy.
+  double min_eigenvalue_before = 0.0;
+  std::size_t support_vectors = 0;
 };
 
 /// Runs the experiment. Throws std::invalid_argument for bits < 3, train_size or
 /// test_size < 1, no proposed k for this n without t, or a bad engine for the size.
 QsvmRunResult run_qsvm(const QsvmRunConfig& config);
 
-/// The result as one JSON object (also names the child seeds).
+/// The result as one JSON object (also names the child seeds); the kernel learner's
+/// adds its learner, repair, eigenvalue, support vectors and costs.
 nlohmann::json to_json(const QsvmRunResult& result);
 
 /// One row of the noise comparison: one R, one model, means over the seeds.
@@ -88,5 +118,26 @@ std::vector<NoiseComparisonRow> compare_noise_models(const QsvmRunConfig& base,
 
 /// The comparison as a fixed-width text table (one line per row, a header first).
 std::string noise_comparison_table(const std::vector<NoiseComparisonRow>& rows);
+
+/// One row of the learner comparison: means over the seeds.
+struct LearnerComparisonRow {
+  QsvmLearner learner = QsvmLearner::explicit_svm;
+  double test_accuracy = 0.0;
+  /// Explicit: the exact accuracy of s'; kernel: the noiseless-kernel accuracy on the test set.
+  double noiseless_accuracy = 0.0;
+  double state_evolutions = 0.0, overlap_estimates = 0.0, shots = 0.0;
+  double training_cpu_seconds = 0.0, test_cpu_seconds = 0.0;
+  /// Kernel only: mean and least of the most negative eigenvalue before repair.
+  double min_eigenvalue_before = 0.0, worst_eigenvalue_before = 0.0;
+  double support_vectors = 0.0;
+};
+
+/// The explicit and the kernel learner on the same concepts, data and test states
+/// (seeds 0 … seeds−1, `base` otherwise). Throws std::invalid_argument for seeds < 1
+/// and as run_qsvm does.
+std::vector<LearnerComparisonRow> compare_learners(const QsvmRunConfig& base, int seeds);
+
+/// The learner comparison as a fixed-width text table.
+std::string learner_comparison_table(const std::vector<LearnerComparisonRow>& rows);
 
 }  // namespace pqrl::learners::svm

@@ -12,8 +12,8 @@ namespace pqrl::learners::svm {
 
 using dlp::BigInt;
 
-FeatureStates::FeatureStates(const SimulationOracle& oracle, const std::vector<BigInt>& xs,
-                             long k, OverlapEngine engine)
+FeatureStates::FeatureStates(const SimulationOracle& oracle, const std::vector<BigInt>& xs, long k,
+                             OverlapEngine engine)
     : engine_(engine), size_(xs.size()), k_(k), order_(oracle.group().order()) {
   const QsvmGeometry geometry(order_, k);  // checks k against p − 1
   for (const BigInt& x : xs) oracle.group().check_element(x, "quantum kernel", "x");
@@ -105,7 +105,8 @@ QuantumKernelSvm::QuantumKernelSvm(const SimulationOracle& oracle,
   // Training accuracy on the matrix SMO saw.
   const Eigen::Index n = repair_.gram.rows();
   Eigen::VectorXd ya(n);
-  for (Eigen::Index i = 0; i < n; ++i) ya[i] = solution_.alpha[i] * labels[static_cast<std::size_t>(i)];
+  for (Eigen::Index i = 0; i < n; ++i)
+    ya[i] = solution_.alpha[i] * labels[static_cast<std::size_t>(i)];
   const Eigen::VectorXd f = repair_.gram * ya;
   long correct = 0;
   for (Eigen::Index i = 0; i < n; ++i)

@@ -78,8 +78,8 @@ class FeatureStates {
   std::size_t size_ = 0;
   long k_ = 1;
   dlp::BigInt order_;
-  std::vector<dlp::BigInt> logs_;     // analytic
-  std::vector<SparseState> states_;   // statevector
+  std::vector<dlp::BigInt> logs_;    // analytic
+  std::vector<SparseState> states_;  // statevector
 };
 
 /// One estimate of an overlap q from R shots: K/R, K ~ Binomial(R, q); q when R = 0.

@@ -29,7 +29,8 @@ Problem random_problem(int n, std::uint64_t seed) {
   p.gram.resize(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) p.gram(i, j) = std::exp(-0.5 * (x.row(i) - x.row(j)).squaredNorm());
-  for (int i = 0; i < n; ++i) p.labels.push_back(i < 2 ? (i == 0 ? 1 : -1) : (pqrl::bernoulli(rng, 0.5) ? 1 : -1));
+  for (int i = 0; i < n; ++i)
+    p.labels.push_back(i < 2 ? (i == 0 ? 1 : -1) : (pqrl::bernoulli(rng, 0.5) ? 1 : -1));
   return p;
 }
 
@@ -82,7 +83,8 @@ double brute_force_minimum(const Problem& p, double c) {
         }
       }
       int d = 0;
-      while (d < n - 1 && ++index[static_cast<std::size_t>(d)] > steps) index[static_cast<std::size_t>(d++)] = 0;
+      while (d < n - 1 && ++index[static_cast<std::size_t>(d)] > steps)
+        index[static_cast<std::size_t>(d++)] = 0;
       if (d == n - 1) break;
     }
   };
@@ -131,7 +133,8 @@ TEST(Smo, KktConditionsHoldOnRandomProblems) {
         ASSERT_LE(a, c);
         balance += y * a;
         double f = s.bias;
-        for (int j = 0; j < 40; ++j) f += s.alpha[j] * p.labels[static_cast<std::size_t>(j)] * p.gram(j, i);
+        for (int j = 0; j < 40; ++j)
+          f += s.alpha[j] * p.labels[static_cast<std::size_t>(j)] * p.gram(j, i);
         const double margin = y * f;
         constexpr double tol = 1e-5;
         if (a <= 0.0) {

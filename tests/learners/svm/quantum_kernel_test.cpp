@@ -91,7 +91,8 @@ TEST(QuantumKernel, GramFromShotsIsSeededUnbiasedAndCounted) {
   // Each entry is K/200 with K ~ Binomial(200, k): mean over seeds ≈ k.
   Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(30, 30);
   const int seeds = 400;
-  for (int s = 0; s < seeds; ++s) mean += svm::estimate_gram(states, 200, 100 + s).estimated / seeds;
+  for (int s = 0; s < seeds; ++s)
+    mean += svm::estimate_gram(states, 200, 100 + s).estimated / seeds;
   for (int i = 0; i < 30; ++i) {
     for (int j = 0; j < 30; ++j) {
       const double q = a.exact(i, j);
