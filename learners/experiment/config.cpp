@@ -11,8 +11,9 @@
 namespace pqrl::learners::experiment {
 
 const std::vector<std::string>& known_agents() {
-  static const std::vector<std::string> names = {
-      "quantum", "dlp-solver", "random", "tabular", "nearest-neighbour", "linear", "dnn"};
+  static const std::vector<std::string> names = {"quantum", "dlp-solver",        "random",
+                                                 "tabular", "nearest-neighbour", "linear",
+                                                 "dnn",     "quantum-kernel"};
   return names;
 }
 
@@ -52,7 +53,7 @@ void validate(const ExperimentConfig& c) {
     if (std::find(known_agents().begin(), known_agents().end(), a) == known_agents().end()) {
       bad(
           fmt::format("unknown agent '{}' (known: quantum, dlp-solver, random, tabular, "
-                      "nearest-neighbour, linear, dnn)",
+                      "nearest-neighbour, linear, dnn, quantum-kernel)",
                       a));
     }
   }

@@ -16,6 +16,7 @@
 #include "pqrl/learners/agents/classical_baselines.hpp"
 #include "pqrl/learners/agents/dlp_solver_agent.hpp"
 #include "pqrl/learners/agents/dnn_agent.hpp"
+#include "pqrl/learners/agents/kernel_agent.hpp"
 #include "pqrl/learners/agents/quantum_agents.hpp"
 #include "pqrl/learners/svm/geometry.hpp"
 #include "pqrl/learners/svm/theorem2.hpp"
@@ -93,7 +94,7 @@ class DefaultInstance final : public Instance {
               {"dlp_easy", easy_},
               {"dlp_hard", hard_}};
     if (key_.env == agents::EnvKind::deterministic) j["chain"] = chain_;
-    if (key_.agent == "quantum") {
+    if (key_.agent == "quantum" || key_.agent == "quantum-kernel") {
       j["quantum_parameters"] = {{"train_size", quantum_.train_size},
                                  {"k", quantum_.k},
                                  {"shots", quantum_.shots},
@@ -155,6 +156,20 @@ class DefaultInstance final : public Instance {
       if (c.noise.kind == svm::NoiseKind::none) c.noise.shots = 0;
       c.threads = 1;
       return std::make_unique<agents::QuantumAgent>(std::move(oracle), c);
+    }
+    if (name == "quantum-kernel") {
+      // Liu et al.'s implicit SVM (opt-in): the quantum agent's k and R, its data
+      // budget capped at the kernel agent's dense-Gram default.
+      auto oracle = std::make_unique<svm::SimulationOracle>(*group_, g_);
+      oracle->attach_environment(env);
+      if (NTL::conv<double>(group_->p()) < static_cast<double>(config_.cliffwalk.exact_max_p)) {
+        oracle->enable_solver(std::uint64_t{1} << 24);
+      }
+      agents::KernelAgentConfig c;
+      c.train_size = std::min(c.train_size, default_train_steps());
+      c.k = quantum_.k;
+      c.shots = config_.quantum.noise == "none" ? 0 : quantum_.shots;
+      return std::make_unique<agents::QuantumKernelAgent>(std::move(oracle), c);
     }
     if (name == "dlp-solver") {
       return std::make_unique<agents::DlpSolverAgent>(

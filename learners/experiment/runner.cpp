@@ -49,7 +49,7 @@ CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key) {
 }
 
 agents::AgentClass agent_class(const std::string& name) {
-  if (name == "quantum") return agents::AgentClass::quantum;
+  if (name == "quantum" || name == "quantum-kernel") return agents::AgentClass::quantum;
   if (name == "dlp-solver") return agents::AgentClass::classical_dlp_solver;
   return agents::AgentClass::classical;
 }
@@ -190,7 +190,8 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
   cell.seeds = seeds;
   cell.instance = instance->describe();
   cell.agent = agent_info;
-  cell.agent_class = key.agent == "quantum" ? "quantum" : "classical";
+  cell.agent_class =
+      agent_class(key.agent) == agents::AgentClass::quantum ? "quantum" : "classical";
   cell.settings_hash = settings_hash(config);
   cell.version = version;
   cell.timing = {setup_seconds, learn_seconds, eval_seconds, seconds_since(start)};

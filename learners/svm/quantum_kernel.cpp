@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "pqrl/learners/svm/binomial.hpp"
@@ -20,6 +22,16 @@ FeatureStates::FeatureStates(const SimulationOracle& oracle, const std::vector<B
   if (engine_ == OverlapEngine::analytic) {
     logs_.reserve(xs.size());
     for (const BigInt& x : xs) logs_.push_back(oracle.log(x));
+    words_ = NTL::NumBits(order_) <= 62;
+    if (words_) {
+      order64_ = dlp::to_u64(order_);
+      length64_ = std::uint64_t{1} << k;  // 2^k ≤ (p − 1)/2 < 2^61
+      for (const BigInt& l : logs_) logs64_.push_back(dlp::to_u64(l));
+      by_log_.resize(xs.size());
+      std::iota(by_log_.begin(), by_log_.end(), std::size_t{0});
+      std::sort(by_log_.begin(), by_log_.end(),
+                [&](std::size_t a, std::size_t b) { return logs64_[a] < logs64_[b]; });
+    }
   } else {
     const StateVectorEngine sv(oracle.group().p(), oracle.g(), k);
     states_.reserve(xs.size());
@@ -34,6 +46,12 @@ double FeatureStates::overlap(std::size_t i, const FeatureStates& other, std::si
     const double amplitude = inner_product(states_[i], other.states_[j]);
     return amplitude * amplitude;
   }
+  if (words_ && other.words_) {
+    const std::uint64_t w =
+        cyclic_intersection(logs64_[i], length64_, other.logs64_[j], length64_, order64_);
+    const double ratio = std::ldexp(static_cast<double>(w), static_cast<int>(-k_));
+    return ratio * ratio;
+  }
   const BigInt length = NTL::power2_ZZ(k_);
   const BigInt I = cyclic_intersection(logs_[i], length, other.logs_[j], length, order_);
   if (NTL::IsZero(I)) return 0.0;
@@ -42,6 +60,40 @@ double FeatureStates::overlap(std::size_t i, const FeatureStates& other, std::si
   const long shift = bits > 60 ? bits - 60 : 0;
   const double ratio = std::ldexp(NTL::conv<double>(I >> shift), static_cast<int>(shift - k_));
   return ratio * ratio;
+}
+
+std::vector<std::size_t> FeatureStates::candidates(const FeatureStates& other,
+                                                   std::size_t j) const {
+  std::vector<std::size_t> out;
+  if (!(words_ && other.words_)) {
+    out.resize(size_);
+    std::iota(out.begin(), out.end(), std::size_t{0});
+    return out;
+  }
+  // Logs a with (a − b) mod N < 2^k or (b − a) mod N < 2^k: the cyclic window
+  // (b − 2^k, b + 2^k) of the sorted logs, in at most two pieces.
+  const std::uint64_t b = other.logs64_[j];
+  const std::uint64_t width = 2 * length64_ - 1;  // < N
+  const std::uint64_t start =
+      b >= length64_ - 1 ? b - (length64_ - 1) : b + order64_ - (length64_ - 1);
+  auto lower = [&](std::uint64_t v) {
+    return static_cast<std::size_t>(
+        std::lower_bound(by_log_.begin(), by_log_.end(), v,
+                         [&](std::size_t i, std::uint64_t x) { return logs64_[i] < x; }) -
+        by_log_.begin());
+  };
+  auto take = [&](std::uint64_t from, std::uint64_t to) {  // logs in [from, to)
+    for (std::size_t u = lower(from); u < by_log_.size() && logs64_[by_log_[u]] < to; ++u)
+      out.push_back(by_log_[u]);
+  };
+  if (start + width <= order64_) {
+    take(start, start + width);
+  } else {
+    take(start, order64_);
+    take(0, start + width - order64_);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 double estimate_kernel_entry(double q, std::uint64_t shots, Rng& rng) {
@@ -117,7 +169,7 @@ QuantumKernelSvm::QuantumKernelSvm(const SimulationOracle& oracle,
 double QuantumKernelSvm::decision(const BigInt& x, Rng* rng) const {
   const FeatureStates probe(*oracle_, {x}, config_.k, config_.engine);  // one evolution
   double f = solution_.bias;
-  for (std::size_t i = 0; i < support_x_.size(); ++i) {
+  for (const std::size_t i : support_states_.candidates(probe, 0)) {
     const double q = support_states_.overlap(i, probe, 0);
     f += support_weight_[i] * (rng ? estimate_kernel_entry(q, config_.shots, *rng) : q);
   }

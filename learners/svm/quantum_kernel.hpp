@@ -15,6 +15,8 @@
 /// k(x, x′) = (|I|/2^k)², I the cyclic intersection of two such intervals: non-zero
 /// only for |log x − log x′| < 2^k. The analytic engine reads the logs from the
 /// SimulationOracle; the state-vector engine builds the sparse states (n ≤ 20).
+/// A prediction visits only the support vectors within 2^k of x in log space (the
+/// others' entries are exactly 0 and cost no randomness), but is charged for all.
 ///
 /// Seeds: entry (i, j), i < j, of the training Gram matrix draws from
 /// Rng(derive_seed(seed, i·N + j)), so the matrix does not depend on the order of
@@ -72,6 +74,11 @@ class FeatureStates {
   double overlap(std::size_t i, std::size_t j) const;
   /// |⟨φ(x_i)|φ(y)⟩|² for a state y of another set prepared with the same settings.
   double overlap(std::size_t i, const FeatureStates& other, std::size_t j) const;
+  /// The indices i (ascending) whose overlap with state j of `other` may be non-zero:
+  /// all of them for the state-vector engine; for the analytic engine on machine words
+  /// those with |log x_i − log y| < 2^k (cyclically), found by binary search. Every
+  /// other overlap is exactly 0 (and its shot estimate 0, drawing nothing).
+  std::vector<std::size_t> candidates(const FeatureStates& other, std::size_t j) const;
 
  private:
   OverlapEngine engine_ = OverlapEngine::analytic;
@@ -80,6 +87,12 @@ class FeatureStates {
   dlp::BigInt order_;
   std::vector<dlp::BigInt> logs_;    // analytic
   std::vector<SparseState> states_;  // statevector
+  // Analytic on machine words (p − 1 < 2^62): the logs, 2^k, p − 1, and the indices
+  // sorted by log (for candidates()).
+  bool words_ = false;
+  std::vector<std::uint64_t> logs64_;
+  std::uint64_t length64_ = 0, order64_ = 0;
+  std::vector<std::size_t> by_log_;
 };
 
 /// One estimate of an overlap q from R shots: K/R, K ~ Binomial(R, q); q when R = 0.

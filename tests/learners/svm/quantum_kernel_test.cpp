@@ -132,3 +132,31 @@ TEST(QuantumKernel, LearnsTheConceptAndReportsTheRepair) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(QuantumKernel, CandidatesHoldEveryNonZeroOverlap) {
+  const Problem p = make_problem(16, 300, 50, 6);
+  std::vector<BigInt> xs, ys;
+  for (const auto& pt : p.points) xs.push_back(pt.x);
+  for (const auto& pt : p.test) ys.push_back(pt.x);
+  for (long k : {1L, 6L, 10L}) {
+    const svm::FeatureStates train(p.oracle, xs, k, svm::OverlapEngine::analytic);
+    const svm::FeatureStates probe(p.oracle, ys, k, svm::OverlapEngine::analytic);
+    for (std::size_t j = 0; j < ys.size(); ++j) {
+      const auto c = train.candidates(probe, j);
+      ASSERT_TRUE(std::is_sorted(c.begin(), c.end()));
+      std::size_t next = 0;
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        const bool listed = next < c.size() && c[next] == i;
+        if (listed) ++next;
+        if (train.overlap(i, probe, j) > 0.0) {
+          ASSERT_TRUE(listed) << k << " " << i << " " << j;
+        }
+      }
+      ASSERT_EQ(next, c.size());
+    }
+  }
+}
+
+}  // namespace
