@@ -80,9 +80,9 @@ std::optional<double> QuantumKernelAgent::probability_plus_one(
 }
 
 nlohmann::json QuantumKernelAgent::describe() const {
-  nlohmann::json j = {{"train_size", config_.train_size}, {"k", config_.k},
-                      {"shots", config_.shots},           {"repair", svm::to_string(config_.repair)},
-                      {"C", config_.c},                   {"trained_on", trained_on_}};
+  nlohmann::json j = {
+      {"train_size", config_.train_size},         {"k", config_.k}, {"shots", config_.shots},
+      {"repair", svm::to_string(config_.repair)}, {"C", config_.c}, {"trained_on", trained_on_}};
   if (svm_) {
     j["min_eigenvalue_before_repair"] = svm_->repair().min_eigenvalue_before;
     j["support_vectors"] = svm_->solution().support_vectors;

@@ -105,3 +105,45 @@ TEST(QsvmTrainCommand, BadInputsAreExitTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(QsvmCommand, KernelLearnerReportsRepairAndCost) {
+  const auto j = parse(run_pqrl(
+      "qsvm train --bits 14 --learner kernel --shots 200 --train-size 120 --test-size 50 --json"));
+  EXPECT_EQ(j.at("learner"), "kernel");
+  EXPECT_EQ(j.at("repair"), "clip");
+  EXPECT_LT(j.at("min_eigenvalue_before_repair").get<double>(), 0.0);
+  EXPECT_EQ(j.at("cost").at("training").at("state_evolutions"), 120);
+  EXPECT_EQ(j.at("cost").at("training").at("overlap_estimates"), 120 * 119 / 2);
+  EXPECT_EQ(j.at("cost").at("training").at("shots"), 200 * 120 * 119 / 2);
+  EXPECT_FALSE(j.contains("s_prime"));
+  // The default (explicit) output keeps its keys.
+  const auto e = parse(run_pqrl("qsvm train --bits 14 --test-size 50 --json"));
+  EXPECT_TRUE(e.contains("s_prime"));
+  EXPECT_FALSE(e.contains("learner"));
+}
+
+TEST(QsvmCommand, BadLearnerRepairAndNoiseAreExitTwoWithOneLine) {
+  for (const auto& [args, text] : std::vector<std::pair<std::string, std::string>>{
+           {"--learner implicit", "learner 'implicit'"},
+           {"--learner kernel --repair project", "repair 'project'"},
+           {"--learner kernel --c -1", "C -1"},
+           {"--learner kernel --noise adversarial", "not adversarial"},
+           {"--noise loud", "noise 'loud'"}}) {
+    const auto r = run_pqrl("qsvm train --bits 14 --test-size 5 " + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_THAT(r.err, HasSubstr(text)) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args;
+  }
+}
+
+TEST(QsvmCommand, NoiseTableHasARowPerModelAndShotCount) {
+  const auto r = run_pqrl("qsvm noise --bits 14 --shots 100,100000 --seeds 2 --test-size 50");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);
+  EXPECT_THAT(r.out, HasSubstr("adversarial"));
+  EXPECT_EQ(run_pqrl("qsvm noise --bits 14 --shots 0").exit_code, 2);
+}
+
+}  // namespace
