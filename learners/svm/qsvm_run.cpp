@@ -287,7 +287,9 @@ std::vector<LearnerComparisonRow> compare_learners(const QsvmRunConfig& base, in
       row.training_cpu_seconds += w * r.cost.training_cpu_seconds;
       row.test_cpu_seconds += w * r.cost.test_cpu_seconds;
       row.min_eigenvalue_before += w * r.min_eigenvalue_before;
-      row.worst_eigenvalue_before = std::min(row.worst_eigenvalue_before, r.min_eigenvalue_before);
+      row.worst_eigenvalue_before =
+          seed == 0 ? r.min_eigenvalue_before
+                    : std::min(row.worst_eigenvalue_before, r.min_eigenvalue_before);
       row.support_vectors += w * static_cast<double>(r.support_vectors);
     }
     rows.push_back(row);

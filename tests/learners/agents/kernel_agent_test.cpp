@@ -53,8 +53,8 @@ TEST(QuantumKernelAgent, ShotNoiseActsAndStatesNoProbability) {
   EXPECT_FALSE(agent->probability_plus_one({from_u64(5), 0}).has_value());
   int right = 0;
   for (std::uint64_t x = 1; x < 83; ++x)
-    right += (agent->act({from_u64(x), 0}, rng) == pqrl::envs::action_plus_one) ==
-             (env.label(x) > 0);
+    right +=
+        (agent->act({from_u64(x), 0}, rng) == pqrl::envs::action_plus_one) == (env.label(x) > 0);
   EXPECT_GE(right, 70);
   EXPECT_LT(agent->describe().at("min_eigenvalue_before_repair").get<double>(), 0.0);
 }
