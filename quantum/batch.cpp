@@ -32,13 +32,9 @@ namespace avx2 {
 #define PQRL_BATCH_AVX2 1
 #endif
 
-bool use_avx2() noexcept {
 #ifdef PQRL_BATCH_AVX2
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
+bool use_avx2() noexcept { return __builtin_cpu_supports("avx2"); }
 #endif
-}
 
 }  // namespace
 

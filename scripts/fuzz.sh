@@ -5,6 +5,8 @@
 # the committed corpus stays as it is). Any crash, sanitizer report, leak or timeout fails.
 # libFuzzer's mutations follow -seed=${PQRL_FUZZ_SEED:-1}, so a CI run is reproducible; set
 # PQRL_FUZZ_SEED=0 (libFuzzer: seed from the clock) to explore further.
+# PQRL_FUZZ_KEEP_TESTS=ON keeps the unit tests in that build (scripts/test.sh runs them from
+# the same sanitizer build); by default the fuzz build compiles the libraries and targets only.
 # Arguments: target names (without fuzz_) to run only those.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +22,7 @@ fi
 echo "== fuzz build (clang++, libFuzzer + ASan + UBSan)" >&2
 # shellcheck disable=SC2086
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DPQRL_FUZZ=ON -DPQRL_BUILD_TESTS=OFF -DPQRL_BUILD_EXAMPLES=OFF -DPQRL_BUILD_BENCHMARKS=OFF \
+  -DPQRL_FUZZ=ON -DPQRL_BUILD_TESTS="${PQRL_FUZZ_KEEP_TESTS:-OFF}" -DPQRL_BUILD_EXAMPLES=OFF -DPQRL_BUILD_BENCHMARKS=OFF \
   ${PQRL_CMAKE_ARGS:-} >/dev/null
 cmake --build "$build_dir" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 

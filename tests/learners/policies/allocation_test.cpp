@@ -15,9 +15,18 @@ std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 }  // namespace
 
+// GCC names an AddressSanitizer build by __SANITIZE_ADDRESS__, clang by __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define PQRL_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PQRL_ADDRESS_SANITIZER 1
+#endif
+#endif
+
 // Eigen allocates with std::malloc, not operator new: on glibc (outside sanitizer
 // builds, whose allocator owns malloc) count malloc itself, forwarding to glibc's.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__GLIBC__) && !defined(PQRL_ADDRESS_SANITIZER)
 #define PQRL_COUNTS_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* malloc(std::size_t size) {
