@@ -687,14 +687,29 @@ IndexCalculusTable IndexCalculusBuilder::build(const Group& group, const BigInt&
         std::uint32_t reference = 0;
         while (reference < nfb && power_mod(BigInt(fb[reference]), cofactor, p) == 1) ++reference;
         la = {};
+        // The linear algebra is charged as it goes (at each progress report, every 64
+        // columns or Wiedemann steps), so a budget stops it within one such step
+        // instead of after the whole solve; the total is units(all operations), as
+        // one charge at the end would be.
+        std::uint64_t charged = 0;
+        const auto charge_linear_algebra = [&] {
+          if (!meter) return;
+          const std::uint64_t due = units(static_cast<double>(la.field_operations), rate.field_op);
+          if (due > charged) {
+            const std::uint64_t step = due - charged;
+            charged = due;
+            meter->spend(step);
+          }
+        };
         solutions.push_back(detail::solve_relations_mod(
             rows, columns, reference, q, derive_seed(options.seed, k), options.threads, la,
             [&](double fraction) {
+              charge_linear_algebra();
               if (options.progress) {
                 options.progress("linear algebra", (k + fraction) / t.parts_.size());
               }
             }));
-        if (meter) meter->spend(units(static_cast<double>(la.field_operations), rate.field_op));
+        charge_linear_algebra();
         auto& x = solutions.back();
         // Relations with a single unknown column give its log at once: this is how
         // most large primes (singletons, pruned before the linear algebra) get logs,

@@ -31,11 +31,24 @@ DlpObservation CliffwalkDlp::reset() {
   return {current_.x, 0};
 }
 
+std::optional<DlogPrecomputationCost> CliffwalkDlp::precomputation_cost() const {
+  if (!config_.precomputation) return std::nullopt;
+  return config_.precomputation->cost;
+}
+
 int CliffwalkDlp::label_of_state(const dlp::BigInt& x) {
   if (auto y = recorded_log(x)) return concept_.label_of_log(*y);
-  auto y = dlp::dlog_with_budget(concept_.group(), concept_.g(), x,
-                                 config_.max_group_operations_per_log);
-  if (!y) {
+  if (!config_.precomputation && needs_dlog_precomputation(concept_.group(), concept_.g())) {
+    config_.precomputation = std::make_shared<const DlogPrecomputation>(
+        cached_dlog_precomputation(concept_.group(), concept_.g(), {}));
+  }
+  dlp::DlogOptions options;
+  options.budget = config_.max_group_operations_per_log;
+  options.seed = solved_;  // any seed gives the same (checked) log; only the work differs
+  if (config_.precomputation) options.table = config_.precomputation->table.get();
+  const auto result = dlp::solve_dlog(concept_.group(), concept_.g(), x, options);
+  labelling_work_ += result.work;
+  if (!result.y) {
     throw std::runtime_error(
         fmt::format("Cliffwalk-DLP: log_g({}) needs more than {} group operations (p = "
                     "{}); use delta = 1, a smooth "
@@ -43,8 +56,8 @@ int CliffwalkDlp::label_of_state(const dlp::BigInt& x) {
                     dlp::to_string(x), config_.max_group_operations_per_log, dlp::to_string(p())));
   }
   ++solved_;
-  record(x, *y);
-  return concept_.label_of_log(*y);
+  record(x, *result.y);
+  return concept_.label_of_log(*result.y);
 }
 
 DlpStepResult CliffwalkDlp::step(int action) {

@@ -9,14 +9,18 @@
 ///
 /// Labels. Resets and slips draw states through the labelled-point sampler (log
 /// known, nothing solved). A deterministic move to i+1 needs f_s(i+1), hence
-/// log_g(i+1): the environment solves it with dlp::dlog_with_budget and caches
-/// every log it learns (the same record the simulation oracle reads). So:
+/// log_g(i+1): the environment solves it itself and caches every log it learns (the
+/// same record the simulation oracle reads). Where p − 1 has a large prime part (a
+/// safe prime), it solves through an index-calculus table for (p, g)
+/// (dlog_precomputation.hpp): given in the config (the experiment loads it from its
+/// on-disk cache), or built in memory at the first deterministic move; each further
+/// log is one descent. That cost is the environment's (precomputation_cost(),
+/// labelling_work()), never an agent's. So:
 ///  - δ = 1: exact and fast for p of any size (no move is deterministic);
-///  - p−1 smooth (dlp::random_smooth_prime): exact at any size, Pohlig–Hellman
-///    costs a few ms per new state at 256 bits;
-///  - safe primes: exact while √q group operations fit the budget (about 2^26
-///    per state by default, i.e. up to ~50-bit p in well under a second per
-///    state); beyond it step() throws std::runtime_error naming the state.
+///  - p−1 smooth (dlp::random_smooth_prime): exact at any size (Pohlig–Hellman);
+///  - safe primes up to 200 bits: exact (a 128-bit table takes ~30 s of CPU once,
+///    each further log ~10 ms); beyond, only while the per-log budget covers rho,
+///    else step() throws std::runtime_error naming the state.
 /// The cliff is deliberately not reordered in log space (x → x·g): consecutive
 /// labels would then be constant along the path and hand memory-based classical
 /// agents the answer.
@@ -28,6 +32,7 @@
 
 #include "pqrl/core/random.hpp"
 #include "pqrl/envs/dlp/concept_env.hpp"
+#include "pqrl/envs/dlp/dlog_precomputation.hpp"
 
 namespace pqrl::envs {
 
@@ -39,8 +44,13 @@ struct CliffwalkDlpConfig {
   double gamma = 0.9;
   /// Truncate episodes after this many steps (≥ 1), or never.
   std::optional<int> horizon;
-  /// Group operations allowed for one log_g(i+1) (dlp::dlog_with_budget).
+  /// Group operations allowed for one log_g(i+1) beyond the precomputation (a descent
+  /// with a table; rho or Pohlig–Hellman without).
   std::uint64_t max_group_operations_per_log = std::uint64_t{1} << 26;
+  /// The index-calculus precomputation for (p, g) (dlog_precomputation.hpp), or null:
+  /// then built in memory at the first deterministic move where
+  /// needs_dlog_precomputation holds.
+  std::shared_ptr<const DlogPrecomputation> precomputation;
 };
 
 /// The Cliffwalk-DLP environment.
@@ -69,6 +79,11 @@ class CliffwalkDlp final : public ConceptEnv {
   std::uint64_t slips() const { return slips_; }
   /// Number of logs solved for deterministic moves (cache misses).
   std::uint64_t solved_logs() const { return solved_; }
+  /// The environment's precomputation and its cost (nullopt while it has none).
+  std::optional<DlogPrecomputationCost> precomputation_cost() const;
+  /// Group operations the environment spent on the logs of its deterministic moves
+  /// (descents, or whole logs without a table), the precomputation not included.
+  std::uint64_t labelling_work() const { return labelling_work_; }
 
  private:
   int label_of_state(const dlp::BigInt& x);
@@ -80,6 +95,7 @@ class CliffwalkDlp final : public ConceptEnv {
   bool done_ = true;
   std::uint64_t slips_ = 0;
   std::uint64_t solved_ = 0;
+  std::uint64_t labelling_work_ = 0;
 };
 
 }  // namespace pqrl::envs

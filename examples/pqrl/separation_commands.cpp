@@ -209,8 +209,8 @@ void add_separation_commands(CLI::App& app) {
     auto progress = std::make_shared<Progress>(o->quiet);
     run.progress = [progress](std::size_t done, std::size_t total, const experiment::CellKey& key,
                               double s, bool r) { progress->update(done, total, key, s, r); };
-    const auto summary =
-        experiment::run_experiment(config, experiment::default_instance_factory(), run);
+    const auto summary = experiment::run_experiment(
+        config, experiment::default_instance_factory(experiment::default_cache_dir(o->out)), run);
     const auto& document = summary.document;
     // Said even with --quiet: a file the user may have put there was not used.
     for (const auto& note : summary.replaced)

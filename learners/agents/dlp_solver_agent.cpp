@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "pqrl/dlp/dlog.hpp"
+#include "pqrl/dlp/work.hpp"
 #include "pqrl/learners/agents/collect.hpp"
 
 namespace pqrl::learners::agents {
@@ -47,13 +51,66 @@ DlpSolverAgent::DlpSolverAgent(dlp::Group group, dlp::BigInt g, DlpSolverConfig 
   }
 }
 
+std::uint64_t polynomial_budget(double c, double k, long n) {
+  if (!(c > 0.0) || !(k >= 0.0) || n < 1) {
+    throw std::invalid_argument(
+        fmt::format("polynomial budget: C = {} must be > 0, k = {} >= 0, n = {} >= 1", c, k, n));
+  }
+  const double budget = std::floor(c * std::pow(static_cast<double>(n), k));
+  // 2^64 as a double; anything at or above it saturates.
+  if (!(budget < 18446744073709551616.0)) return std::numeric_limits<std::uint64_t>::max();
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(budget));
+}
+
 std::optional<dlp::BigInt> DlpSolverAgent::solve(const dlp::BigInt& x) {
   if (auto it = cache_.find(x); it != cache_.end()) return it->second;
+  if (uncharged_) {
+    dlp::DlogOptions options;
+    options.seed = config_.seed;
+    options.table = table_.get();
+    return dlp::solve_dlog(group_, g_, x, options).y;
+  }
+  const auto remaining = [&] { return spent_ >= budget() ? 0 : budget() - spent_; };
+  if (remaining() == 0) return std::nullopt;  // nothing left to try with: not cached
   ++attempted_;
-  auto y = dlp::dlog_with_budget(group_, g_, x, config_.max_group_operations, config_.seed);
-  if (y) ++solved_;
-  cache_.emplace(x, y);
-  return y;
+  if (!method_decided_) {
+    method_decided_ = true;
+    // dlp's automatic rule takes index calculus exactly where its estimate beats
+    // Pohlig–Hellman's with BSGS and rho parts.
+    dlp::DlogOptions automatic, generic;
+    generic.method = dlp::DlogMethod::pohlig_hellman;
+    wants_table_ = dlp::expected_dlog_work(group_, g_, automatic) <
+                   dlp::expected_dlog_work(group_, g_, generic);
+  }
+  if (wants_table_ && !table_) {
+    if (table_refused_) return std::nullopt;
+    const double expected = dlp::expected_dlog_work(group_, g_, {});
+    if (expected > 2.0 * static_cast<double>(remaining())) {
+      table_refused_ = true;  // cannot finish: refused at once, as `pqrl dlog` does
+      return std::nullopt;
+    }
+    dlp::IndexCalculusOptions options;
+    options.seed = config_.seed;
+    dlp::detail::WorkMeter meter(remaining());
+    try {
+      table_ = std::make_shared<const dlp::IndexCalculusTable>(
+          dlp::IndexCalculusTable::build(group_, g_, options, &meter));
+    } catch (const dlp::detail::BudgetExhausted&) {
+      table_refused_ = true;
+    }
+    spent_ += meter.used();
+    precomputation_work_ += meter.used();
+    if (!table_) return std::nullopt;
+  }
+  dlp::DlogOptions options;
+  options.seed = derive_seed(config_.seed, attempted_);
+  options.budget = remaining();
+  options.table = table_.get();
+  const auto result = dlp::solve_dlog(group_, g_, x, options);
+  spent_ += result.work;
+  if (result.y) ++solved_;
+  cache_.emplace(x, result.y);
+  return result.y;
 }
 
 void DlpSolverAgent::fit(const std::vector<LabelledState>& examples) {
@@ -61,7 +118,8 @@ void DlpSolverAgent::fit(const std::vector<LabelledState>& examples) {
   std::vector<int> labels;
   // At most train_size attempts: on a hard instance every attempt spends the full budget.
   for (std::size_t i = 0; i < examples.size() && i < config_.train_size; ++i) {
-    if (i == 8 && logs.empty()) break;  // eight budgets spent in vain: the DLP is out of reach
+    if (i == 8 && logs.empty()) break;  // eight logs failed: the DLP is out of reach
+    if (spent_ >= budget()) break;      // the budget is spent
     if (auto y = solve(examples[i].x)) {
       logs.push_back(*y);
       labels.push_back(examples[i].label);
@@ -119,6 +177,12 @@ int DlpSolverAgent::act(const envs::DlpObservation& observation, Rng& rng) {
 
 nlohmann::json DlpSolverAgent::describe() const {
   return {{"max_group_operations", config_.max_group_operations},
+          {"work_spent", spent_},
+          {"precomputation_work", precomputation_work_},
+          {"index_calculus", !wants_table_    ? "not needed"
+                             : table_         ? "built"
+                             : table_refused_ ? "beyond the budget"
+                                              : "not started"},
           {"train_size", config_.train_size},
           {"logs_attempted", attempted_},
           {"logs_solved", solved_},

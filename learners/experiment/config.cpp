@@ -73,6 +73,8 @@ void validate(const ExperimentConfig& c) {
   if (c.sl.horizon < 1) bad(fmt::format("sl.horizon {} < 1", c.sl.horizon));
   if (c.sl.eval_episodes < 1 || c.cliffwalk.eval_episodes < 1) bad("eval_episodes must be >= 1");
   if (c.cliffwalk.horizon < 1) bad("cliffwalk.horizon must be >= 1");
+  if (c.cliffwalk.max_bits < 8 || c.cliffwalk.max_bits > 4096)
+    bad(fmt::format("cliffwalk.max_bits {} outside [8, 4096]", c.cliffwalk.max_bits));
   if (c.deterministic.instances < 1) bad("deterministic.instances must be >= 1");
   if (c.deterministic.instances > max_instances) {
     bad(fmt::format("deterministic.instances {} above the limit {}", c.deterministic.instances,
@@ -100,6 +102,10 @@ void validate(const ExperimentConfig& c) {
   }
   if (c.quantum.noise != "none" && c.quantum.shots < 1) bad("quantum.shots must be >= 1");
   if (c.dlp_solver.train_size < 1) bad("dlp_solver.train_size must be >= 1");
+  if (!(c.dlp_solver.budget_c > 0.0 && c.dlp_solver.budget_c < 1e30))
+    bad(fmt::format("dlp_solver.budget_c {} outside (0, 1e30)", c.dlp_solver.budget_c));
+  if (!(c.dlp_solver.budget_k >= 0.0 && c.dlp_solver.budget_k <= 64.0))
+    bad(fmt::format("dlp_solver.budget_k {} outside [0, 64]", c.dlp_solver.budget_k));
   for (int h : c.dnn.hidden) {
     if (h < 1) bad(fmt::format("dnn.hidden width {} < 1", h));
   }
@@ -129,7 +135,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
         {"horizon", c.cliffwalk.horizon},
         {"train_steps", c.cliffwalk.train_steps},
         {"eval_episodes", c.cliffwalk.eval_episodes},
-        {"exact_max_p", c.cliffwalk.exact_max_p}}},
+        {"exact_max_p", c.cliffwalk.exact_max_p},
+        {"max_bits", c.cliffwalk.max_bits}}},
       {"deterministic",
        {{"chain", c.deterministic.chain}, {"instances", c.deterministic.instances}}},
       {"quantum",
@@ -143,7 +150,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
         {"votes", c.quantum.votes},
         {"max_train_size", c.quantum.max_train_size}}},
       {"dlp_solver",
-       {{"max_group_operations", c.dlp_solver.max_group_operations},
+       {{"budget_c", c.dlp_solver.budget_c},
+        {"budget_k", c.dlp_solver.budget_k},
         {"train_size", c.dlp_solver.train_size}}},
       {"dnn",
        {{"hidden", c.dnn.hidden},
@@ -190,6 +198,7 @@ ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view c
     f.read("train_steps", c.cliffwalk.train_steps);
     f.read("eval_episodes", c.cliffwalk.eval_episodes);
     f.read("exact_max_p", c.cliffwalk.exact_max_p);
+    f.read("max_bits", c.cliffwalk.max_bits);
   });
   section("deterministic", [&](JsonFields& f) {
     f.read("chain", c.deterministic.chain);
@@ -207,7 +216,8 @@ ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view c
     f.read("max_train_size", c.quantum.max_train_size);
   });
   section("dlp_solver", [&](JsonFields& f) {
-    f.read("max_group_operations", c.dlp_solver.max_group_operations);
+    f.read("budget_c", c.dlp_solver.budget_c);
+    f.read("budget_k", c.dlp_solver.budget_k);
     f.read("train_size", c.dlp_solver.train_size);
   });
   section("dnn", [&](JsonFields& f) {

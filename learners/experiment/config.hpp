@@ -51,6 +51,12 @@ struct CliffwalkSettings {
   std::uint64_t eval_episodes = 300;
   /// The exact value of Eq. (11) is computed for p below this (all p − 1 states visited).
   std::uint64_t exact_max_p = 1u << 17;
+  /// Cliffwalk cells run only for bits ≤ max_bits (in [8, 4096]): on a safe prime the
+  /// environment solves a log for every deterministic move (a 128-bit table takes
+  /// ~45 s of CPU, each further log ~20 ms, ~3,000 per quantum cell), which the
+  /// five-minute default cannot afford beyond 64 bits; the documented larger run
+  /// sets 128.
+  long max_bits = 64;
 };
 
 /// Deterministic-DLP settings (Lemma 6).
@@ -84,8 +90,11 @@ struct QuantumSettings {
 
 /// The DLP-solving classical agent.
 struct DlpSolverSettings {
-  /// Group operations allowed per discrete log (deterministic per state).
-  std::uint64_t max_group_operations = 1u << 18;
+  /// The agent's budget for a cell (learning and acting), budget(n) = C·n^k group
+  /// operations for n-bit p (agents::polynomial_budget): C > 0 and k ≥ 0. The
+  /// defaults put the crossover inside the default bit range (docs/separation.md).
+  double budget_c = 20000.0;
+  double budget_k = 2.0;
   /// Labelled states it solves to locate s.
   std::uint64_t train_size = 256;
 };
@@ -107,10 +116,11 @@ struct ExperimentConfig {
                                      "nearest-neighbour", "linear",     "dnn"};
   /// Independent seeds (instances) per (bits, env, agent).
   int seeds = 2;
-  /// Prime family per environment: "safe" (p = 2q+1, DLP hard) or "smooth" (p − 1
-  /// smooth, DLP easy; Cliffwalk needs it beyond small p, its moves need log(i+1)).
+  /// Prime family per environment: "safe" (p = 2q+1, DLP hard; Cliffwalk labels its
+  /// moves through its own index-calculus precomputation) or "smooth" (p − 1 smooth,
+  /// DLP easy).
   std::map<std::string, std::string> primes = {
-      {"sl", "safe"}, {"cliffwalk", "smooth"}, {"deterministic", "safe"}};
+      {"sl", "safe"}, {"cliffwalk", "safe"}, {"deterministic", "safe"}};
   SlSettings sl;
   CliffwalkSettings cliffwalk;
   DeterministicSettings deterministic;

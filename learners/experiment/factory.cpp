@@ -3,10 +3,15 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <future>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "pqrl/dlp/concept.hpp"
+#include "pqrl/dlp/dlog.hpp"
 #include "pqrl/dlp/group.hpp"
 #include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 #include "pqrl/envs/dlp/cliffwalk_value.hpp"
@@ -55,10 +60,46 @@ QuantumParameters quantum_parameters(const QuantumSettings& settings, const BigI
 
 namespace {
 
+// The environments' precomputations of one factory, one per instance (file name),
+// each built once even when several cells of the instance start at the same time.
+struct PrecomputationStore {
+  std::filesystem::path cache_dir;
+  std::mutex mutex;
+  std::map<std::string, std::shared_future<std::shared_ptr<const envs::DlogPrecomputation>>> tables;
+
+  std::shared_ptr<const envs::DlogPrecomputation> get(const dlp::Group& group, const BigInt& g) {
+    const std::string name = envs::dlog_precomputation_file_name(group, g);
+    std::promise<std::shared_ptr<const envs::DlogPrecomputation>> promise;
+    std::shared_future<std::shared_ptr<const envs::DlogPrecomputation>> future;
+    bool mine = false;
+    {
+      std::lock_guard lock(mutex);
+      auto it = tables.find(name);
+      if (it == tables.end()) {
+        future = promise.get_future().share();
+        tables.emplace(name, future);
+        mine = true;
+      } else {
+        future = it->second;
+      }
+    }
+    if (mine) {
+      try {
+        promise.set_value(std::make_shared<const envs::DlogPrecomputation>(
+            envs::cached_dlog_precomputation(group, g, cache_dir)));
+      } catch (...) {
+        promise.set_exception(std::current_exception());
+      }
+    }
+    return future.get();
+  }
+};
+
 class DefaultInstance final : public Instance {
  public:
-  DefaultInstance(const ExperimentConfig& config, const CellKey& key, std::uint64_t seed)
-      : config_(config), key_(key) {
+  DefaultInstance(const ExperimentConfig& config, const CellKey& key, std::uint64_t seed,
+                  std::shared_ptr<PrecomputationStore> store)
+      : config_(config), key_(key), store_(std::move(store)) {
     const std::string env_name(agents::env_kind_name(key.env));
     family_ = config.primes.at(env_name);
     // The registry's recipe (make_dlp draws the same instance from the same seed).
@@ -71,16 +112,27 @@ class DefaultInstance final : public Instance {
     chain_ = config.deterministic.chain != 0
                  ? config.deterministic.chain
                  : quantum_.train_size * static_cast<std::uint64_t>(config.quantum.votes);
-    // Expected group operations of the DLP solver for one log: Pohlig–Hellman pays
-    // about √q per prime q | p − 1 (rho/BSGS) plus exponentiations.
-    double work = 0.0;
-    for (const auto& pp : group_->factorization())
-      work += std::sqrt(NTL::conv<double>(pp.prime)) * pp.exponent;
-    work +=
-        2.0 * static_cast<double>(key.bits) * static_cast<double>(group_->factorization().size());
-    const double budget = static_cast<double>(config.dlp_solver.max_group_operations);
-    easy_ = work * 8.0 <= budget;
-    hard_ = work >= 8.0 * budget;
+    // The DLP-solving agent's budget, and whether the cell is far within it (easy:
+    // 8× the first log's expected work, dlp::expected_dlog_work with the index-calculus
+    // precomputation, for every state it must label — its training states and the
+    // states evaluation shows it, each at most once) or beyond it (hard: it cannot
+    // finish even the first log).
+    solver_budget_ =
+        agents::polynomial_budget(config.dlp_solver.budget_c, config.dlp_solver.budget_k, key.bits);
+    const double work = dlp::expected_dlog_work(*group_, g_);
+    const double budget = static_cast<double>(solver_budget_);
+    double logs = static_cast<double>(config.dlp_solver.train_size);
+    if (key.env == agents::EnvKind::sl) {
+      logs += static_cast<double>(config.sl.eval_episodes) * config.sl.horizon;
+    } else if (key.env == agents::EnvKind::cliffwalk) {
+      logs += static_cast<double>(config.cliffwalk.eval_episodes) *
+              static_cast<double>(config.cliffwalk.horizon);
+    } else {
+      logs = static_cast<double>(chain_) + 1.0;
+    }
+    logs = std::min(logs, NTL::conv<double>(group_->order()));
+    easy_ = 8.0 * work * logs <= budget;
+    hard_ = work >= budget;
   }
 
   json describe() const override {
@@ -92,6 +144,7 @@ class DefaultInstance final : public Instance {
               {"s", dlp::to_string(s_)},
               {"dlp_easy", easy_},
               {"dlp_hard", hard_}};
+    if (key_.agent == "dlp-solver") j["dlp_solver_budget"] = solver_budget_;
     if (key_.env == agents::EnvKind::deterministic) j["chain"] = chain_;
     if (key_.agent == "quantum") {
       j["quantum_parameters"] = {{"train_size", quantum_.train_size},
@@ -122,6 +175,8 @@ class DefaultInstance final : public Instance {
         envs::CliffwalkDlpConfig c;
         c.delta = config_.cliffwalk.delta;
         c.gamma = config_.cliffwalk.gamma;
+        if (c.delta < 1.0 && envs::needs_dlog_precomputation(*group_, g_))
+          c.precomputation = store_->get(*group_, g_);
         return std::make_unique<envs::CliffwalkDlp>(*group_, g_, s_, c);
       }
       case agents::EnvKind::deterministic: {
@@ -159,8 +214,7 @@ class DefaultInstance final : public Instance {
     if (name == "dlp-solver") {
       return std::make_unique<agents::DlpSolverAgent>(
           *group_, g_,
-          agents::DlpSolverConfig{config_.dlp_solver.max_group_operations,
-                                  config_.dlp_solver.train_size, seed});
+          agents::DlpSolverConfig{solver_budget_, config_.dlp_solver.train_size, seed});
     }
     if (name == "random") return std::make_unique<agents::RandomAgent>();
     if (name == "tabular") return std::make_unique<agents::TabularAgent>();
@@ -183,22 +237,32 @@ class DefaultInstance final : public Instance {
  private:
   const ExperimentConfig& config_;
   CellKey key_;
+  std::shared_ptr<PrecomputationStore> store_;
   std::string family_;
   std::optional<dlp::Group> group_;
   BigInt g_, s_;
   QuantumParameters quantum_;
   std::uint64_t chain_ = 0;
   bool easy_ = false, hard_ = false;
+  std::uint64_t solver_budget_ = 0;
   std::vector<int> labels_;
 };
 
 }  // namespace
 
-InstanceFactory default_instance_factory() {
-  return [](const ExperimentConfig& config, const CellKey& key,
-            std::uint64_t seed) -> std::unique_ptr<Instance> {
-    return std::make_unique<DefaultInstance>(config, key, seed);
+InstanceFactory default_instance_factory(std::filesystem::path cache_dir) {
+  auto store = std::make_shared<PrecomputationStore>();
+  store->cache_dir = std::move(cache_dir);
+  return [store](const ExperimentConfig& config, const CellKey& key,
+                 std::uint64_t seed) -> std::unique_ptr<Instance> {
+    return std::make_unique<DefaultInstance>(config, key, seed, store);
   };
+}
+
+std::filesystem::path default_cache_dir(const std::filesystem::path& out) {
+  const char* cache = std::getenv("PQRL_CACHE");
+  if (cache != nullptr && *cache != '\0') return cache;
+  return out / "cache";
 }
 
 }  // namespace pqrl::learners::experiment

@@ -6,6 +6,8 @@
 /// learners/agents/ configured from the ExperimentConfig. The quantum agent is the
 /// only one given a learners::svm::SimulationOracle, attached to its environment.
 
+#include <filesystem>
+
 #include "pqrl/learners/experiment/runner.hpp"
 
 namespace pqrl::learners::experiment {
@@ -25,7 +27,16 @@ struct QuantumParameters {
 };
 QuantumParameters quantum_parameters(const QuantumSettings& settings, const dlp::BigInt& order);
 
-/// The factory run_experiment uses by default.
-InstanceFactory default_instance_factory();
+/// The factory run_experiment uses by default. Environments that label states by
+/// their logs (Cliffwalk-DLP on a safe prime) get their index-calculus table from
+/// `cache_dir` (built and saved there once per instance, envs/dlp/dlog_precomputation.hpp;
+/// empty: built in memory), shared by every cell of the instance in this process
+/// (the factory and its copies hold one table per instance). The table and its cost
+/// are the environment's: no agent is given it.
+InstanceFactory default_instance_factory(std::filesystem::path cache_dir = {});
+
+/// The cache folder of a run into `out`: $PQRL_CACHE when set and not empty, else
+/// `out`/cache.
+std::filesystem::path default_cache_dir(const std::filesystem::path& out);
 
 }  // namespace pqrl::learners::experiment

@@ -14,7 +14,9 @@
 #include "pqrl/core/parallel.hpp"
 #include "pqrl/core/random.hpp"
 #include "pqrl/core/run_folder.hpp"
+#include "pqrl/envs/dlp/cliffwalk_dlp.hpp"
 #include "pqrl/envs/dlp/cliffwalk_value.hpp"
+#include "pqrl/learners/agents/dlp_solver_agent.hpp"
 #include "pqrl/learners/agents/evaluation.hpp"
 #include "pqrl/learners/experiment/tables.hpp"
 
@@ -27,6 +29,7 @@ std::vector<CellKey> grid(const ExperimentConfig& config) {
   std::vector<CellKey> cells;
   for (long bits : config.bits) {
     for (auto env : config.envs) {
+      if (env == agents::EnvKind::cliffwalk && bits > config.cliffwalk.max_bits) continue;
       for (const auto& agent : config.agents) {
         for (int s = 0; s < config.seeds; ++s) cells.push_back({bits, env, agent, s});
       }
@@ -69,7 +72,7 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
   const auto start = std::chrono::steady_clock::now();
   const CellSeeds seeds = cell_seeds(config, key);
   auto instance = factory(config, key, seeds.instance);
-  const double setup_seconds = seconds_since(start);
+  double setup_seconds = seconds_since(start);
   const double order = as_double(instance->order());
 
   agents::CheckInput check;
@@ -80,6 +83,7 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
   CellResult cell;
   CellOutcome& result = cell.result;
   json agent_info;
+  json environment_cost;
   double learn_seconds = 0.0;
   double eval_seconds = 0.0;
 
@@ -106,6 +110,11 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
     evaluation_config.max_steps =
         sl ? static_cast<std::uint64_t>(config.sl.horizon) : config.cliffwalk.horizon;
     const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng);
+    // The DLP solver's work over the whole cell (learning and acting) against its budget.
+    if (const auto* solver = dynamic_cast<const agents::DlpSolverAgent*>(agent.get())) {
+      agent_info["budget"] = solver->budget();
+      agent_info["work_spent_total"] = solver->work_spent();
+    }
     check.value = evaluation.value;
     check.accuracy = evaluation.accuracy;
     result.value = evaluation.value;
@@ -119,6 +128,8 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
       check.delta = config.cliffwalk.delta;
       if (order + 1.0 < static_cast<double>(config.cliffwalk.exact_max_p)) {
         auto labels = instance->small_labels();
+        if (auto* solver = dynamic_cast<agents::DlpSolverAgent*>(agent.get()))
+          solver->set_uncharged_queries(true);
         const auto probe = agent->probability_plus_one({dlp::BigInt(1), 0});
         if (labels && probe) {
           const auto correct =
@@ -132,6 +143,20 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
       }
     }
     eval_seconds = seconds_since(t0);
+    // What labelling the cliff cost the environment (its precomputation and the logs of
+    // its moves, in dlp's work unit): the environment's cost, reported beside the
+    // agent's, never charged to it. The build's wall time counts as setup.
+    if (const auto* cliff = dynamic_cast<const envs::CliffwalkDlp*>(env.get())) {
+      json cost = {{"logs_solved", cliff->solved_logs()},
+                   {"labelling_work", cliff->labelling_work()}};
+      if (const auto pre = cliff->precomputation_cost()) {
+        cost["precomputation"] = "index-calculus";
+        cost["precomputation_work"] = pre->work;
+        cost["precomputation_known_primes"] = pre->known_primes;
+        setup_seconds += pre->seconds;
+      }
+      environment_cost = std::move(cost);
+    }
   } else {
     // Lemma 6: each instance (T, x_k) is a new environment of the cell's group and
     // concept; the agent learns from the chain within the episode (budget 0 before).
@@ -154,6 +179,13 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
         exact_known = false;
       }
       if (i == 0) agent_info = agent->describe();
+      if (const auto* solver = dynamic_cast<const agents::DlpSolverAgent*>(agent.get())) {
+        // Each instance is a fresh agent with its own budget: the largest spend is reported.
+        const std::uint64_t spent = solver->work_spent();
+        agent_info["budget"] = solver->budget();
+        agent_info["work_spent_total"] =
+            std::max(spent, agent_info.value("work_spent_total", std::uint64_t{0}));
+      }
     }
     eval_seconds = seconds_since(t0);
     std::uint64_t wins = 0;
@@ -189,6 +221,7 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
   cell.master_seed = config.master_seed;
   cell.seeds = seeds;
   cell.instance = instance->describe();
+  if (!environment_cost.is_null()) cell.instance["environment_cost"] = environment_cost;
   cell.agent = agent_info;
   cell.agent_class = key.agent == "quantum" ? "quantum" : "classical";
   cell.settings_hash = settings_hash(config);

@@ -32,7 +32,8 @@
 
 namespace pqrl::learners::experiment {
 
-/// Every cell of the config's grid in canonical order (bits, env, agent, seed).
+/// Every cell of the config's grid in canonical order (bits, env, agent, seed); Cliffwalk
+/// only up to cliffwalk.max_bits.
 std::vector<CellKey> grid(const ExperimentConfig& config);
 
 /// The child seeds of one cell (see the file comment).

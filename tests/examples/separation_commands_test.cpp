@@ -210,7 +210,7 @@ TEST(SeparationCliInput, PrintConfigShowsTheEmbeddedDefault) {
   const json config = json::parse(r.out);
   EXPECT_EQ(config.at("bits"), (std::vector<long>{8, 16, 32, 64, 128}));
   EXPECT_EQ(config.at("agents").size(), 7u);
-  EXPECT_EQ(config.at("primes").at("cliffwalk"), "smooth");
+  EXPECT_EQ(config.at("primes").at("cliffwalk"), "safe");  // issue 11: hard instances everywhere
 }
 
 // Issue 15: a cell saved under another's name replaced that row; a cell claiming 4096
