@@ -88,9 +88,19 @@ class Progress {
     if (quiet_) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    // ETA of the whole run from the cells computed so far (reused cells cost nothing):
+    // their mean wall time per cell times the cells left. Cells differ by orders of
+    // magnitude (bits, environment), so it is a rough guide, said as such.
+    if (!reused) ++ran_;
+    const std::size_t left = total - done;
+    const std::string eta =
+        ran_ == 0 || left == 0
+            ? std::string()
+            : fmt::format(", ETA ~{:.0f} s",
+                          elapsed / static_cast<double>(ran_) * static_cast<double>(left));
     const std::string line =
-        fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed)", done, total, key.id(),
-                    reused ? "reused" : "done", seconds, elapsed);
+        fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed{})", done, total,
+                    key.id(), reused ? "reused" : "done", seconds, elapsed, eta);
     if (tty_) {
       std::cerr << '\r' << line << "\x1b[K" << (done == total ? "\n" : "") << std::flush;
     } else if (done == total || elapsed - last_ >= 5.0) {
@@ -103,6 +113,7 @@ class Progress {
   bool quiet_, tty_;
   std::chrono::steady_clock::time_point start_;
   double last_ = -1e9;
+  std::size_t ran_ = 0;
 };
 
 void print_outcome(const nlohmann::json& document, const std::filesystem::path& out, bool json,

@@ -36,8 +36,8 @@ MeanCi wilson_ci95(std::uint64_t successes, std::uint64_t trials) {
   return {phat, (high - low) / 2.0, low, high, trials};
 }
 
-Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config,
-                          Rng& rng) {
+Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config, Rng& rng,
+                          std::optional<std::uint64_t> episode_seed) {
   if (config.episodes == 0) throw std::invalid_argument("evaluate_agent: episodes = 0");
   const EnvKind kind = env.kind();
   const double gamma = env.gamma();
@@ -48,7 +48,9 @@ Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfi
   bool policy_stated = true;
   for (std::uint64_t episode = 0; episode < config.episodes; ++episode) {
     agent.begin_episode();
-    envs::DlpObservation observation = episode == 0 ? env.reset(rng()) : env.reset();
+    envs::DlpObservation observation = episode_seed ? env.reset(derive_seed(*episode_seed, episode))
+                                       : episode == 0 ? env.reset(rng())
+                                                      : env.reset();
     double ret = 0.0;
     double discount = 1.0;
     for (std::uint64_t t = 0; t < config.max_steps; ++t) {

@@ -65,8 +65,13 @@ struct Evaluation {
 /// Runs `config.episodes` episodes: begin_episode(), reset (the first with a seed
 /// drawn from `rng`, then continuing the environment's stream), act until the episode
 /// ends or max_steps. Throws std::invalid_argument when episodes == 0.
-Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config,
-                          Rng& rng);
+/// Common random numbers: with `episode_seed`, episode e starts with
+/// env.reset(derive_seed(*episode_seed, e)) instead, so every agent evaluated with the
+/// same seed meets the same start states (SL-DLP: every state; Cliffwalk-DLP: every
+/// episode's start and the environment's own draws from it; Deterministic-DLP: the same
+/// instance (T, x_k)), and `rng` drives the agent alone.
+Evaluation evaluate_agent(Agent& agent, envs::DlpEnv& env, const EvaluationConfig& config, Rng& rng,
+                          std::optional<std::uint64_t> episode_seed = std::nullopt);
 
 /// π(f*(x)|x) for every state x = 1 … p−1 of Z_p^* (p < 2^31): `label(x)` is the
 /// ground truth (the experimenter's, from the concept), `agent` must state

@@ -78,6 +78,7 @@ json to_json(const CellResult& cell) {
   }
   result["checks"] = checks;
   result["violated"] = r.violated;
+  if (!r.returns.empty()) result["returns"] = r.returns;
   return {
       {"key",
        {{"bits", cell.key.bits},
@@ -161,6 +162,15 @@ CellResult cell_result_from_json(const json& cell, const std::string& source) {
     check.violated = f.required<bool>("violated");
     f.finish();
     r.checks.push_back(std::move(check));
+  }
+  if (const json* returns = result.child("returns")) {
+    if (!returns->is_array())
+      pqrl::detail::json_wrong_type(source, "result.returns", "an array", *returns);
+    r.returns.reserve(returns->size());
+    for (std::size_t i = 0; i < returns->size(); ++i) {
+      r.returns.push_back(
+          read_json_value<double>((*returns)[i], source, fmt::format("result.returns[{}]", i)));
+    }
   }
   result.finish();
   c.settings_hash = top.required<std::string>("settings_hash");

@@ -57,6 +57,10 @@ struct CellOutcome {
   /// The bounds of the lemmas beside the measurements, and whether any is violated.
   std::vector<agents::BoundCheck> checks;
   bool violated = false;
+  /// The return of every evaluation episode (Deterministic-DLP: of every instance), in
+  /// order: episode e starts from the same state for every agent of the cell's (bits,
+  /// env, seed), so the table's differences between agents are paired.
+  std::vector<double> returns;
 };
 
 /// Wall-clock seconds of a cell: the only fields that differ between runs.

@@ -16,6 +16,21 @@ const std::vector<std::string>& known_agents() {
   return names;
 }
 
+int quantum_votes(const QuantumSettings& settings, std::string* source) {
+  if (settings.votes != 0) {
+    if (source != nullptr) *source = "config";
+    return settings.votes;
+  }
+  const int m = agents::boosting_votes(1.0 - settings.delta, settings.boost_delta);
+  if (source != nullptr) {
+    *source = fmt::format(
+        "formula: smallest odd M with P[Binomial(M, 1 - delta = {:.4g}) <= (M-1)/2] <= delta' = "
+        "{:.4g}",
+        1.0 - settings.delta, settings.boost_delta);
+  }
+  return m;
+}
+
 namespace {
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("config: " + what); }
@@ -95,8 +110,14 @@ void validate(const ExperimentConfig& c) {
   if (!(c.quantum.delta > 0.0 && c.quantum.delta < 1.0))
     bad(fmt::format("quantum.delta {} outside (0, 1)", c.quantum.delta));
   if (c.quantum.train_size < 1) bad("quantum.train_size must be >= 1");
-  if (c.quantum.votes < 1 || c.quantum.votes % 2 == 0)
-    bad(fmt::format("quantum.votes {} must be odd and >= 1", c.quantum.votes));
+  if (c.quantum.votes != 0 && (c.quantum.votes < 1 || c.quantum.votes % 2 == 0))
+    bad(fmt::format("quantum.votes {} must be odd and >= 1 (or 0: from the formula)",
+                    c.quantum.votes));
+  if (!(c.quantum.boost_delta > 0.0 && c.quantum.boost_delta < 1.0))
+    bad(fmt::format("quantum.boost_delta {} outside (0, 1)", c.quantum.boost_delta));
+  if (c.quantum.votes == 0 && !(c.quantum.delta < 0.5))
+    bad(fmt::format("quantum.delta {} must be < 1/2 for the vote formula (or set quantum.votes)",
+                    c.quantum.delta));
   if (c.quantum.noise != "none" && c.quantum.noise != "shots" && c.quantum.noise != "bounded") {
     bad(fmt::format("quantum.noise '{}' is not none, shots or bounded", c.quantum.noise));
   }
@@ -148,6 +169,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
         {"noise", c.quantum.noise},
         {"shots", c.quantum.shots},
         {"votes", c.quantum.votes},
+        {"boost_delta", c.quantum.boost_delta},
         {"max_train_size", c.quantum.max_train_size}}},
       {"dlp_solver",
        {{"budget_c", c.dlp_solver.budget_c},
@@ -213,6 +235,7 @@ ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view c
     f.read("noise", c.quantum.noise);
     f.read("shots", c.quantum.shots);
     f.read("votes", c.quantum.votes);
+    f.read("boost_delta", c.quantum.boost_delta);
     f.read("max_train_size", c.quantum.max_train_size);
   });
   section("dlp_solver", [&](JsonFields& f) {

@@ -16,6 +16,7 @@
 
 #include "pqrl/core/random.hpp"
 #include "pqrl/learners/agents/agent.hpp"
+#include "pqrl/learners/agents/boosting.hpp"
 
 namespace pqrl::learners::experiment {
 
@@ -72,18 +73,23 @@ struct QuantumSettings {
   /// "proposed": train size, k and R from the Theorem 2 calculator's proposal at
   /// (n, epsilon, delta); "manual": the fields below.
   std::string parameters = "proposed";
-  /// Accuracy target 1 − ε and failure probability δ of one classifier: Lemma 4's
-  /// "accuracy 0.99 with probability 2/3", boosted by the majority vote.
+  /// Accuracy target 1 − ε and failure probability δ of one classifier, as the
+  /// Theorem 2 calculator is asked for them (the lemmas' "0.99 with probability 2/3"
+  /// is δ = 1/3; δ = 0.05 costs 2× the training points and lets M = 3 reach δ′).
   double epsilon = 0.01;
-  double delta = 1.0 / 3.0;
+  double delta = 0.05;
+  /// δ′ of Appendix I.2: the majority vote of M classifiers must succeed with
+  /// probability 1 − δ′; 1/99 makes (1 − δ′)·0.99 = 0.98 (Lemma 6).
+  double boost_delta = agents::lemma6_boost_delta;
   /// Manual parameters: training-set size per classifier, t (k = n − t·log2 n), noise.
   std::uint64_t train_size = 512;
   double t = 2.0;
   std::string noise = "shots";
   std::uint64_t shots = 1000000;
-  /// Classifiers in the majority vote: SL and Cliffwalk boosting (O(log 1/δ)),
-  /// Deterministic-DLP's M segments.
-  int votes = 3;
+  /// Classifiers M in the majority vote (SL and Cliffwalk boosting, Deterministic-DLP's
+  /// M segments): 0 = from the formula, agents::boosting_votes(1 − delta, boost_delta)
+  /// (the smallest odd M whose binomial tail is ≤ δ′); an odd number overrides it.
+  int votes = 0;
   /// Cap on the training-set size the calculator may propose (keeps runs bounded).
   std::uint64_t max_train_size = 4096;
 };
@@ -128,6 +134,10 @@ struct ExperimentConfig {
   DlpSolverSettings dlp_solver;
   DnnSettings dnn;
 };
+
+/// The M of the majority vote this config uses: quantum.votes, or the formula when it
+/// is 0; `source` (may be null) receives "config" or "formula (…)".
+int quantum_votes(const QuantumSettings& settings, std::string* source = nullptr);
 
 /// Every agent name the experiment knows.
 const std::vector<std::string>& known_agents();

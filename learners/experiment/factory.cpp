@@ -109,9 +109,10 @@ class DefaultInstance final : public Instance {
     g_ = std::move(instance.g);
     s_ = std::move(instance.s);
     quantum_ = quantum_parameters(config.quantum, group_->order());
+    votes_ = quantum_votes(config.quantum, &votes_source_);
     chain_ = config.deterministic.chain != 0
                  ? config.deterministic.chain
-                 : quantum_.train_size * static_cast<std::uint64_t>(config.quantum.votes);
+                 : quantum_.train_size * static_cast<std::uint64_t>(votes_);
     // The DLP-solving agent's budget, and whether the cell is far within it (easy:
     // 8× the first log's expected work, dlp::expected_dlog_work with the index-calculus
     // precomputation, for every state it must label — its training states and the
@@ -151,6 +152,8 @@ class DefaultInstance final : public Instance {
                                  {"k", quantum_.k},
                                  {"shots", quantum_.shots},
                                  {"source", quantum_.source},
+                                 {"votes", votes_},
+                                 {"votes_source", votes_source_},
                                  {"Delta", svm::QsvmGeometry(group_->order(), quantum_.k).delta()}};
     }
     return j;
@@ -160,7 +163,7 @@ class DefaultInstance final : public Instance {
   bool dlp_hard() const override { return hard_; }
   bool dlp_easy() const override { return easy_; }
   std::uint64_t default_train_steps() const override {
-    return quantum_.train_size * static_cast<std::uint64_t>(config_.quantum.votes);
+    return quantum_.train_size * static_cast<std::uint64_t>(votes_);
   }
 
   std::unique_ptr<envs::DlpEnv> make_env(std::uint64_t) override {
@@ -204,7 +207,7 @@ class DefaultInstance final : public Instance {
       }
       agents::QuantumAgentConfig c;
       c.train_size = quantum_.train_size;
-      c.votes = config_.quantum.votes;
+      c.votes = votes_;
       c.k = quantum_.k;
       c.noise = {svm::parse_noise_kind(config_.quantum.noise), quantum_.shots};
       if (c.noise.kind == svm::NoiseKind::none) c.noise.shots = 0;
@@ -245,6 +248,8 @@ class DefaultInstance final : public Instance {
   std::uint64_t chain_ = 0;
   bool easy_ = false, hard_ = false;
   std::uint64_t solver_budget_ = 0;
+  int votes_ = 1;
+  std::string votes_source_;
   std::vector<int> labels_;
 };
 

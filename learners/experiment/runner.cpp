@@ -51,6 +51,10 @@ CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key) {
   return seeds;
 }
 
+std::uint64_t evaluation_states_seed(const CellSeeds& seeds) {
+  return derive_seed(seeds.instance, 2);
+}
+
 agents::AgentClass agent_class(const std::string& name) {
   if (name == "quantum") return agents::AgentClass::quantum;
   if (name == "dlp-solver") return agents::AgentClass::classical_dlp_solver;
@@ -109,7 +113,11 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
     evaluation_config.episodes = sl ? config.sl.eval_episodes : config.cliffwalk.eval_episodes;
     evaluation_config.max_steps =
         sl ? static_cast<std::uint64_t>(config.sl.horizon) : config.cliffwalk.horizon;
-    const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng);
+    // Paired evaluation: the episodes' start states come from the instance's seed, the
+    // same for every agent of this (bits, env, seed); the agent's own seed drives only
+    // its actions.
+    const auto evaluation = agents::evaluate_agent(*agent, *env, evaluation_config, eval_rng,
+                                                   evaluation_states_seed(seeds));
     // The DLP solver's work over the whole cell (learning and acting) against its budget.
     if (const auto* solver = dynamic_cast<const agents::DlpSolverAgent*>(agent.get())) {
       agent_info["budget"] = solver->budget();
@@ -119,6 +127,7 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
     check.accuracy = evaluation.accuracy;
     result.value = evaluation.value;
     result.accuracy = evaluation.accuracy;
+    result.returns = evaluation.returns;
     check.coverage = std::min(1.0, static_cast<double>(train_steps) / order);
     if (sl) {
       check.gamma = config.sl.gamma;
@@ -170,8 +179,10 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
       agents::BudgetedEnv budgeted(*env, 0);
       agent->learn(budgeted, 0, rng);
       // Walk the chain once: k training steps and the test step.
+      // The instance (T, x_k) comes from the instance's seed: every agent meets the same.
       agents::EvaluationConfig one{1, std::uint64_t{1} << 40};
-      const auto evaluation = agents::evaluate_agent(*agent, *env, one, rng);
+      const auto evaluation = agents::evaluate_agent(*agent, *env, one, rng,
+                                                     derive_seed(evaluation_states_seed(seeds), i));
       returns.push_back(evaluation.returns.front());
       if (evaluation.judged_correct_probability.size() == 1) {
         exact.push_back(evaluation.judged_correct_probability.front());
@@ -191,6 +202,7 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
     std::uint64_t wins = 0;
     for (double r : returns) wins += r == 1.0 ? 1 : 0;
     check.value = agents::wilson_ci95(wins, returns.size());
+    result.returns = returns;
     check.accuracy = check.value;
     check.gamma = 1.0;
     result.value = check.value;
@@ -221,6 +233,7 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
   cell.master_seed = config.master_seed;
   cell.seeds = seeds;
   cell.instance = instance->describe();
+  cell.instance["evaluation_seed"] = evaluation_states_seed(seeds);
   if (!environment_cost.is_null()) cell.instance["environment_cost"] = environment_cost;
   cell.agent = agent_info;
   cell.agent_class = key.agent == "quantum" ? "quantum" : "classical";

@@ -39,6 +39,11 @@ std::vector<CellKey> grid(const ExperimentConfig& config);
 /// The child seeds of one cell (see the file comment).
 CellSeeds cell_seeds(const ExperimentConfig& config, const CellKey& key);
 
+/// The seed of the evaluation's start states (agents::EvaluationConfig::episode_seed),
+/// derive(instance, 2): the same for every agent of a (bits, env, seed), so agents are
+/// compared on the same states (common random numbers; the table's paired differences).
+std::uint64_t evaluation_states_seed(const CellSeeds& seeds);
+
 /// One environment instance family of a cell: a group (p, g) and a concept s, fixed
 /// for the cell, from which environments are made (Deterministic-DLP: a fresh chain
 /// (T, x_k) per seed, same group and concept).

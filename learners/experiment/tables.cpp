@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "pqrl/core/atomic_file.hpp"
+#include "pqrl/learners/agents/evaluation.hpp"
 
 namespace pqrl::learners::experiment {
 
@@ -133,6 +135,60 @@ json summarize(const ExperimentConfig& config, const std::vector<json>& cells) {
   return rows;
 }
 
+json paired_differences(const ExperimentConfig& config, const std::vector<json>& cells) {
+  // (bits, env) in grid order → agent → seed index → returns.
+  std::map<std::pair<std::size_t, std::size_t>, std::map<std::string, std::map<int, const json*>>>
+      points;
+  std::map<std::pair<std::size_t, std::size_t>, const json*> first_of;
+  for (const auto& cell : cells) {
+    const auto [b, e, a, s] = grid_order(config, cell);
+    points[{b, e}][cell.at("key").at("agent").get<std::string>()][s] = &cell;
+    first_of.emplace(std::pair{b, e}, &cell);
+  }
+  json rows = json::array();
+  for (const auto& [pos, agents_here] : points) {
+    const auto quantum = agents_here.find("quantum");
+    if (quantum == agents_here.end()) continue;
+    std::string best;
+    double best_mean = -std::numeric_limits<double>::infinity();
+    for (const auto& [agent, by_seed] : agents_here) {
+      if (by_seed.begin()->second->at("agent_class") != "classical") continue;
+      double sum = 0.0;
+      for (const auto& [seed, cell] : by_seed)
+        sum += cell->at("result").at("value").at("mean").get<double>();
+      const double mean = sum / static_cast<double>(by_seed.size());
+      if (mean > best_mean) {
+        best_mean = mean;
+        best = agent;
+      }
+    }
+    if (best.empty()) continue;
+    std::vector<double> differences;
+    for (const auto& [seed, q] : quantum->second) {
+      const auto c = agents_here.at(best).find(seed);
+      if (c == agents_here.at(best).end()) continue;
+      const json& rq = q->at("result");
+      const json& rc = c->second->at("result");
+      if (!rq.contains("returns") || !rc.contains("returns")) continue;
+      const auto& a = rq.at("returns");
+      const auto& b = rc.at("returns");
+      for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        differences.push_back(a[i].get<double>() - b[i].get<double>());
+    }
+    if (differences.empty()) continue;
+    const auto ci = agents::mean_ci95(differences);
+    const json& key = first_of.at(pos)->at("key");
+    rows.push_back(
+        {{"bits", key.at("bits")},
+         {"env", key.at("env")},
+         {"best_classical", best},
+         {"difference",
+          {{"mean", ci.mean}, {"half_width", ci.half_width}, {"low", ci.low}, {"high", ci.high}}},
+         {"pairs", differences.size()}});
+  }
+  return rows;
+}
+
 json results_document(const ExperimentConfig& config, std::vector<json> cells) {
   std::sort(cells.begin(), cells.end(), [&](const json& a, const json& b) {
     return grid_order(config, a) < grid_order(config, b);
@@ -147,6 +203,7 @@ json results_document(const ExperimentConfig& config, std::vector<json> cells) {
   json document = {
       {"config", to_json(config)}, {"settings_hash", settings_hash(config)}, {"version", version}};
   document["summary"] = summarize(config, cells);
+  document["paired"] = paired_differences(config, cells);
   document["cells"] = std::move(cells);
   return document;
 }
@@ -173,10 +230,22 @@ std::string format_table(const json& document) {
     } else {
       title = "Deterministic-DLP (Lemma 6): value = P[test state labelled right]";
     }
-    out << fmt::format("{}; V_rand = {}, V_opt = {}; primes: {}\n", title,
-                       number(first.at("v_rand").get<double>()),
-                       number(first.at("v_opt").get<double>()),
-                       config.at("primes").at(env).get<std::string>());
+    const auto& quantum = config.at("quantum");
+    const int configured_votes = quantum.at("votes").get<int>();
+    const std::string votes =
+        configured_votes != 0
+            ? fmt::format("M = {} (config)", configured_votes)
+            : fmt::format("M = {} (formula, delta' = {:.4g})",
+                          agents::boosting_votes(1.0 - quantum.at("delta").get<double>(),
+                                                 quantum.at("boost_delta").get<double>()),
+                          quantum.at("boost_delta").get<double>());
+    const auto& solver = config.at("dlp_solver");
+    out << fmt::format(
+        "{}; V_rand = {}, V_opt = {}; primes: {}; quantum votes {}; dlp-solver budget "
+        "{:g}*n^{:g}\n",
+        title, number(first.at("v_rand").get<double>()), number(first.at("v_opt").get<double>()),
+        config.at("primes").at(env).get<std::string>(), votes, solver.at("budget_c").get<double>(),
+        solver.at("budget_k").get<double>());
     out << fmt::format("{:>5}  {:<18} {:>5}  {:>18}  {:>7}  {:>8}  {:>6}  {}\n", "bits", "agent",
                        "seeds", "V (95% CI)", "acc", "exact V", "P[V=1]",
                        "bounds (flag: ! = violated)");
@@ -207,6 +276,23 @@ std::string format_table(const json& document) {
               ? number(row->at("fraction_value_one").get<double>(), 3)
               : "-",
           bounds);
+    }
+    // Paired (common random numbers): quantum − best classical on the same episodes.
+    if (document.contains("paired")) {
+      bool header = false;
+      for (const auto& row : document.at("paired")) {
+        if (row.at("env") != env) continue;
+        if (!header) {
+          out << "  paired difference quantum - best classical (same instances and evaluation "
+                 "states; mean, 95% CI, pairs):\n";
+          header = true;
+        }
+        const auto& d = row.at("difference");
+        out << fmt::format("{:>5}  vs {:<18} {:+.4f} [{:+.4f}, {:+.4f}]  {}\n",
+                           row.at("bits").get<long>(), row.at("best_classical").get<std::string>(),
+                           d.at("mean").get<double>(), d.at("low").get<double>(),
+                           d.at("high").get<double>(), row.at("pairs").get<std::uint64_t>());
+      }
     }
     out << '\n';
   }

@@ -23,6 +23,14 @@ namespace pqrl::learners::experiment {
 /// {"config", "settings_hash", "version", "cells" (grid order), "summary"}.
 nlohmann::json results_document(const ExperimentConfig& config, std::vector<nlohmann::json> cells);
 
+/// Paired differences, one row per (bits, env) with a quantum agent and a classical
+/// one: quantum − best classical (the classical agent with the highest mean value
+/// there), over the evaluation episodes both met from the same start states (same
+/// seed index and episode; runner.hpp's evaluation_states_seed), pooled over seeds:
+/// the mean with its normal 95% interval, the agent's name and the number of pairs.
+nlohmann::json paired_differences(const ExperimentConfig& config,
+                                  const std::vector<nlohmann::json>& cells);
+
 /// One row per (bits, env, agent) with cells, in grid order.
 nlohmann::json summarize(const ExperimentConfig& config, const std::vector<nlohmann::json>& cells);
 
