@@ -50,7 +50,8 @@ TEST(BoostingVotes, FollowTheBinomialTailAtSeveralDeltaPrimes) {
   EXPECT_EQ(agents::boosting_votes(2.0 / 3.0, agents::lemma6_boost_delta), 47);
   EXPECT_EQ(agents::boosting_votes(0.95, agents::lemma6_boost_delta), 3);
   // M grows like log(1/δ′): each factor 10 in δ′ adds about the same number of votes.
-  const int m3 = agents::boosting_votes(2.0 / 3.0, 1e-3), m6 = agents::boosting_votes(2.0 / 3.0, 1e-6);
+  const int m3 = agents::boosting_votes(2.0 / 3.0, 1e-3),
+            m6 = agents::boosting_votes(2.0 / 3.0, 1e-6);
   const int m9 = agents::boosting_votes(2.0 / 3.0, 1e-9);
   EXPECT_NEAR(static_cast<double>(m9 - m6), static_cast<double>(m6 - m3), 0.25 * (m6 - m3));
 }

@@ -67,7 +67,8 @@ TEST(PairedEvaluation, EveryAgentGetsTheSameInstanceAndEvaluationStates) {
   const std::vector<std::string> classical = {"random", "tabular", "linear", "dlp-solver"};
   for (const EnvKind env : {EnvKind::sl, EnvKind::cliffwalk, EnvKind::deterministic}) {
     std::map<std::string, std::vector<BigInt>> states;
-    for (const auto& agent : classical) states[agent] = evaluation_states(config, {32, env, agent, 0});
+    for (const auto& agent : classical)
+      states[agent] = evaluation_states(config, {32, env, agent, 0});
     for (const auto& agent : classical) {
       ASSERT_EQ(states[agent].size(), 40u);
       EXPECT_EQ(states[agent], states["random"]) << agent << " in " << agents::env_kind_name(env);
@@ -107,7 +108,8 @@ TEST(PairedEvaluation, TheTableReportsQuantumMinusBestClassicalOnPairedEpisodes)
   // Recomputed here from the episodes' returns, pooled over the two seeds.
   std::vector<double> d;
   for (int s = 0; s < 2; ++s) {
-    for (std::size_t e = 0; e < 50; ++e) d.push_back(returns["quantum"][s][e] - returns[best][s][e]);
+    for (std::size_t e = 0; e < 50; ++e)
+      d.push_back(returns["quantum"][s][e] - returns[best][s][e]);
   }
   const auto ci = agents::mean_ci95(d);
   EXPECT_EQ(row.at("pairs").get<std::size_t>(), 100u);
