@@ -17,6 +17,21 @@ const std::vector<std::string>& known_agents() {
   return names;
 }
 
+int quantum_votes(const QuantumSettings& settings, std::string* source) {
+  if (settings.votes != 0) {
+    if (source != nullptr) *source = "config";
+    return settings.votes;
+  }
+  const int m = agents::boosting_votes(1.0 - settings.delta, settings.boost_delta);
+  if (source != nullptr) {
+    *source = fmt::format(
+        "formula: smallest odd M with P[Binomial(M, 1 - delta = {:.4g}) <= (M-1)/2] <= delta' = "
+        "{:.4g}",
+        1.0 - settings.delta, settings.boost_delta);
+  }
+  return m;
+}
+
 namespace {
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("config: " + what); }
@@ -74,6 +89,8 @@ void validate(const ExperimentConfig& c) {
   if (c.sl.horizon < 1) bad(fmt::format("sl.horizon {} < 1", c.sl.horizon));
   if (c.sl.eval_episodes < 1 || c.cliffwalk.eval_episodes < 1) bad("eval_episodes must be >= 1");
   if (c.cliffwalk.horizon < 1) bad("cliffwalk.horizon must be >= 1");
+  if (c.cliffwalk.max_bits < 8 || c.cliffwalk.max_bits > 4096)
+    bad(fmt::format("cliffwalk.max_bits {} outside [8, 4096]", c.cliffwalk.max_bits));
   if (c.deterministic.instances < 1) bad("deterministic.instances must be >= 1");
   if (c.deterministic.instances > max_instances) {
     bad(fmt::format("deterministic.instances {} above the limit {}", c.deterministic.instances,
@@ -94,13 +111,23 @@ void validate(const ExperimentConfig& c) {
   if (!(c.quantum.delta > 0.0 && c.quantum.delta < 1.0))
     bad(fmt::format("quantum.delta {} outside (0, 1)", c.quantum.delta));
   if (c.quantum.train_size < 1) bad("quantum.train_size must be >= 1");
-  if (c.quantum.votes < 1 || c.quantum.votes % 2 == 0)
-    bad(fmt::format("quantum.votes {} must be odd and >= 1", c.quantum.votes));
+  if (c.quantum.votes != 0 && (c.quantum.votes < 1 || c.quantum.votes % 2 == 0))
+    bad(fmt::format("quantum.votes {} must be odd and >= 1 (or 0: from the formula)",
+                    c.quantum.votes));
+  if (!(c.quantum.boost_delta > 0.0 && c.quantum.boost_delta < 1.0))
+    bad(fmt::format("quantum.boost_delta {} outside (0, 1)", c.quantum.boost_delta));
+  if (c.quantum.votes == 0 && !(c.quantum.delta < 0.5))
+    bad(fmt::format("quantum.delta {} must be < 1/2 for the vote formula (or set quantum.votes)",
+                    c.quantum.delta));
   if (c.quantum.noise != "none" && c.quantum.noise != "shots" && c.quantum.noise != "bounded") {
     bad(fmt::format("quantum.noise '{}' is not none, shots or bounded", c.quantum.noise));
   }
   if (c.quantum.noise != "none" && c.quantum.shots < 1) bad("quantum.shots must be >= 1");
   if (c.dlp_solver.train_size < 1) bad("dlp_solver.train_size must be >= 1");
+  if (!(c.dlp_solver.budget_c > 0.0 && c.dlp_solver.budget_c < 1e30))
+    bad(fmt::format("dlp_solver.budget_c {} outside (0, 1e30)", c.dlp_solver.budget_c));
+  if (!(c.dlp_solver.budget_k >= 0.0 && c.dlp_solver.budget_k <= 64.0))
+    bad(fmt::format("dlp_solver.budget_k {} outside [0, 64]", c.dlp_solver.budget_k));
   for (int h : c.dnn.hidden) {
     if (h < 1) bad(fmt::format("dnn.hidden width {} < 1", h));
   }
@@ -130,7 +157,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
         {"horizon", c.cliffwalk.horizon},
         {"train_steps", c.cliffwalk.train_steps},
         {"eval_episodes", c.cliffwalk.eval_episodes},
-        {"exact_max_p", c.cliffwalk.exact_max_p}}},
+        {"exact_max_p", c.cliffwalk.exact_max_p},
+        {"max_bits", c.cliffwalk.max_bits}}},
       {"deterministic",
        {{"chain", c.deterministic.chain}, {"instances", c.deterministic.instances}}},
       {"quantum",
@@ -142,9 +170,11 @@ nlohmann::json to_json(const ExperimentConfig& c) {
         {"noise", c.quantum.noise},
         {"shots", c.quantum.shots},
         {"votes", c.quantum.votes},
+        {"boost_delta", c.quantum.boost_delta},
         {"max_train_size", c.quantum.max_train_size}}},
       {"dlp_solver",
-       {{"max_group_operations", c.dlp_solver.max_group_operations},
+       {{"budget_c", c.dlp_solver.budget_c},
+        {"budget_k", c.dlp_solver.budget_k},
         {"train_size", c.dlp_solver.train_size}}},
       {"dnn",
        {{"hidden", c.dnn.hidden},
@@ -191,6 +221,7 @@ ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view c
     f.read("train_steps", c.cliffwalk.train_steps);
     f.read("eval_episodes", c.cliffwalk.eval_episodes);
     f.read("exact_max_p", c.cliffwalk.exact_max_p);
+    f.read("max_bits", c.cliffwalk.max_bits);
   });
   section("deterministic", [&](JsonFields& f) {
     f.read("chain", c.deterministic.chain);
@@ -205,10 +236,12 @@ ExperimentConfig config_from_json(const nlohmann::json& json, std::string_view c
     f.read("noise", c.quantum.noise);
     f.read("shots", c.quantum.shots);
     f.read("votes", c.quantum.votes);
+    f.read("boost_delta", c.quantum.boost_delta);
     f.read("max_train_size", c.quantum.max_train_size);
   });
   section("dlp_solver", [&](JsonFields& f) {
-    f.read("max_group_operations", c.dlp_solver.max_group_operations);
+    f.read("budget_c", c.dlp_solver.budget_c);
+    f.read("budget_k", c.dlp_solver.budget_k);
     f.read("train_size", c.dlp_solver.train_size);
   });
   section("dnn", [&](JsonFields& f) {
