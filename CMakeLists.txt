@@ -25,6 +25,16 @@ else()
 endif()
 option(PQRL_BUILD_PYTHON "Build the Python extension module pqrl._pqrl (python/)" ${pqrl_python_default})
 
+# MPI (Debian's libopenmpi-dev): ON by default when found. With it, `mpirun -np N pqrl
+# separation ...` farms the cells out over the ranks (core/task_farm.hpp); without it, or
+# without mpirun, pqrl runs in one process as before.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI QUIET COMPONENTS CXX)
+option(PQRL_MPI "Build with MPI: pqrl separation and sweep farm their tasks over MPI ranks" ${MPI_CXX_FOUND})
+if(PQRL_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   pari-gp
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
   python3-dev pybind11-dev python3-pytest python3-setuptools python3-wheel python3-venv python3-pip
 )

@@ -1,9 +1,11 @@
 // separation command group: the main job. `pqrl separation` runs (or resumes) the
 // grid of bits × env × agent × seed cells of the separation experiment and prints
 // the table; `pqrl separation merge DIR…` combines shard directories into the same
-// tables. Output files: DIR/results.json, results.csv, summary.csv, table.txt and one
-// cells/<id>.json per cell. The library locks DIR for the run and checks every cell file
-// against its name and the grid; this file prints the cells it computed again or left out.
+// tables; under `mpirun -np N` the cells are farmed out over the ranks (rank 0 writes
+// everything, see core/task_farm.hpp). Output files: DIR/results.json, results.csv, summary.csv,
+// table.txt and one cells/<id>.json per cell. The library locks DIR for the run and checks every
+// cell file against its name and the grid; this file prints the cells it computed again or left
+// out.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -17,6 +19,8 @@
 
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/core/parallel.hpp"
+#include "pqrl/core/task_farm.hpp"
+#include "pqrl/learners/experiment/cell_farm.hpp"
 #include "pqrl/learners/experiment/config.hpp"
 #include "pqrl/learners/experiment/factory.hpp"
 #include "pqrl/learners/experiment/runner.hpp"
@@ -105,6 +109,32 @@ class Progress {
   double last_ = -1e9;
 };
 
+// The load balance of a farmed run, one line per rank on stderr: the cells it computed
+// and the share of its threads' time they took.
+void print_load(const pqrl::FarmStats& stats) {
+  for (const auto& load : stats.ranks) {
+    std::cerr << fmt::format("separation: rank {}: {} cells, {} threads busy {:.0f}% of {:.1f} s\n",
+                             load.rank, load.tasks, load.slots,
+                             100.0 * pqrl::busy_fraction(load, stats.wall_seconds),
+                             stats.wall_seconds);
+  }
+}
+
+// The same per rank for --json (one entry per rank; empty in a run of one process).
+nlohmann::json load_json(const pqrl::FarmStats& stats, int ranks) {
+  nlohmann::json list = nlohmann::json::array();
+  if (ranks < 2) return list;
+  for (const auto& load : stats.ranks) {
+    list.push_back({{"rank", load.rank},
+                    {"threads", load.slots},
+                    {"cells", load.tasks},
+                    {"busy_seconds", load.busy_seconds},
+                    {"busy_fraction", pqrl::busy_fraction(load, stats.wall_seconds)},
+                    {"wall_seconds", stats.wall_seconds}});
+  }
+  return list;
+}
+
 void print_outcome(const nlohmann::json& document, const std::filesystem::path& out, bool json,
                    const nlohmann::json& extra) {
   if (json) {
@@ -190,6 +220,17 @@ void add_separation_commands(CLI::App& app) {
 
   sep->callback([o, merge] {
     if (merge->parsed()) return;
+    // Under mpirun every rank runs this; the workers only compute the cells rank 0 hands
+    // them (the farm's context carries the config), rank 0 does everything else.
+    const pqrl::ProcessGroup group;
+    const auto factory = experiment::default_instance_factory();
+    if (!group.is_root()) {
+      pqrl::serve_tasks(group, o->jobs, experiment::cell_farm_compute(factory));
+      return;
+    }
+    // Made before anything can fail, so that its destructor releases the workers.
+    std::optional<pqrl::TaskFarm> farm;
+    if (group.size() > 1) farm.emplace(group, o->jobs);
     const auto config = effective_config(*o);
     if (o->print_config) {
       std::cout << experiment::to_json(config).dump(2) << '\n';
@@ -209,8 +250,10 @@ void add_separation_commands(CLI::App& app) {
     auto progress = std::make_shared<Progress>(o->quiet);
     run.progress = [progress](std::size_t done, std::size_t total, const experiment::CellKey& key,
                               double s, bool r) { progress->update(done, total, key, s, r); };
-    const auto summary =
-        experiment::run_experiment(config, experiment::default_instance_factory(), run);
+    pqrl::FarmStats stats;
+    if (farm) run.execute = experiment::farm_executor(*farm, config, run.version, factory, &stats);
+    const auto summary = experiment::run_experiment(config, factory, run);
+    if (farm && !o->quiet) print_load(stats);
     const auto& document = summary.document;
     // Said even with --quiet: a file the user may have put there was not used.
     for (const auto& note : summary.replaced)
@@ -225,7 +268,8 @@ void add_separation_commands(CLI::App& app) {
                    {"ran", summary.ran},
                    {"reused", summary.reused},
                    {"complete", summary.complete},
-                   {"shard", fmt::format("{}/{}", run.shard_index, run.shard_count)}});
+                   {"shard", fmt::format("{}/{}", run.shard_index, run.shard_count)},
+                   {"ranks", load_json(stats, group.size())}});
   });
 }
 

@@ -197,6 +197,11 @@ CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
   return cell;
 }
 
+std::string cell_file_content(const ExperimentConfig& config, const CellKey& key,
+                              const InstanceFactory& factory, const std::string& version) {
+  return to_json(run_cell(config, key, factory, version)).dump(2) + "\n";
+}
+
 std::pair<int, int> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   auto fail = [&] {
@@ -333,15 +338,21 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
 
   const auto all = grid(config);
   std::vector<CellKey> mine;
+  std::vector<std::size_t> mine_indices;  // of mine[j] in the grid
   for (std::size_t i = 0; i < all.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
+    if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) ==
+        options.shard_index) {
       mine.push_back(all[i]);
+      mine_indices.push_back(i);
+    }
   }
   summary.cells_in_shard = mine.size();
 
   std::vector<CellKey> todo;
+  std::vector<std::size_t> todo_indices;  // of todo[j] in the grid
   std::size_t done = 0;
-  for (const auto& key : mine) {
+  for (std::size_t j = 0; j < mine.size(); ++j) {
+    const CellKey& key = mine[j];
     auto loaded = load_cell(cell_path(options.out, key), config, hash);
     if (!loaded.problem.empty()) summary.replaced.push_back(loaded.problem);
     if (loaded.cell) {
@@ -350,22 +361,45 @@ RunSummary run_experiment(const ExperimentConfig& config, const InstanceFactory&
       if (options.progress) options.progress(done, mine.size(), key, 0.0, true);
     } else {
       todo.push_back(key);
+      todo_indices.push_back(mine_indices[j]);
     }
   }
-  if (options.max_new_cells > 0 && todo.size() > options.max_new_cells)
+  if (options.max_new_cells > 0 && todo.size() > options.max_new_cells) {
     todo.resize(options.max_new_cells);
+    todo_indices.resize(options.max_new_cells);
+  }
 
-  std::mutex mutex;
-  parallel_for(todo.size(), options.jobs, [&](std::size_t i, int) {
-    const CellResult cell = run_cell(config, todo[i], factory, options.version);
-    pqrl::write_file_atomically(cell_path(options.out, todo[i]), to_json(cell).dump(2) + "\n");
-    std::lock_guard lock(mutex);
-    ++done;
-    ++summary.ran;
-    if (options.progress) {
-      options.progress(done, mine.size(), todo[i], cell.timing.total_seconds, false);
-    }
-  });
+  if (options.execute) {
+    // Cells computed elsewhere arrive as file contents: each is read back and checked to
+    // be the cell of its index under this config (as a resumed file is) before it is
+    // written, so a confused worker can never put a foreign cell into the folder.
+    options.execute(todo_indices, [&](std::size_t index, const std::string& file) {
+      if (index >= all.size())
+        throw std::runtime_error(fmt::format("separation: cell index {} beyond the grid", index));
+      const CellKey& key = all[index];
+      const std::string source = fmt::format("computed cell {}", key.id());
+      const CellResult cell = cell_result_from_json(
+          parse_json_text(file, source, JsonLimits{std::size_t{16} << 20, 32}), source);
+      check_belongs(cell, source, key.id(), config, hash);
+      pqrl::write_file_atomically(cell_path(options.out, key), file);
+      ++done;
+      ++summary.ran;
+      if (options.progress)
+        options.progress(done, mine.size(), key, cell.timing.total_seconds, false);
+    });
+  } else {
+    std::mutex mutex;
+    parallel_for(todo.size(), options.jobs, [&](std::size_t i, int) {
+      const CellResult cell = run_cell(config, todo[i], factory, options.version);
+      pqrl::write_file_atomically(cell_path(options.out, todo[i]), to_json(cell).dump(2) + "\n");
+      std::lock_guard lock(mutex);
+      ++done;
+      ++summary.ran;
+      if (options.progress) {
+        options.progress(done, mine.size(), todo[i], cell.timing.total_seconds, false);
+      }
+    });
+  }
 
   std::vector<json> cells;
   for (const auto& key : mine) {

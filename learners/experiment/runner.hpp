@@ -78,6 +78,21 @@ agents::AgentClass agent_class(const std::string& name);
 CellResult run_cell(const ExperimentConfig& config, const CellKey& key,
                     const InstanceFactory& factory, const std::string& version);
 
+/// Receives one finished cell: its index in grid(config) and its file's content
+/// (to_json(CellResult).dump(2) and a newline).
+using CellDeliver = std::function<void(std::size_t index, const std::string& file)>;
+
+/// Runs the cells of the given grid indices, somewhere, and hands each finished cell to
+/// the deliver function, one at a time, on the calling thread (see cell_farm.hpp for the
+/// one over MPI ranks).
+using CellExecutor =
+    std::function<void(const std::vector<std::size_t>& indices, const CellDeliver& deliver)>;
+
+/// The content of the cell file of grid(config)[index]: run_cell's result as JSON, what
+/// run_experiment writes, whichever process computed it.
+std::string cell_file_content(const ExperimentConfig& config, const CellKey& key,
+                              const InstanceFactory& factory, const std::string& version);
+
 /// Options of run_experiment.
 struct RunOptions {
   /// Output directory: cells/<id>.json, config.json, results.{json,csv}, summary.csv, table.txt.
@@ -93,6 +108,9 @@ struct RunOptions {
   std::string version;
   /// Called after every finished cell: (done, total, cell key, seconds, reused).
   std::function<void(std::size_t, std::size_t, const CellKey&, double, bool)> progress;
+  /// Where the cells run; empty: `jobs` threads of this process. Each delivered file is
+  /// checked to be the cell of its index under this config before it is written.
+  CellExecutor execute;
 };
 
 /// What run_experiment did.
