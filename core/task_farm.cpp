@@ -43,7 +43,12 @@ enum Tag : int { start = 1, hello, task, result, error, end, exit_farm };
 
 // The standard category of a failure, so a worker's exception is thrown on rank 0 as
 // the same kind (the command line maps kinds to exit codes).
-enum class ErrorKind : char { invalid_argument = 'a', domain = 'd', out_of_range = 'o', other = 'r' };
+enum class ErrorKind : char {
+  invalid_argument = 'a',
+  domain = 'd',
+  out_of_range = 'o',
+  other = 'r'
+};
 
 ErrorKind kind_of(const std::exception_ptr& failure) {
   try {
@@ -108,8 +113,8 @@ class LocalPool {
       for (int s = 0; s < slots; ++s) threads_.emplace_back([this] { work(); });
     } catch (const std::system_error& e) {
       shut_down();
-      throw std::runtime_error(fmt::format("cannot start {} worker threads ({} started): {}",
-                                           slots, threads_.size(), e.code().message()));
+      throw std::runtime_error(fmt::format("cannot start {} worker threads ({} started): {}", slots,
+                                           threads_.size(), e.code().message()));
     }
   }
   ~LocalPool() { shut_down(); }
@@ -218,9 +223,9 @@ void check_mpi(int code, const char* what) {
 void send(int dest, Tag tag, const std::string& bytes) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw std::runtime_error("task farm: a message above 2 GiB");
-  check_mpi(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag,
-                     MPI_COMM_WORLD),
-            "send");
+  check_mpi(
+      MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD),
+      "send");
 }
 // The next message from `source` (MPI_ANY_SOURCE for any), without waiting.
 std::optional<Message> try_receive(int source) {
@@ -230,7 +235,8 @@ std::optional<Message> try_receive(int source) {
   if (flag == 0) return std::nullopt;
   int count = 0;
   check_mpi(MPI_Get_count(&status, MPI_BYTE, &count), "count");
-  Message message{status.MPI_SOURCE, status.MPI_TAG, std::string(static_cast<std::size_t>(count), '\0')};
+  Message message{status.MPI_SOURCE, status.MPI_TAG,
+                  std::string(static_cast<std::size_t>(count), '\0')};
   check_mpi(MPI_Recv(message.bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG,
                      MPI_COMM_WORLD, MPI_STATUS_IGNORE),
             "receive");
@@ -383,7 +389,8 @@ FarmStats TaskFarm::run(const std::string& context, const std::vector<std::size_
         accept(done.index, done.result, 0, done.seconds);
       }
     }
-    while (auto message = try_receive(any_source)) {
+    // A group of one never joined MPI: nothing to receive.
+    while (auto message = workers > 0 ? try_receive(any_source) : std::nullopt) {
       active = true;
       const int w = message->source;
       auto& slots = free_slots[static_cast<std::size_t>(w)];
@@ -440,7 +447,8 @@ FarmStats TaskFarm::run(const std::string& context, const std::vector<std::size_
 
 void serve_tasks(const ProcessGroup& group, int jobs, const ComputeFactory& factory) {
   check_jobs(jobs);
-  if (group.is_root()) throw std::invalid_argument("task farm: rank 0 schedules, it does not serve");
+  if (group.is_root())
+    throw std::invalid_argument("task farm: rank 0 schedules, it does not serve");
   for (;;) {
     Message message = receive_waiting(0);
     if (message.tag == exit_farm) return;

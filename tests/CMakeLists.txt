@@ -81,3 +81,18 @@ if(NOT PQRL_SANITIZE)
     set_tests_properties(package.find_package_consumer.${mode} PROPERTIES LABELS package TIMEOUT 600)
   endforeach()
 endif()
+
+# The MPI runs of the command line (label mpi): `mpirun --oversubscribe -np 3 pqrl ...`
+# against the single-process run. Only with PQRL_MPI and an mpiexec.
+if(PQRL_BUILD_EXAMPLES AND PQRL_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(pqrl_mpi_tests mpi/mpi_separation_test.cpp)
+  target_link_libraries(pqrl_mpi_tests PRIVATE GTest::gtest GTest::gtest_main GTest::gmock
+                                               nlohmann_json::nlohmann_json)
+  pqrl_apply_build_flags(pqrl_mpi_tests)
+  target_include_directories(pqrl_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_compile_definitions(pqrl_mpi_tests PRIVATE
+    PQRL_CLI_PATH="$<TARGET_FILE:pqrl>"
+    PQRL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(pqrl_mpi_tests pqrl)
+  gtest_discover_tests(pqrl_mpi_tests PROPERTIES LABELS mpi TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,246 @@
+// `mpirun -np N pqrl separation`: the cells farmed out over MPI ranks give the files of
+// the single-process run, byte for byte except the wall-clock fields; a run stopped
+// part-way resumes in another MPI run; a rank killed mid-run aborts the job with every
+// cell delivered before it on disk, and the re-run completes the same results.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/examples/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using pqrl::testing::run_pqrl;
+using pqrl::testing::slurp;
+
+// 2 bit sizes × 3 environments × 4 agents × 2 seeds = 48 cells of very different costs.
+const char* small_config = R"({
+  "master_seed": 7,
+  "bits": [8, 10],
+  "agents": ["quantum", "dlp-solver", "random", "tabular"],
+  "seeds": 2,
+  "sl": {"eval_episodes": 200},
+  "cliffwalk": {"eval_episodes": 40},
+  "deterministic": {"instances": 4},
+  "quantum": {"max_train_size": 150}
+})";
+
+// JSON without the wall-clock fields (every object's "timing").
+void erase_timing(json& j) {
+  if (j.is_object()) {
+    j.erase("timing");
+    for (auto& [key, value] : j.items()) erase_timing(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) erase_timing(value);
+  }
+}
+
+// A CSV without its wall-clock columns (the header names ending in "_seconds").
+std::string csv_without_timing(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (keep.empty()) {
+      for (const auto& name : fields)
+        keep.push_back(name.size() < 8 || name.substr(name.size() - 8) != "_seconds");
+    }
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      if (i >= keep.size() || keep[i]) out += fields[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// Every file of a run folder (relative paths), the lock file aside.
+std::set<std::string> files_of(const fs::path& dir) {
+  std::set<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().filename() != ".pqrl.lock")
+      files.insert(fs::relative(entry.path(), dir).string());
+  }
+  return files;
+}
+
+// The same files, each the same bytes except the timing fields of JSON and CSV files.
+void expect_same_results(const fs::path& a, const fs::path& b) {
+  const auto files = files_of(a);
+  ASSERT_EQ(files, files_of(b));
+  EXPECT_GT(files.size(), 5u);
+  for (const auto& name : files) {
+    const std::string ta = slurp(a / name), tb = slurp(b / name);
+    const std::string ext = fs::path(name).extension().string();
+    if (ext == ".json") {
+      json ja = json::parse(ta), jb = json::parse(tb);
+      erase_timing(ja);
+      erase_timing(jb);
+      EXPECT_EQ(ja.dump(2), jb.dump(2)) << name;
+    } else if (ext == ".csv") {
+      EXPECT_EQ(csv_without_timing(ta), csv_without_timing(tb)) << name;
+    } else {
+      EXPECT_EQ(ta, tb) << name;
+    }
+  }
+}
+
+class MpiSeparation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // Test machines and containers often run as root, which mpirun refuses by default.
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    root_ = fs::temp_directory_path() /
+            ("pqrl_mpi_test_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    std::ofstream(root_ / "config.json") << small_config;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  std::string separation_args(const std::string& out, const std::string& extra) const {
+    return "separation --quiet --config " + (root_ / "config.json").string() + " --out " +
+           (root_ / out).string() + " " + extra;
+  }
+  // mpirun -np N pqrl separation …; returns {exit code, stdout}.
+  std::pair<int, std::string> mpirun(int ranks, const std::string& out, const std::string& extra) {
+    const auto stdout_file = root_ / (out + ".stdout");
+    const std::string command = std::string(PQRL_MPIEXEC) + " --oversubscribe -np " +
+                                std::to_string(ranks) + " " + PQRL_CLI_PATH + " " +
+                                separation_args(out, extra) + " >" + stdout_file.string() +
+                                " 2>" + (root_ / (out + ".stderr")).string() + " </dev/null";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(stdout_file)};
+  }
+  std::string stderr_of(const std::string& out) const {
+    return slurp(root_ / (out + ".stderr"));
+  }
+  void single(const std::string& out) {
+    const auto r = run_pqrl(separation_args(out, "--jobs 1"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  fs::path root_;
+};
+
+TEST_F(MpiSeparation, ThreeRanksWriteTheFilesOfTheSingleProcessRunExceptTiming) {
+  single("single");
+  const auto [code, out] = mpirun(3, "mpi", "--jobs 2 --json");
+  ASSERT_EQ(code, 0) << stderr_of("mpi");
+  expect_same_results(root_ / "single", root_ / "mpi");
+  // Every rank computed cells (dynamic scheduling hands them to any free thread), and
+  // the ranks' counts add up to the grid.
+  const json j = json::parse(out);
+  EXPECT_EQ(j.at("ran"), 48);
+  ASSERT_EQ(j.at("ranks").size(), 3u);
+  std::size_t cells = 0;
+  for (const auto& rank : j.at("ranks")) {
+    EXPECT_EQ(rank.at("threads"), 2);
+    EXPECT_GT(rank.at("cells").get<std::size_t>(), 0u) << rank.dump();
+    cells += rank.at("cells").get<std::size_t>();
+  }
+  EXPECT_EQ(cells, 48u);
+}
+
+TEST_F(MpiSeparation, AStoppedRunResumesInAnotherMpiRun) {
+  single("single");
+  const auto first = mpirun(3, "mpi", "--max-new-cells 10 --json");
+  ASSERT_EQ(first.first, 0) << stderr_of("mpi");
+  EXPECT_EQ(json::parse(first.second).at("ran"), 10);
+  EXPECT_EQ(json::parse(first.second).at("complete"), false);
+  const auto second = mpirun(2, "mpi", "--json");
+  ASSERT_EQ(second.first, 0) << stderr_of("mpi");
+  const json j = json::parse(second.second);
+  EXPECT_EQ(j.at("reused"), 10);
+  EXPECT_EQ(j.at("ran"), 38);
+  EXPECT_EQ(j.at("complete"), true);
+  expect_same_results(root_ / "single", root_ / "mpi");
+}
+
+// The pid of the child of `parent` that is MPI rank `rank` (its environment says so), or 0.
+pid_t rank_process(pid_t parent, int rank) {
+  const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = slurp(entry.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 2));
+    std::string state;
+    pid_t ppid = 0;
+    fields >> state >> ppid;
+    if (ppid != parent) continue;
+    std::string environment = slurp(entry.path() / "environ");
+    std::istringstream variables(environment);
+    for (std::string v; std::getline(variables, v, '\0');)
+      if (v == wanted) return static_cast<pid_t>(std::stoi(name));
+  }
+  return 0;
+}
+
+TEST_F(MpiSeparation, AKilledRankAbortsTheJobWithTheDeliveredCellsOnDiskAndTheRerunCompletes) {
+  single("single");
+  const auto out = root_ / "killed";
+  const std::string command = "exec " + std::string(PQRL_MPIEXEC) + " --oversubscribe -np 3 " +
+                              PQRL_CLI_PATH + " " + separation_args("killed", "") +
+                              " >/dev/null 2>&1 </dev/null";
+  const pid_t launcher = ::fork();
+  if (launcher == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill rank 1 once a few cells are written (the run takes seconds).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto cell_count = [&] {
+    std::error_code ec;
+    std::size_t n = 0;
+    for (fs::directory_iterator it(out / "cells", ec), end; !ec && it != end; it.increment(ec))
+      n += it->path().extension() == ".json" ? 1 : 0;
+    return n;
+  };
+  pid_t worker = 0;
+  while (std::chrono::steady_clock::now() < deadline && (cell_count() < 4 || worker == 0)) {
+    if (worker == 0) worker = rank_process(launcher, 1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_NE(worker, 0) << "rank 1 not found";
+  const std::size_t before = cell_count();
+  ASSERT_GE(before, 4u);
+  ASSERT_LT(before, 48u) << "the run finished before rank 1 could be killed";
+  ::kill(worker, SIGKILL);
+  int status = 0;
+  ::waitpid(launcher, &status, 0);
+  // Open MPI aborts the whole job when a rank dies: mpirun exits non-zero.
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const std::size_t on_disk = cell_count();
+  EXPECT_GE(on_disk, before);
+  EXPECT_LT(on_disk, 48u);
+  // The re-run reuses every cell on disk (each a finished cell: none is computed again)
+  // and computes the rest.
+  const auto rerun = mpirun(3, "killed", "--json");
+  ASSERT_EQ(rerun.first, 0) << stderr_of("killed");
+  const json j = json::parse(rerun.second);
+  EXPECT_EQ(j.at("reused").get<std::size_t>(), on_disk);
+  EXPECT_EQ(j.at("ran").get<std::size_t>(), 48u - on_disk);
+  EXPECT_EQ(stderr_of("killed").find("computed again"), std::string::npos) << stderr_of("killed");
+  expect_same_results(root_ / "single", out);
+}
+
+}  // namespace
