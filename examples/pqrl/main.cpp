@@ -9,6 +9,7 @@
 #include <string>
 
 #include "examples/pqrl/cli.hpp"
+#include "examples/pqrl/stop_signals.hpp"
 
 namespace {
 
@@ -79,6 +80,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const pqrl::cli::Interrupted& e) {
+    print_error(e.what());
+    return 128 + e.signal();
   } catch (const pqrl::cli::RunFailed& e) {
     print_error(e.what());
     return 3;

@@ -7,6 +7,8 @@
 // checkpoint, so `--resume DIR` rebuilds exactly the same run. One run per folder: the
 // folder is locked for the whole run (core/run_folder.hpp), a folder holding a run is
 // refused unless --resume or --force, and its run.json and checkpoint must agree.
+// `--resume DIR --episodes N` extends a run (learners/rl/run_extension.hpp); SIGINT or
+// SIGTERM writes a final checkpoint after the batch under way and exits 130 / 143.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "examples/pqrl/cli.hpp"
+#include "examples/pqrl/stop_signals.hpp"
 #include "pqrl/core/atomic_file.hpp"
 #include "pqrl/core/parallel.hpp"
 #include "pqrl/core/run_folder.hpp"
@@ -27,6 +30,7 @@
 #include "pqrl/learners/policies/pqc_model.hpp"
 #include "pqrl/learners/policies/presets.hpp"
 #include "pqrl/learners/rl/reinforce.hpp"
+#include "pqrl/learners/rl/run_extension.hpp"
 #include "pqrl/learners/rl/run_spec.hpp"
 
 namespace pqrl::cli {
@@ -169,6 +173,21 @@ pqrl::FolderLock claim_run_folder(const fs::path& out, bool force) {
   return lock;
 }
 
+// `--resume DIR --episodes N`: the run in DIR extended to N episodes (the library refuses
+// an extension that would not equal a run of N from the start), its checkpoint and
+// run.json rewritten as that run's before training goes on.
+void extend_run_folder(const fs::path& out, rl::RunSpec& spec, nlohmann::json& checkpoint,
+                       long episodes) {
+  const bool has_beta = rl::make_policy(spec, *rl::make_env(spec))->has_beta();
+  auto extended = rl::extend_run(spec, checkpoint, episodes, has_beta);
+  if (extended.spec.trainer.episodes == spec.trainer.episodes) return;
+  spec = std::move(extended.spec);
+  checkpoint = std::move(extended.checkpoint);
+  if (checkpoint.is_object())
+    pqrl::write_file_atomically(out / "checkpoint.json", checkpoint.dump());
+  pqrl::write_file_atomically(out / "run.json", rl::to_json(spec).dump(2) + "\n");
+}
+
 void run_train(TrainArgs& a, const CLI::App& cmd) {
   rl::RunSpec spec;
   nlohmann::json checkpoint;
@@ -179,9 +198,11 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
     for (const auto* option : cmd.get_options()) {
       const std::string name = option->get_name();
       if (option->count() > 0 && name != "--resume" && name != "--threads" && name != "--json" &&
-          name != "--quiet") {
-        throw UsageError(
-            fmt::format("train: --resume takes every setting from the checkpoint; drop {}", name));
+          name != "--quiet" && name != "--episodes") {
+        throw UsageError(fmt::format(
+            "train: --resume takes every setting from the checkpoint (--episodes N extends "
+            "the run); drop {}",
+            name));
       }
     }
     out = a.resume;
@@ -191,6 +212,7 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
     lock.emplace(out);
     pqrl::remove_stale_temporaries(*lock);
     spec = read_run_folder(out, checkpoint);
+    if (cmd.count("--episodes") > 0) extend_run_folder(out, spec, checkpoint, a.request.episodes);
   } else {
     if (a.request.env.empty() || a.model.empty())
       throw UsageError("train: --env and --model are required (or --resume DIR)");
@@ -232,7 +254,20 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
   const long start_episodes = trainer.episodes_done();
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0 - std::chrono::seconds(10);
+  // SIGINT/SIGTERM: the batch under way finishes, a final checkpoint is written, and
+  // the command exits 128 + signal; --resume continues exactly where it stopped.
+  const StopSignals stop;
   options.on_batch = [&](const rl::BatchReport& report) {
+    if (const int signal = stop.received(); signal != 0 && !trainer.finished()) {
+      pqrl::write_file_atomically(options.checkpoint_file,
+                                  trainer.checkpoint_json(options.run_description).dump());
+      pqrl::write_file_atomically(options.curve_file, rl::curve_csv(trainer.curve()));
+      throw Interrupted(signal, fmt::format("train: stopped by {} after {} of {} episodes; the "
+                                            "checkpoint in {} holds them; continue with "
+                                            "pqrl train --resume {}",
+                                            signal_name(signal), trainer.episodes_done(),
+                                            spec.trainer.episodes, out.string(), out.string()));
+    }
     const auto now = std::chrono::steady_clock::now();
     if (!a.quiet && (now - last_print >= std::chrono::seconds(1) || trainer.finished())) {
       last_print = now;

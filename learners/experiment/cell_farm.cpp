@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -44,10 +45,19 @@ CellExecutor farm_executor(TaskFarm& farm, const ExperimentConfig& config,
                            FarmStats* stats) {
   const std::string context = cell_farm_context(config, version);
   const ComputeFactory compute = cell_farm_compute(factory);
-  return [&farm, context, compute, stats](const std::vector<std::size_t>& indices,
-                                          const CellDeliver& deliver) {
+  const auto cells = grid(config);
+  return [&farm, context, compute, stats, cells](const std::vector<std::size_t>& indices,
+                                                 const CellDeliver& deliver) {
+    // Largest bit sizes first: a cell's cost grows steeply with its bits (the 128-bit
+    // cells of the default grid take most of its time), and handing the big ones out
+    // first lets the small ones fill the gaps instead of one big cell ending the run
+    // alone (docs/cluster.md measures both orders). Results do not depend on the order.
+    std::vector<std::size_t> order = indices;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return cells.at(a).bits > cells.at(b).bits;
+    });
     FarmStats measured = farm.run(
-        context, indices, compute,
+        context, order, compute,
         [&](std::size_t index, const std::string& file, int, double) { deliver(index, file); });
     if (stats != nullptr) *stats = std::move(measured);
   };

@@ -22,7 +22,8 @@ std::string cell_farm_context(const ExperimentConfig& config, const std::string&
 /// not one cell_farm_context wrote, and for an index beyond the grid.
 ComputeFactory cell_farm_compute(const InstanceFactory& factory);
 
-/// A RunOptions::execute that runs the cells on `farm` (every rank's threads); after
+/// A RunOptions::execute that runs the cells on `farm` (every rank's threads), handing
+/// out the largest bit sizes first (then in grid order); after
 /// each run, `*stats` (when not null) holds the farm's measurements. `farm` must outlive
 /// the executor.
 CellExecutor farm_executor(TaskFarm& farm, const ExperimentConfig& config,

@@ -83,9 +83,8 @@ TEST(TaskFarm, TheLowestFailingTaskIsThrownAfterTheTasksUnderWayFinish) {
   std::vector<std::size_t> delivered;
   EXPECT_THAT(
       [&] {
-        farm.run("", tasks, failing, [&](std::size_t i, const std::string&, int, double) {
-          delivered.push_back(i);
-        });
+        farm.run("", tasks, failing,
+                 [&](std::size_t i, const std::string&, int, double) { delivered.push_back(i); });
       },
       ThrowsMessage<std::domain_error>(HasSubstr("task 3 failed")));
   // Tasks 0-2 were handed out before 3 and finished (the tasks under way are delivered);

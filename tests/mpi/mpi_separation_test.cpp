@@ -3,10 +3,10 @@
 // part-way resumes in another MPI run; a rank killed mid-run aborts the job with every
 // cell delivered before it on disk, and the re-run completes the same results.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdlib>
@@ -124,14 +124,12 @@ class MpiSeparation : public ::testing::Test {
     const auto stdout_file = root_ / (out + ".stdout");
     const std::string command = std::string(PQRL_MPIEXEC) + " --oversubscribe -np " +
                                 std::to_string(ranks) + " " + PQRL_CLI_PATH + " " +
-                                separation_args(out, extra) + " >" + stdout_file.string() +
-                                " 2>" + (root_ / (out + ".stderr")).string() + " </dev/null";
+                                separation_args(out, extra) + " >" + stdout_file.string() + " 2>" +
+                                (root_ / (out + ".stderr")).string() + " </dev/null";
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(stdout_file)};
   }
-  std::string stderr_of(const std::string& out) const {
-    return slurp(root_ / (out + ".stderr"));
-  }
+  std::string stderr_of(const std::string& out) const { return slurp(root_ / (out + ".stderr")); }
   void single(const std::string& out) {
     const auto r = run_pqrl(separation_args(out, "--jobs 1"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
