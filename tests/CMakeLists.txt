@@ -85,7 +85,8 @@ endif()
 # The MPI runs of the command line (label mpi): `mpirun --oversubscribe -np 3 pqrl ...`
 # against the single-process run. Only with PQRL_MPI and an mpiexec.
 if(PQRL_BUILD_EXAMPLES AND PQRL_MPI AND MPIEXEC_EXECUTABLE)
-  add_executable(pqrl_mpi_tests mpi/mpi_separation_test.cpp)
+  file(GLOB pqrl_mpi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*_test.cpp)
+  add_executable(pqrl_mpi_tests ${pqrl_mpi_test_sources})
   target_link_libraries(pqrl_mpi_tests PRIVATE GTest::gtest GTest::gtest_main GTest::gmock
                                                nlohmann_json::nlohmann_json)
   pqrl_apply_build_flags(pqrl_mpi_tests)

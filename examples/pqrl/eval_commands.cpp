@@ -56,9 +56,8 @@ void run_eval(const EvalArgs& a) {
   // The agent as it ended: its parameters and the β of its last episode.
   auto policy = trainer.policy().clone();
   if (policy->has_beta() && !trainer.curve().empty()) policy->set_beta(trainer.curve().back().beta);
-  const auto result =
-      rl::evaluate_policy(*env, *policy, spec.trainer.observation_scale, a.episodes, a.seed,
-                          spec.trainer.max_episode_steps);
+  const auto result = rl::evaluate_policy(*env, *policy, spec.trainer.observation_scale, a.episodes,
+                                          a.seed, spec.trainer.max_episode_steps);
   if (a.json) {
     print_json({{"run", dir.string()},
                 {"env", spec.env.id},

@@ -19,11 +19,13 @@
 #include <vector>
 
 #include "tests/examples/cli_runner.hpp"
+#include "tests/mpi/result_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using pqrl::testing::expect_same_results;
 using pqrl::testing::run_pqrl;
 using pqrl::testing::slurp;
 
@@ -38,67 +40,6 @@ const char* small_config = R"({
   "deterministic": {"instances": 4},
   "quantum": {"max_train_size": 150}
 })";
-
-// JSON without the wall-clock fields (every object's "timing").
-void erase_timing(json& j) {
-  if (j.is_object()) {
-    j.erase("timing");
-    for (auto& [key, value] : j.items()) erase_timing(value);
-  } else if (j.is_array()) {
-    for (auto& value : j) erase_timing(value);
-  }
-}
-
-// A CSV without its wall-clock columns (the header names ending in "_seconds").
-std::string csv_without_timing(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, out;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::stringstream row(line);
-    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
-    if (keep.empty()) {
-      for (const auto& name : fields)
-        keep.push_back(name.size() < 8 || name.substr(name.size() - 8) != "_seconds");
-    }
-    for (std::size_t i = 0; i < fields.size(); ++i)
-      if (i >= keep.size() || keep[i]) out += fields[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
-
-// Every file of a run folder (relative paths), the lock file aside.
-std::set<std::string> files_of(const fs::path& dir) {
-  std::set<std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file() && entry.path().filename() != ".pqrl.lock")
-      files.insert(fs::relative(entry.path(), dir).string());
-  }
-  return files;
-}
-
-// The same files, each the same bytes except the timing fields of JSON and CSV files.
-void expect_same_results(const fs::path& a, const fs::path& b) {
-  const auto files = files_of(a);
-  ASSERT_EQ(files, files_of(b));
-  EXPECT_GT(files.size(), 5u);
-  for (const auto& name : files) {
-    const std::string ta = slurp(a / name), tb = slurp(b / name);
-    const std::string ext = fs::path(name).extension().string();
-    if (ext == ".json") {
-      json ja = json::parse(ta), jb = json::parse(tb);
-      erase_timing(ja);
-      erase_timing(jb);
-      EXPECT_EQ(ja.dump(2), jb.dump(2)) << name;
-    } else if (ext == ".csv") {
-      EXPECT_EQ(csv_without_timing(ta), csv_without_timing(tb)) << name;
-    } else {
-      EXPECT_EQ(ta, tb) << name;
-    }
-  }
-}
 
 class MpiSeparation : public ::testing::Test {
  protected:
