@@ -82,9 +82,8 @@ void dry_run(const rl::SweepConfig& config, const SweepArgs& a) {
     if (!a.json) std::cout << fmt::format("{}  ~{:.2f} s\n", run.id, cost);
   }
   if (a.json) {
-    print_json({{"runs", list},
-                {"estimated_cpu_seconds", total},
-                {"largest_run_seconds", largest}});
+    print_json(
+        {{"runs", list}, {"estimated_cpu_seconds", total}, {"largest_run_seconds", largest}});
   } else {
     std::cout << fmt::format(
         "{} runs, estimated {:.1f} CPU s in all, the largest {:.2f} s: about {:.1f} s wall on "
@@ -98,7 +97,9 @@ void dry_run(const rl::SweepConfig& config, const SweepArgs& a) {
 class SweepProgress {
  public:
   SweepProgress(bool quiet, int slots)
-      : quiet_(quiet), tty_(::isatty(2) != 0), slots_(slots),
+      : quiet_(quiet),
+        tty_(::isatty(2) != 0),
+        slots_(slots),
         start_(std::chrono::steady_clock::now()) {}
   void update(std::size_t done, std::size_t total, const std::string& id, double seconds,
               bool reused) {
@@ -111,13 +112,13 @@ class SweepProgress {
     }
     std::string eta;
     if (ran_ > 0 && done < total) {
-      eta = fmt::format(", ETA {:.0f} s",
-                        busy_ / static_cast<double>(ran_) * static_cast<double>(total - done) /
-                            static_cast<double>(slots_));
+      eta = fmt::format(", ETA {:.0f} s", busy_ / static_cast<double>(ran_) *
+                                              static_cast<double>(total - done) /
+                                              static_cast<double>(slots_));
     }
-    const std::string line = fmt::format("sweep: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed{})",
-                                         done, total, id, reused ? "reused" : "done", seconds,
-                                         elapsed, eta);
+    const std::string line =
+        fmt::format("sweep: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed{})", done, total, id,
+                    reused ? "reused" : "done", seconds, elapsed, eta);
     if (tty_) {
       std::cerr << '\r' << line << "\x1b[K" << (done == total ? "\n" : "") << std::flush;
     } else if (done == total || elapsed - last_ >= 5.0) {
@@ -140,8 +141,7 @@ void add_sweep_command(CLI::App& app) {
       "sweep",
       "Train every run of a sweep config (envs x models x depths x overrides x seeds) into one "
       "folder with a summary table; under mpirun the runs are farmed out over the ranks");
-  cmd->add_option("CONFIG", a->config, "sweep config JSON (see learners/rl/sweep.hpp)")
-      ->required();
+  cmd->add_option("CONFIG", a->config, "sweep config JSON (see learners/rl/sweep.hpp)")->required();
   cmd->add_option("--out", a->out,
                   "output folder, locked for the run; finished runs of the same settings found "
                   "there are reused")
@@ -186,10 +186,9 @@ void add_sweep_command(CLI::App& app) {
     const auto summary = rl::run_sweep(config, options);
     if (farm && !a->quiet) {
       for (const auto& load : stats.ranks) {
-        std::cerr << fmt::format("sweep: rank {}: {} runs, {} threads busy {:.0f}% of {:.1f} s\n",
-                                 load.rank, load.tasks, load.slots,
-                                 100.0 * pqrl::busy_fraction(load, stats.wall_seconds),
-                                 stats.wall_seconds);
+        std::cerr << fmt::format(
+            "sweep: rank {}: {} runs, {} threads busy {:.0f}% of {:.1f} s\n", load.rank, load.tasks,
+            load.slots, 100.0 * pqrl::busy_fraction(load, stats.wall_seconds), stats.wall_seconds);
       }
     }
     if (!summary.complete && !a->quiet) {

@@ -88,10 +88,10 @@ SweepConfig sweep_config_from_json(const json& j, std::string_view context) {
       if (!o.is_object()) pqrl::detail::json_wrong_type(f.context(), path, "an object", o);
       for (const char* fixed : {"seeds", "format"}) {
         if (o.contains(fixed)) {
-          pqrl::detail::json_fail(
-              f.context(), fmt::format("field '{}.{}': the sweep sets it (seeds come from "
-                                       "'seeds'); override training settings only",
-                                       path, fixed));
+          pqrl::detail::json_fail(f.context(),
+                                  fmt::format("field '{}.{}': the sweep sets it (seeds come from "
+                                              "'seeds'); override training settings only",
+                                              path, fixed));
         }
       }
       c.overrides.push_back(o);
@@ -118,8 +118,8 @@ SweepConfig sweep_config_from_json(const json& j, std::string_view context) {
 json to_json(const SweepConfig& c) {
   json thresholds = json::object();
   for (const auto& [env, value] : c.thresholds) thresholds[env] = value;
-  return {{"envs", c.envs},           {"models", c.models},       {"depths", c.depths},
-          {"seeds", c.seeds},         {"episodes", c.episodes},   {"overrides", c.overrides},
+  return {{"envs", c.envs},          {"models", c.models},     {"depths", c.depths},
+          {"seeds", c.seeds},        {"episodes", c.episodes}, {"overrides", c.overrides},
           {"thresholds", thresholds}};
 }
 
@@ -172,7 +172,8 @@ std::string train_sweep_run(const SweepConfig& config, const SweepRun& run) {
   const auto wall0 = std::chrono::steady_clock::now();
   trainer.run();
   const double cpu = thread_cpu_seconds() - cpu0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const json description = to_json(run.spec);
   const auto& curve = trainer.curve();
   double best = curve.front().mean_last_10;
@@ -280,28 +281,27 @@ void write_sweep_tables(const json& document, const fs::path& out) {
       "id,group,env,model,depth,override,seed,final_mean_last_10,best_mean_last_10,"
       "episodes_to_threshold,cpu_seconds,wall_seconds\n";
   for (const auto& r : document.at("runs")) {
-    runs += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.at("id").get<std::string>(),
-                        r.at("group").get<std::string>(), r.at("env").get<std::string>(),
-                        r.at("model").get<std::string>(), r.at("depth").dump(),
-                        r.at("override").dump(), r.at("seed").dump(),
-                        r.at("final_mean_last_10").dump(), r.at("best_mean_last_10").dump(),
-                        optional_number(r.at("episodes_to_threshold")),
-                        r.at("timing").at("cpu_seconds").dump(),
-                        r.at("timing").at("wall_seconds").dump());
+    runs += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{}\n", r.at("id").get<std::string>(),
+        r.at("group").get<std::string>(), r.at("env").get<std::string>(),
+        r.at("model").get<std::string>(), r.at("depth").dump(), r.at("override").dump(),
+        r.at("seed").dump(), r.at("final_mean_last_10").dump(), r.at("best_mean_last_10").dump(),
+        optional_number(r.at("episodes_to_threshold")), r.at("timing").at("cpu_seconds").dump(),
+        r.at("timing").at("wall_seconds").dump());
   }
   pqrl::write_file_atomically(out / "results.csv", runs);
   std::string groups =
       "group,env,model,depth,override,runs,final_mean,final_std,threshold,reached,"
       "episodes_to_threshold_mean,cpu_seconds\n";
   for (const auto& g : document.at("groups")) {
-    groups += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", g.at("group").get<std::string>(),
-                          g.at("env").get<std::string>(), g.at("model").get<std::string>(),
-                          g.at("depth").dump(), g.at("override_index").dump(), g.at("runs").size(),
-                          number(g.at("final_mean").get<double>()),
-                          number(g.at("final_std").get<double>()),
-                          optional_number(g.at("threshold")), g.at("reached").dump(),
-                          optional_number(g.at("episodes_to_threshold_mean")),
-                          g.at("timing").at("cpu_seconds").dump());
+    groups +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", g.at("group").get<std::string>(),
+                    g.at("env").get<std::string>(), g.at("model").get<std::string>(),
+                    g.at("depth").dump(), g.at("override_index").dump(), g.at("runs").size(),
+                    number(g.at("final_mean").get<double>()),
+                    number(g.at("final_std").get<double>()), optional_number(g.at("threshold")),
+                    g.at("reached").dump(), optional_number(g.at("episodes_to_threshold_mean")),
+                    g.at("timing").at("cpu_seconds").dump());
   }
   pqrl::write_file_atomically(out / "summary.csv", groups);
   pqrl::write_file_atomically(out / "table.txt", format_sweep_table(document));
@@ -384,8 +384,8 @@ SweepSummary run_sweep(const SweepConfig& config, const SweepOptions& options) {
     const SweepRun& run = runs[index];
     const json bundle = parse_json_text(text, "trained run " + run.id);
     if (bundle.at("id") != run.id) {
-      throw std::runtime_error(fmt::format("sweep: run {} came back as {}", run.id,
-                                           bundle.at("id").get<std::string>()));
+      throw std::runtime_error(
+          fmt::format("sweep: run {} came back as {}", run.id, bundle.at("id").get<std::string>()));
     }
     const fs::path dir = options.out / "runs" / run.id;
     for (const char* name : run_files)

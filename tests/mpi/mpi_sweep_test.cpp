@@ -2,9 +2,9 @@
 // files of the single-process sweep, byte for byte except the wall-clock fields, and a
 // sweep stopped part-way resumes in another MPI run.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -47,8 +47,8 @@ class MpiSweep : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
   std::string args(const std::string& out, const std::string& extra) const {
-    return "sweep " + (root_ / "sweep.json").string() + " --quiet --out " +
-           (root_ / out).string() + " " + extra;
+    return "sweep " + (root_ / "sweep.json").string() + " --quiet --out " + (root_ / out).string() +
+           " " + extra;
   }
   std::pair<int, std::string> mpirun(int ranks, const std::string& out, const std::string& extra) {
     const auto stdout_file = root_ / (out + ".stdout");
