@@ -22,6 +22,7 @@
 #include "pqrl/core/task_farm.hpp"
 #include "pqrl/learners/experiment/cell_farm.hpp"
 #include "pqrl/learners/experiment/config.hpp"
+#include "pqrl/learners/experiment/cost_estimate.hpp"
 #include "pqrl/learners/experiment/factory.hpp"
 #include "pqrl/learners/experiment/runner.hpp"
 #include "pqrl/learners/experiment/tables.hpp"
@@ -43,6 +44,8 @@ struct SeparationOptions {
   std::string shard;
   std::uint64_t max_new_cells = 0;
   bool print_config = false;
+  bool dry_run = false;
+  std::string cost_from;
   bool json = false;
   bool quiet = false;
   std::vector<std::string> merge_dirs;
@@ -85,16 +88,32 @@ void check_run_config(const std::filesystem::path& file) {
 // One progress line on stderr: rewritten in place on a terminal, else one line every few seconds.
 class Progress {
  public:
-  explicit Progress(bool quiet)
-      : quiet_(quiet), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
+  // `slots`: the threads computing cells (jobs × ranks), for the ETA.
+  Progress(bool quiet, int slots)
+      : quiet_(quiet),
+        tty_(::isatty(2) != 0),
+        slots_(slots),
+        start_(std::chrono::steady_clock::now()) {}
   void update(std::size_t done, std::size_t total, const experiment::CellKey& key, double seconds,
               bool reused) {
     if (quiet_) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (!reused) {
+      ++ran_;
+      busy_ += seconds;
+    }
+    // The mean cost of the cells computed so far × the cells left, over the threads;
+    // cells differ in cost, so this is a rough guide that settles as cells finish.
+    std::string eta;
+    if (ran_ > 0 && done < total) {
+      eta = fmt::format(", ETA {:.0f} s", busy_ / static_cast<double>(ran_) *
+                                              static_cast<double>(total - done) /
+                                              static_cast<double>(slots_));
+    }
     const std::string line =
-        fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed)", done, total, key.id(),
-                    reused ? "reused" : "done", seconds, elapsed);
+        fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed{})", done, total,
+                    key.id(), reused ? "reused" : "done", seconds, elapsed, eta);
     if (tty_) {
       std::cerr << '\r' << line << "\x1b[K" << (done == total ? "\n" : "") << std::flush;
     } else if (done == total || elapsed - last_ >= 5.0) {
@@ -105,9 +124,71 @@ class Progress {
 
  private:
   bool quiet_, tty_;
+  int slots_;
   std::chrono::steady_clock::time_point start_;
-  double last_ = -1e9;
+  std::size_t ran_ = 0;
+  double busy_ = 0.0, last_ = -1e9;
 };
+
+// --dry-run: the cells this run would compute (those of its shard without a cell file in
+// --out) with their estimated cost from the cells measured in --cost-from (default
+// --out: a resumed or an earlier, smaller run), and what that means on `slots` threads.
+void dry_run(const experiment::ExperimentConfig& config, const SeparationOptions& o, int slots) {
+  const auto all = experiment::grid(config);
+  int index = 0, count = 1;
+  if (!o.shard.empty()) std::tie(index, count) = experiment::parse_shard(o.shard);
+  std::vector<experiment::CellKey> todo;
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(count)) != index) continue;
+    std::error_code ec;
+    if (std::filesystem::exists(std::filesystem::path(o.out) / "cells" / (all[i].id() + ".json"),
+                                ec)) {
+      ++done;
+    } else {
+      todo.push_back(all[i]);
+    }
+  }
+  const std::filesystem::path source = o.cost_from.empty() ? o.out : o.cost_from;
+  std::vector<experiment::CellResult> measured;
+  if (std::filesystem::exists(source / "results.json")) {
+    const auto document = read_json_file(source / "results.json", "results");
+    if (document.is_object() && document.contains("cells") && document.at("cells").is_array()) {
+      for (const auto& cell : document.at("cells")) {
+        try {
+          measured.push_back(experiment::cell_result_from_json(cell, "results"));
+        } catch (const std::invalid_argument&) {
+          // A cell of another format tells nothing about cost.
+        }
+      }
+    }
+  }
+  const auto estimates = experiment::estimate_costs(todo, measured);
+  double total = 0.0, largest = 0.0;
+  std::size_t unknown = 0;
+  for (const auto& e : estimates) {
+    if (e.seconds) {
+      total += *e.seconds;
+      largest = std::max(largest, *e.seconds);
+      std::cout << fmt::format("{}  ~{:.2f} s ({})\n", e.key.id(), *e.seconds, e.basis);
+    } else {
+      ++unknown;
+      std::cout << fmt::format("{}  no estimate\n", e.key.id());
+    }
+  }
+  std::cout << fmt::format(
+      "{} cells to compute ({} done in {}); estimated {:.0f} s of one thread from {} measured "
+      "cells in {}, the largest {:.1f} s: about {:.0f} s wall on {} thread(s)\n",
+      todo.size(), done, o.out, total, measured.size(), source.string(), largest,
+      std::max(total / slots, largest), slots);
+  if (unknown > 0) {
+    std::cout << fmt::format(
+        "{} cells have no estimate (no cell of their environment and agent was measured): "
+        "run a small grid first, e.g. --seeds 1 --bits 8,16 --out calib, then --cost-from "
+        "calib\n",
+        unknown);
+  }
+}
 
 // The load balance of a farmed run, one line per rank on stderr: the cells it computed
 // and the share of its threads' time they took.
@@ -189,6 +270,12 @@ void add_separation_commands(CLI::App& app) {
               "stop after running this many new cells (0: all)")
       ->capture_default_str();
   sep->add_flag("--print-config", o->print_config, "print the effective config as JSON and exit");
+  sep->add_flag("--dry-run", o->dry_run,
+                "list the cells still to compute with their cost estimated from measured cells "
+                "(--cost-from), and exit");
+  sep->add_option("--cost-from", o->cost_from,
+                  "a run folder whose measured cells give the --dry-run estimates (default: "
+                  "--out)");
   sep->add_flag("--json", o->json,
                 "print one JSON object (files and summary) instead of the table");
   sep->add_flag("--quiet", o->quiet, "no progress line on stderr");
@@ -239,6 +326,10 @@ void add_separation_commands(CLI::App& app) {
     if (o->jobs < 1) throw UsageError(fmt::format("--jobs: {} < 1", o->jobs));
     if (o->jobs > max_threads)
       throw UsageError(fmt::format("--jobs: {} above the limit {}", o->jobs, max_threads));
+    if (o->dry_run) {
+      dry_run(config, *o, o->jobs * group.size());
+      return;
+    }
     experiment::RunOptions run;
     run.out = o->out;
     if (std::filesystem::exists(run.out / "config.json")) check_run_config(run.out / "config.json");
@@ -247,7 +338,7 @@ void add_separation_commands(CLI::App& app) {
       std::tie(run.shard_index, run.shard_count) = experiment::parse_shard(o->shard);
     run.max_new_cells = o->max_new_cells;
     run.version = PQRL_VERSION;
-    auto progress = std::make_shared<Progress>(o->quiet);
+    auto progress = std::make_shared<Progress>(o->quiet, o->jobs * group.size());
     run.progress = [progress](std::size_t done, std::size_t total, const experiment::CellKey& key,
                               double s, bool r) { progress->update(done, total, key, s, r); };
     pqrl::FarmStats stats;

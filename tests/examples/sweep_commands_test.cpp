@@ -4,8 +4,8 @@
 // the runs with an estimate, and a bad config is exit 2 with one line naming the field.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -78,8 +78,7 @@ TEST(SweepCommand, RunsTrainAsPqrlTrainAndTheSummaryIsTheirs) {
   const auto eval = run_pqrl("eval --run " + run + " --episodes 5");
   EXPECT_EQ(eval.exit_code, 0) << eval.err;
   // A re-run reuses every run and writes the same results.
-  const auto again =
-      run_pqrl("sweep " + s / "sweep.json" + " --quiet --json --out " + s / "out");
+  const auto again = run_pqrl("sweep " + s / "sweep.json" + " --quiet --json --out " + s / "out");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(json::parse(again.out).at("reused"), 4);
   EXPECT_EQ(json::parse(again.out).at("ran"), 0);

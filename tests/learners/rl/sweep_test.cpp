@@ -55,21 +55,24 @@ TEST(SweepConfig, BadConfigsAndOverridesAreRefusedNamingTheField) {
   };
   EXPECT_THAT([&] { sweep_config_from_json(with("episode", 5)); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("unknown field 'episode'")));
-  EXPECT_THAT([&] { sweep_config_from_json(with("seeds", json::array({1, 1}))); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("'seeds' lists 1 twice")));
+  EXPECT_THAT(
+      [&] {
+        sweep_config_from_json(with("seeds", json::array({1, 1})));
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("'seeds' lists 1 twice")));
   EXPECT_THAT([&] { sweep_config_from_json(with("episodes", 0)); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("'episodes'")));
   EXPECT_THAT([&] { sweep_config_from_json(with("overrides", json::parse(R"([{"seeds": {}}])"))); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("'overrides[0].seeds'")));
-  EXPECT_THAT([&] { sweep_config_from_json(with("thresholds", json::parse(R"({"Acrobot-v1": 1})"))); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("'Acrobot-v1', which is not in 'envs'")));
+  EXPECT_THAT(
+      [&] { sweep_config_from_json(with("thresholds", json::parse(R"({"Acrobot-v1": 1})"))); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("'Acrobot-v1', which is not in 'envs'")));
   // An override is checked by the run spec reader: unknown fields and bad values.
-  const auto typo = sweep_config_from_json(
-      with("overrides", json::parse(R"([{"trainer": {"batch_sise": 4}}])")));
+  const auto typo =
+      sweep_config_from_json(with("overrides", json::parse(R"([{"trainer": {"batch_sise": 4}}])")));
   EXPECT_THAT([&] { sweep_runs(typo); },
-              ThrowsMessage<std::invalid_argument>(
-                  AllOf(HasSubstr("sweep run CartPole-v1-softmax-d0-o0-s3"),
-                        HasSubstr("batch_sise"))));
+              ThrowsMessage<std::invalid_argument>(AllOf(
+                  HasSubstr("sweep run CartPole-v1-softmax-d0-o0-s3"), HasSubstr("batch_sise"))));
   const auto fraction = sweep_config_from_json(
       with("overrides", json::parse(R"([{"trainer": {"batch_size": 2.5}}])")));
   EXPECT_THAT([&] { sweep_runs(fraction); },
