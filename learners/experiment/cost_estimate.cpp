@@ -14,8 +14,7 @@ std::vector<CellEstimate> estimate_costs(const std::vector<CellKey>& cells,
   using Kind = std::pair<int, std::string>;
   std::map<Kind, std::map<long, std::pair<double, int>>> sums;
   for (const auto& cell : measured) {
-    auto& [sum, count] =
-        sums[{static_cast<int>(cell.key.env), cell.key.agent}][cell.key.bits];
+    auto& [sum, count] = sums[{static_cast<int>(cell.key.env), cell.key.agent}][cell.key.bits];
     sum += cell.timing.total_seconds;
     ++count;
   }

@@ -35,7 +35,7 @@ TEST(EstimateCosts, MeasuredMeansPowerLawsAndUnknowns) {
   EXPECT_NEAR(*e[0].seconds, 0.64, 1e-12);
   EXPECT_EQ(e[1].basis, "fitted");
   EXPECT_NEAR(*e[1].seconds, 0.01 * 64 * 64, 1e-9);  // the power law 0.01·bits²
-  EXPECT_EQ(e[2].basis, "fitted");                    // one measured size: its cost
+  EXPECT_EQ(e[2].basis, "fitted");                   // one measured size: its cost
   EXPECT_NEAR(*e[2].seconds, 0.5, 1e-12);
   EXPECT_EQ(e[3].basis, "unknown");
   EXPECT_FALSE(e[3].seconds.has_value());
