@@ -1,9 +1,11 @@
 // separation command group: the main job. `pqrl separation` runs (or resumes) the
 // grid of bits × env × agent × seed cells of the separation experiment and prints
 // the table; `pqrl separation merge DIR…` combines shard directories into the same
-// tables. Output files: DIR/results.json, results.csv, summary.csv, table.txt and one
-// cells/<id>.json per cell. The library locks DIR for the run and checks every cell file
-// against its name and the grid; this file prints the cells it computed again or left out.
+// tables; under `mpirun -np N` the cells are farmed out over the ranks (rank 0 writes
+// everything, see core/task_farm.hpp). Output files: DIR/results.json, results.csv, summary.csv,
+// table.txt and one cells/<id>.json per cell. The library locks DIR for the run and checks every
+// cell file against its name and the grid; this file prints the cells it computed again or left
+// out.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -17,7 +19,10 @@
 
 #include "examples/pqrl/cli.hpp"
 #include "pqrl/core/parallel.hpp"
+#include "pqrl/core/task_farm.hpp"
+#include "pqrl/learners/experiment/cell_farm.hpp"
 #include "pqrl/learners/experiment/config.hpp"
+#include "pqrl/learners/experiment/cost_estimate.hpp"
 #include "pqrl/learners/experiment/factory.hpp"
 #include "pqrl/learners/experiment/runner.hpp"
 #include "pqrl/learners/experiment/tables.hpp"
@@ -39,6 +44,8 @@ struct SeparationOptions {
   std::string shard;
   std::uint64_t max_new_cells = 0;
   bool print_config = false;
+  bool dry_run = false;
+  std::string cost_from;
   bool json = false;
   bool quiet = false;
   std::vector<std::string> merge_dirs;
@@ -81,23 +88,29 @@ void check_run_config(const std::filesystem::path& file) {
 // One progress line on stderr: rewritten in place on a terminal, else one line every few seconds.
 class Progress {
  public:
-  explicit Progress(bool quiet)
-      : quiet_(quiet), tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
+  // `slots`: the threads computing cells (jobs × ranks), for the ETA.
+  Progress(bool quiet, int slots)
+      : quiet_(quiet),
+        tty_(::isatty(2) != 0),
+        slots_(slots),
+        start_(std::chrono::steady_clock::now()) {}
   void update(std::size_t done, std::size_t total, const experiment::CellKey& key, double seconds,
               bool reused) {
     if (quiet_) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    // ETA of the whole run from the cells computed so far (reused cells cost nothing):
-    // their mean wall time per cell times the cells left. Cells differ by orders of
-    // magnitude (bits, environment), so it is a rough guide, said as such.
-    if (!reused) ++ran_;
-    const std::size_t left = total - done;
-    const std::string eta =
-        ran_ == 0 || left == 0
-            ? std::string()
-            : fmt::format(", ETA ~{:.0f} s",
-                          elapsed / static_cast<double>(ran_) * static_cast<double>(left));
+    if (!reused) {
+      ++ran_;
+      busy_ += seconds;
+    }
+    // The mean cost of the cells computed so far × the cells left, over the threads;
+    // cells differ in cost, so this is a rough guide that settles as cells finish.
+    std::string eta;
+    if (ran_ > 0 && done < total) {
+      eta = fmt::format(", ETA {:.0f} s", busy_ / static_cast<double>(ran_) *
+                                              static_cast<double>(total - done) /
+                                              static_cast<double>(slots_));
+    }
     const std::string line =
         fmt::format("separation: [{}/{}] {} {} ({:.1f} s, {:.0f} s elapsed{})", done, total,
                     key.id(), reused ? "reused" : "done", seconds, elapsed, eta);
@@ -111,10 +124,97 @@ class Progress {
 
  private:
   bool quiet_, tty_;
+  int slots_;
   std::chrono::steady_clock::time_point start_;
-  double last_ = -1e9;
   std::size_t ran_ = 0;
+  double busy_ = 0.0, last_ = -1e9;
 };
+
+// --dry-run: the cells this run would compute (those of its shard without a cell file in
+// --out) with their estimated cost from the cells measured in --cost-from (default
+// --out: a resumed or an earlier, smaller run), and what that means on `slots` threads.
+void dry_run(const experiment::ExperimentConfig& config, const SeparationOptions& o, int slots) {
+  const auto all = experiment::grid(config);
+  int index = 0, count = 1;
+  if (!o.shard.empty()) std::tie(index, count) = experiment::parse_shard(o.shard);
+  std::vector<experiment::CellKey> todo;
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(count)) != index) continue;
+    std::error_code ec;
+    if (std::filesystem::exists(std::filesystem::path(o.out) / "cells" / (all[i].id() + ".json"),
+                                ec)) {
+      ++done;
+    } else {
+      todo.push_back(all[i]);
+    }
+  }
+  const std::filesystem::path source = o.cost_from.empty() ? o.out : o.cost_from;
+  std::vector<experiment::CellResult> measured;
+  if (std::filesystem::exists(source / "results.json")) {
+    const auto document = read_json_file(source / "results.json", "results");
+    if (document.is_object() && document.contains("cells") && document.at("cells").is_array()) {
+      for (const auto& cell : document.at("cells")) {
+        try {
+          measured.push_back(experiment::cell_result_from_json(cell, "results"));
+        } catch (const std::invalid_argument&) {
+          // A cell of another format tells nothing about cost.
+        }
+      }
+    }
+  }
+  const auto estimates = experiment::estimate_costs(todo, measured);
+  double total = 0.0, largest = 0.0;
+  std::size_t unknown = 0;
+  for (const auto& e : estimates) {
+    if (e.seconds) {
+      total += *e.seconds;
+      largest = std::max(largest, *e.seconds);
+      std::cout << fmt::format("{}  ~{:.2f} s ({})\n", e.key.id(), *e.seconds, e.basis);
+    } else {
+      ++unknown;
+      std::cout << fmt::format("{}  no estimate\n", e.key.id());
+    }
+  }
+  std::cout << fmt::format(
+      "{} cells to compute ({} done in {}); estimated {:.0f} s of one thread from {} measured "
+      "cells in {}, the largest {:.1f} s: about {:.0f} s wall on {} thread(s)\n",
+      todo.size(), done, o.out, total, measured.size(), source.string(), largest,
+      std::max(total / slots, largest), slots);
+  if (unknown > 0) {
+    std::cout << fmt::format(
+        "{} cells have no estimate (no cell of their environment and agent was measured): "
+        "run a small grid first, e.g. --seeds 1 --bits 8,16 --out calib, then --cost-from "
+        "calib\n",
+        unknown);
+  }
+}
+
+// The load balance of a farmed run, one line per rank on stderr: the cells it computed
+// and the share of its threads' time they took.
+void print_load(const pqrl::FarmStats& stats) {
+  for (const auto& load : stats.ranks) {
+    std::cerr << fmt::format("separation: rank {}: {} cells, {} threads busy {:.0f}% of {:.1f} s\n",
+                             load.rank, load.tasks, load.slots,
+                             100.0 * pqrl::busy_fraction(load, stats.wall_seconds),
+                             stats.wall_seconds);
+  }
+}
+
+// The same per rank for --json (one entry per rank; empty in a run of one process).
+nlohmann::json load_json(const pqrl::FarmStats& stats, int ranks) {
+  nlohmann::json list = nlohmann::json::array();
+  if (ranks < 2) return list;
+  for (const auto& load : stats.ranks) {
+    list.push_back({{"rank", load.rank},
+                    {"threads", load.slots},
+                    {"cells", load.tasks},
+                    {"busy_seconds", load.busy_seconds},
+                    {"busy_fraction", pqrl::busy_fraction(load, stats.wall_seconds)},
+                    {"wall_seconds", stats.wall_seconds}});
+  }
+  return list;
+}
 
 void print_outcome(const nlohmann::json& document, const std::filesystem::path& out, bool json,
                    const nlohmann::json& extra) {
@@ -170,6 +270,12 @@ void add_separation_commands(CLI::App& app) {
               "stop after running this many new cells (0: all)")
       ->capture_default_str();
   sep->add_flag("--print-config", o->print_config, "print the effective config as JSON and exit");
+  sep->add_flag("--dry-run", o->dry_run,
+                "list the cells still to compute with their cost estimated from measured cells "
+                "(--cost-from), and exit");
+  sep->add_option("--cost-from", o->cost_from,
+                  "a run folder whose measured cells give the --dry-run estimates (default: "
+                  "--out)");
   sep->add_flag("--json", o->json,
                 "print one JSON object (files and summary) instead of the table");
   sep->add_flag("--quiet", o->quiet, "no progress line on stderr");
@@ -201,6 +307,19 @@ void add_separation_commands(CLI::App& app) {
 
   sep->callback([o, merge] {
     if (merge->parsed()) return;
+    // Under mpirun every rank runs this; the workers only compute the cells rank 0 hands
+    // them (the farm's context carries the config), rank 0 does everything else.
+    const pqrl::ProcessGroup group;
+    // Every rank reads and writes the same precomputation cache (atomic files), so a
+    // worker never rebuilds a table another rank has already cached.
+    const auto factory = experiment::default_instance_factory(experiment::default_cache_dir(o->out));
+    if (!group.is_root()) {
+      pqrl::serve_tasks(group, o->jobs, experiment::cell_farm_compute(factory));
+      return;
+    }
+    // Made before anything can fail, so that its destructor releases the workers.
+    std::optional<pqrl::TaskFarm> farm;
+    if (group.size() > 1) farm.emplace(group, o->jobs);
     const auto config = effective_config(*o);
     if (o->print_config) {
       std::cout << experiment::to_json(config).dump(2) << '\n';
@@ -209,6 +328,10 @@ void add_separation_commands(CLI::App& app) {
     if (o->jobs < 1) throw UsageError(fmt::format("--jobs: {} < 1", o->jobs));
     if (o->jobs > max_threads)
       throw UsageError(fmt::format("--jobs: {} above the limit {}", o->jobs, max_threads));
+    if (o->dry_run) {
+      dry_run(config, *o, o->jobs * group.size());
+      return;
+    }
     experiment::RunOptions run;
     run.out = o->out;
     if (std::filesystem::exists(run.out / "config.json")) check_run_config(run.out / "config.json");
@@ -217,11 +340,13 @@ void add_separation_commands(CLI::App& app) {
       std::tie(run.shard_index, run.shard_count) = experiment::parse_shard(o->shard);
     run.max_new_cells = o->max_new_cells;
     run.version = PQRL_VERSION;
-    auto progress = std::make_shared<Progress>(o->quiet);
+    auto progress = std::make_shared<Progress>(o->quiet, o->jobs * group.size());
     run.progress = [progress](std::size_t done, std::size_t total, const experiment::CellKey& key,
                               double s, bool r) { progress->update(done, total, key, s, r); };
-    const auto summary = experiment::run_experiment(
-        config, experiment::default_instance_factory(experiment::default_cache_dir(o->out)), run);
+    pqrl::FarmStats stats;
+    if (farm) run.execute = experiment::farm_executor(*farm, config, run.version, factory, &stats);
+    const auto summary = experiment::run_experiment(config, factory, run);
+    if (farm && !o->quiet) print_load(stats);
     const auto& document = summary.document;
     // Said even with --quiet: a file the user may have put there was not used.
     for (const auto& note : summary.replaced)
@@ -236,7 +361,8 @@ void add_separation_commands(CLI::App& app) {
                    {"ran", summary.ran},
                    {"reused", summary.reused},
                    {"complete", summary.complete},
-                   {"shard", fmt::format("{}/{}", run.shard_index, run.shard_count)}});
+                   {"shard", fmt::format("{}/{}", run.shard_index, run.shard_count)},
+                   {"ranks", load_json(stats, group.size())}});
   });
 }
 
