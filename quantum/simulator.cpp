@@ -65,7 +65,22 @@ Simulator::Simulator(Circuit circuit, SimulatorOptions options) : Simulator(std:
                       options.fusion_qubits, max_fusion_qubits));
     }
     fused_.emplace(circuit_, options.fusion_qubits, options.execution);
+    if (options.euler) euler_.emplace(circuit_, options.fusion_qubits, options.execution);
+  } else if (options.euler) {
+    throw std::invalid_argument(
+        fmt::format("simulator: the Euler forward pass needs fusion into blocks of [2, {}] "
+                    "qubits, got {}",
+                    max_fusion_qubits, options.fusion_qubits));
   }
+}
+
+const FusedProgram* Simulator::fused() const noexcept {
+  if (!fused_) return nullptr;
+  if (fused_stale_) {
+    fused_->prepare(circuit_, cos_, sin_);
+    fused_stale_ = false;
+  }
+  return &*fused_;
 }
 
 void Simulator::bind_parameters(std::span<const double> parameters) {
@@ -122,6 +137,12 @@ void Simulator::apply_op(std::size_t k, double* a, bool inverse) const noexcept 
 }
 
 void Simulator::run_steps() {
+  if (euler_) {  // its first pass writes every amplitude
+    euler_->prepare(circuit_, cos_, sin_);
+    euler_->apply(circuit_, state_.real_data());
+    fused_stale_ = true;
+    return;
+  }
   state_.set_zero_state();
   if (fused_) {
     fused_->prepare(circuit_, cos_, sin_);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pqrl/quantum/circuit.hpp"
+#include "pqrl/quantum/euler_fusion.hpp"
 #include "pqrl/quantum/fusion.hpp"
 #include "pqrl/quantum/state_vector.hpp"
 
@@ -29,6 +30,10 @@ struct SimulatorOptions {
   int fusion_qubits = 0;
   /// Threads, threshold and kernels of the fused path.
   FusedExecution execution;
+  /// With fusion_qubits = k ≥ 2: run the forward pass as an EulerProgram (real Ry blocks
+  /// of at most k qubits between diagonal passes; see euler_fusion.hpp). The adjoint
+  /// pass still walks the FusionPlan's blocks back from the state it computes.
+  bool euler = false;
 };
 
 /// Runs a circuit on |0…0> with bound parameters and input.
@@ -83,8 +88,12 @@ class Simulator {
 
   /// The passes of run() op by op, in order (built once from the circuit).
   const std::vector<Step>& steps() const noexcept { return steps_; }
-  /// The fused program run() uses, or nullptr when running op by op.
-  const FusedProgram* fused() const noexcept { return fused_ ? &*fused_ : nullptr; }
+  /// The fused program, prepared for the bound angles (the adjoint pass walks its
+  /// blocks), or nullptr when running op by op. With the Euler forward pass it is
+  /// prepared here, on first use after a run, since run() itself does not need it.
+  const FusedProgram* fused() const noexcept;
+  /// The Euler program run() uses, or nullptr.
+  const EulerProgram* euler() const noexcept { return euler_ ? &*euler_ : nullptr; }
 
   /// Applies op k of the circuit to `amplitudes` (forward) or its inverse (inverse =
   /// true), with the bound angle; unchecked: 2^(n+1) interleaved doubles, 16-byte
@@ -102,7 +111,10 @@ class Simulator {
   std::vector<std::uint32_t> parameter_ops_, scaled_ops_;
   std::vector<double> parameters_, input_;
   bool parameters_bound_, input_bound_;
-  std::optional<FusedProgram> fused_;
+  // mutable: prepared lazily by fused() after an Euler run (see there).
+  mutable std::optional<FusedProgram> fused_;
+  mutable bool fused_stale_ = false;
+  std::optional<EulerProgram> euler_;
 };
 
 }  // namespace pqrl::quantum

@@ -134,8 +134,9 @@ void BM_PolicyGradLogProb(benchmark::State& state) {
 
 // ---- fused circuits (issue 16): the same circuits and observables, run as a FusionPlan
 // of dense k-qubit blocks and diagonal runs; args = (qubits, k, threads).
-quantum::SimulatorOptions fused_options(const benchmark::State& state) {
+quantum::SimulatorOptions fused_options(const benchmark::State& state, bool euler = false) {
   quantum::SimulatorOptions o;
+  o.euler = euler;
   o.fusion_qubits = static_cast<int>(state.range(1));
   o.execution.threads = static_cast<int>(state.range(2));
   o.execution.thread_min_qubits = 1;  // the args choose the threads
@@ -143,9 +144,9 @@ quantum::SimulatorOptions fused_options(const benchmark::State& state) {
 }
 
 struct FusedFixture : Fixture {
-  explicit FusedFixture(const benchmark::State& state)
+  explicit FusedFixture(const benchmark::State& state, bool euler = false)
       : Fixture(static_cast<int>(state.range(0))),
-        fused(simulator.circuit(), fused_options(state)) {
+        fused(simulator.circuit(), fused_options(state, euler)) {
     fused.bind_parameters(simulator.parameters());
   }
   quantum::Simulator fused;
@@ -173,6 +174,38 @@ void BM_FusedAdjointGradient(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.counters["passes"] = static_cast<double>(f.fused.fused()->plan().blocks().size());
+}
+
+// The Euler forward pass (real Ry blocks between diagonal passes, euler_fusion.hpp) on the
+// same circuits; its gradient is the Euler forward pass plus the fused backward pass.
+void BM_EulerForwardExpectation(benchmark::State& state) {
+  FusedFixture f(state, true);
+  for (auto _ : state) {
+    next_input(f.input);
+    f.fused.bind_input(f.input);
+    f.fused.run();
+    benchmark::DoNotOptimize(f.observable.expectation(f.fused.state()));
+  }
+  state.counters["gates"] = static_cast<double>(f.fused.circuit().size());
+  state.counters["passes"] = static_cast<double>(f.fused.euler()->passes().size());
+}
+
+void BM_EulerAdjointGradient(benchmark::State& state) {
+  FusedFixture f(state, true);
+  for (auto _ : state) {
+    next_input(f.input);
+    f.fused.bind_input(f.input);
+    f.fused.run();
+    benchmark::DoNotOptimize(f.adjoint.gradient(f.fused, f.observable.span(), f.gradient));
+    benchmark::ClobberMemory();
+  }
+}
+
+void euler_args(benchmark::internal::Benchmark* b) {
+  for (const int n : {4, 8, 12, 16, 20})
+    for (const int k : {2, 3}) b->Args({n, k, 1});
+  for (const int n : {12, 16, 20}) b->Args({n, 2, 2});
+  b->ArgNames({"n", "k", "threads"});
 }
 
 void fused_args(benchmark::internal::Benchmark* b) {
@@ -259,6 +292,8 @@ BENCHMARK(BM_StreamStatePerGate)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FusedForwardExpectation)->Apply(fused_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FusedAdjointGradient)->Apply(fused_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EulerForwardExpectation)->Apply(euler_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EulerAdjointGradient)->Apply(euler_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SingleForwardExpectations)->Arg(1000)->Unit(benchmark::kMicrosecond);
 

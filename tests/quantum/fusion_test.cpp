@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "pqrl/quantum/adjoint.hpp"
+#include "pqrl/quantum/euler_fusion.hpp"
 #include "pqrl/quantum/fusion.hpp"
 #include "pqrl/quantum/observable.hpp"
 #include "pqrl/quantum/simulator.hpp"
@@ -231,6 +233,154 @@ TEST(FusedAdjoint, ThreadsGiveTheSameBits) {
   EXPECT_EQ(g1, g2);
 }
 
+// ---- the Euler forward pass (euler_fusion.hpp) -------------------------------------
+
+SimulatorOptions euler(int k, bool simd, int threads = 1) {
+  SimulatorOptions o = fused(k, simd, threads);
+  o.euler = true;
+  return o;
+}
+
+TEST(Euler, RandomCircuitsMatchTheDenseProduct) {
+  pqrl::Rng rng(41);
+  for (int n = 1; n <= 6; ++n) {
+    for (int trial = 0; trial < 3; ++trial) {
+      const Circuit c = random_circuit(n, 50, 6, rng);
+      const auto p = random_values(6, 2.0, rng);
+      const auto x = random_values(static_cast<std::size_t>(n), 1.5, rng);
+      const Eigen::VectorXcd expected = pqrl::testing::dense_state(c, p, x);
+      for (int k = 2; k <= max_fusion_qubits; ++k) {
+        for (const bool simd : {true, false}) {
+          Simulator sim(c, euler(k, simd));
+          sim.bind_parameters(p);
+          sim.bind_input(x);
+          sim.run();
+          EXPECT_LT((sim.state().amplitudes() - expected).norm(), 1e-12)
+              << n << " qubits, k = " << k << ", simd " << simd << "\n"
+              << c.to_string();
+        }
+      }
+    }
+  }
+}
+
+// Runs whose rotations are exactly 0 or π (c or s = 0: a free phase in the decomposition).
+TEST(Euler, DegenerateRunsMatchTheDenseProduct) {
+  for (const double angle : {0.0, M_PI, -M_PI, 2 * M_PI}) {
+    Circuit c(3);
+    c.h(0);
+    c.cz(0, 1);
+    c.rx(0, Angle::fixed(angle));
+    c.ry(1, Angle::fixed(angle));
+    c.x(2);
+    c.cnot(2, 1);
+    c.y(1);
+    c.rzz(0, 2, Angle::fixed(0.3));
+    c.ry(0, Angle::fixed(angle));
+    c.rz(2, Angle::fixed(angle));
+    const Eigen::VectorXcd expected = pqrl::testing::dense_state(c, {}, {});
+    for (const bool simd : {true, false}) {
+      Simulator sim(c, euler(2, simd));
+      sim.run();
+      EXPECT_LT((sim.state().amplitudes() - expected).norm(), 1e-12) << angle;
+    }
+  }
+}
+
+TEST(Euler, LayeredCircuitMatchesOpByOp) {
+  pqrl::Rng rng(42);
+  for (const int n : {2, 3, 5, 8, 11}) {
+    const Circuit c = layered(n, 3);
+    const auto p = random_values(static_cast<std::size_t>(c.num_parameters()), 2.0, rng);
+    const auto x = random_values(static_cast<std::size_t>(n), 1.0, rng);
+    Simulator reference(c);
+    reference.bind_parameters(p);
+    reference.bind_input(x);
+    reference.run();
+    for (int k = 2; k <= max_fusion_qubits; ++k) {
+      for (const bool simd : {true, false}) {
+        Simulator sim(c, euler(k, simd));
+        sim.bind_parameters(p);
+        sim.bind_input(x);
+        sim.run();
+        EXPECT_LT((sim.state().amplitudes() - reference.state().amplitudes()).norm(), 1e-12)
+            << n << " qubits, k = " << k;
+      }
+    }
+  }
+}
+
+// The layered ansatz at 20 qubits: the leading layer is the product state, every other
+// layer at most ⌈20/k⌉ real blocks and one diagonal pass; real blocks hold rotations only.
+TEST(Euler, PlanOfTheLayeredAnsatz) {
+  const Circuit c = layered(20, 5);
+  for (int k = 2; k <= max_fusion_qubits; ++k) {
+    const EulerProgram program(c, k);
+    const auto& passes = program.passes();
+    ASSERT_FALSE(passes.empty());
+    EXPECT_EQ(passes.front().kind, EulerProgram::Pass::Kind::init);
+    std::size_t real = 0, diagonal = 0;
+    for (const auto& p : passes) {
+      if (p.kind == EulerProgram::Pass::Kind::real) {
+        ++real;
+        EXPECT_LE(p.bits.size(), static_cast<std::size_t>(k));
+        EXPECT_EQ(p.items.size(), p.bits.size());
+      }
+      if (p.kind == EulerProgram::Pass::Kind::diagonal) ++diagonal;
+      EXPECT_NE(p.kind, EulerProgram::Pass::Kind::op);
+      EXPECT_LE(p.cross_bits.size(), static_cast<std::size_t>(max_cross_bits));
+    }
+    EXPECT_LE(real, static_cast<std::size_t>(5 * ((20 + k - 1) / k))) << k;
+    EXPECT_LE(diagonal, 5u) << k;
+  }
+}
+
+TEST(Euler, ThreadsGiveTheSameBits) {
+  pqrl::Rng rng(43);
+  const Circuit c = layered(10, 2);
+  const auto p = random_values(static_cast<std::size_t>(c.num_parameters()), 2.0, rng);
+  const auto x = random_values(10, 1.0, rng);
+  for (const bool simd : {true, false}) {
+    Simulator one(c, euler(2, simd, 1)), two(c, euler(2, simd, 2));
+    for (Simulator* s : {&one, &two}) {
+      s->bind_parameters(p);
+      s->bind_input(x);
+      s->run();
+    }
+    EXPECT_EQ(one.state().amplitudes(), two.state().amplitudes());
+  }
+}
+
+TEST(Euler, RebindingShiftsAndGradients) {
+  pqrl::Rng rng(44);
+  const Circuit c = random_circuit(5, 40, 5, rng);
+  Simulator reused(c, euler(3, true));
+  AdjointDifferentiator adjoint(5);
+  for (int trial = 0; trial < 3; ++trial) {
+    const auto p = random_values(5, 2.0, rng), x = random_values(5, 2.0, rng);
+    const auto diagonal = random_values(32, 1.0, rng);
+    reused.bind_input(x);
+    reused.bind_parameters(p);
+    reused.run();
+    Simulator fresh(c);
+    fresh.bind_parameters(p);
+    fresh.bind_input(x);
+    fresh.run();
+    EXPECT_LT((reused.state().amplitudes() - fresh.state().amplitudes()).norm(), 1e-12);
+    // The adjoint pass after an Euler run walks the (lazily prepared) fused blocks.
+    std::vector<double> got(5), expected(5);
+    EXPECT_NEAR(adjoint.gradient(reused, diagonal, got), adjoint.gradient(fresh, diagonal, expected),
+                1e-12);
+    for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(got[i], expected[i], 1e-10) << i;
+    for (std::size_t op = 0; op < c.size(); ++op) {
+      if (!is_rotation(c.ops()[op].gate)) continue;
+      reused.run_shifted(op, 0.4);
+      fresh.run_shifted(op, 0.4);
+      EXPECT_LT((reused.state().amplitudes() - fresh.state().amplitudes()).norm(), 1e-12) << op;
+    }
+  }
+}
+
 TEST(Fusion, BadOptionsThrowNamingTheValue) {
   const Circuit c = layered(3, 1);
   try {
@@ -245,6 +395,12 @@ TEST(Fusion, BadOptionsThrowNamingTheValue) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("threads 0 must be at least 1"));
+  }
+  try {
+    Simulator sim(c, euler(0, true));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("Euler forward pass needs fusion into blocks of [2, 4] qubits, got 0"));
   }
 }
 

@@ -1,0 +1,580 @@
+#include "pqrl/quantum/euler_fusion.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "pqrl/core/parallel.hpp"
+#include "pqrl/quantum/kernels.hpp"
+#include "pqrl/quantum/state_vector.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define PQRL_EULER_AVX2 1
+#endif
+
+namespace pqrl::quantum {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// Complex product without the NaN-checking library call (the operands are finite).
+inline cd cmul(cd a, cd b) noexcept {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
+bool contains(const std::vector<unsigned>& bits, unsigned b) {
+  return std::find(bits.begin(), bits.end(), b) != bits.end();
+}
+
+void add_bit(std::vector<unsigned>& bits, unsigned b) {
+  if (!contains(bits, b)) {
+    bits.push_back(b);
+    std::sort(bits.begin(), bits.end());
+  }
+}
+
+// Index with zero bits inserted at the ascending positions `bits`.
+inline std::uint64_t insert_zeros(std::uint64_t t, const unsigned* bits, int count) noexcept {
+  for (int j = 0; j < count; ++j) {
+    const unsigned p = bits[j];
+    t = ((t >> p) << (p + 1)) | (t & ((std::uint64_t{1} << p) - 1));
+  }
+  return t;
+}
+
+// The bits of σ placed at the ascending positions `bits`, and back.
+inline std::uint64_t spread(std::uint64_t sigma, const std::vector<unsigned>& bits) noexcept {
+  std::uint64_t out = 0;
+  for (std::size_t j = 0; j < bits.size(); ++j) out |= ((sigma >> j) & 1) << bits[j];
+  return out;
+}
+inline std::uint64_t gather(std::uint64_t i, const std::vector<unsigned>& bits) noexcept {
+  std::uint64_t out = 0;
+  for (std::size_t j = 0; j < bits.size(); ++j) out |= ((i >> bits[j]) & 1) << j;
+  return out;
+}
+
+bool has_avx2() noexcept {
+#ifdef PQRL_EULER_AVX2
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
+// ---- real blocks: y = M x per tile of 2^K amplitudes, M real and row-major ----------
+
+template <int K>
+void real_portable(double* a, const std::uint64_t* off, const double* m, const unsigned* zeros,
+                   std::uint64_t t0, std::uint64_t t1) noexcept {
+  constexpr int d = 1 << K;
+  for (std::uint64_t t = t0; t < t1; ++t) {
+    const std::uint64_t base = insert_zeros(t, zeros, K);
+    double xr[d], xi[d];
+    for (int c = 0; c < d; ++c) {
+      xr[c] = a[2 * (base + off[c])];
+      xi[c] = a[2 * (base + off[c]) + 1];
+    }
+    for (int r = 0; r < d; ++r) {
+      double yr = 0.0, yi = 0.0;
+      for (int c = 0; c < d; ++c) {
+        yr += m[r * d + c] * xr[c];
+        yi += m[r * d + c] * xi[c];
+      }
+      a[2 * (base + off[r])] = yr;
+      a[2 * (base + off[r]) + 1] = yi;
+    }
+  }
+}
+
+#ifdef PQRL_EULER_AVX2
+// Two tiles per register (the tile at base and the one at base + 2^f, f the lowest bit
+// outside the block): a real matrix element scales both lanes, so a row is d FMAs for
+// two amplitudes, half the work of a complex block.
+template <int K, bool Contiguous>
+__attribute__((target("avx2,fma"))) void real_avx2(double* a, const std::uint64_t* off,
+                                                   std::uint64_t pair, const double* m,
+                                                   const unsigned* zeros, std::uint64_t t0,
+                                                   std::uint64_t t1) noexcept {
+  constexpr int d = 1 << K;
+  for (std::uint64_t t = t0; t < t1; ++t) {
+    const std::uint64_t base = insert_zeros(t, zeros, K + 1);
+    __m256d x[d];
+    for (int c = 0; c < d; ++c) {
+      const double* p = a + 2 * (base + off[c]);
+      if constexpr (Contiguous) {
+        x[c] = _mm256_loadu_pd(p);
+      } else {
+        x[c] = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(p)),
+                                    _mm_load_pd(p + 2 * pair), 1);
+      }
+    }
+    for (int r = 0; r < d; ++r) {
+      __m256d y = _mm256_mul_pd(_mm256_broadcast_sd(m + r * d), x[0]);
+      for (int c = 1; c < d; ++c) y = _mm256_fmadd_pd(_mm256_broadcast_sd(m + r * d + c), x[c], y);
+      double* p = a + 2 * (base + off[r]);
+      if constexpr (Contiguous) {
+        _mm256_storeu_pd(p, y);
+      } else {
+        _mm_store_pd(p, _mm256_castpd256_pd128(y));
+        _mm_store_pd(p + 2 * pair, _mm256_extractf128_pd(y, 1));
+      }
+    }
+  }
+}
+
+// (a·b) for two complex numbers per register.
+__attribute__((target("avx2,fma"))) inline __m256d cmul_avx2(__m256d a, __m256d b) noexcept {
+  return _mm256_fmaddsub_pd(_mm256_movedup_pd(a), b,
+                            _mm256_mul_pd(_mm256_permute_pd(a, 0xF), _mm256_permute_pd(b, 0x5)));
+}
+
+// ψ(i) ← D(i)·ψ(i), or ψ(i) = D(i) (Write), D(h, l) = T_high[h]·T_low[σ(h)][l].
+template <bool Write>
+__attribute__((target("avx2,fma"))) void diagonal_avx2(double* a, unsigned low_bits,
+                                                       const double* high, const double* low,
+                                                       const std::vector<unsigned>& cross,
+                                                       std::uint64_t h0,
+                                                       std::uint64_t h1) noexcept {
+  const std::uint64_t width = std::uint64_t{1} << low_bits;
+  for (std::uint64_t h = h0; h < h1; ++h) {
+    const __m256d t = _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(high + 2 * h));
+    const double* row = low + 2 * width * gather(h << low_bits, cross);
+    double* p = a + 2 * (h << low_bits);
+    for (std::uint64_t l = 0; l < width; l += 2) {
+      const __m256d dl = cmul_avx2(t, _mm256_loadu_pd(row + 2 * l));
+      if constexpr (Write) {
+        _mm256_storeu_pd(p + 2 * l, dl);
+      } else {
+        _mm256_storeu_pd(p + 2 * l, cmul_avx2(_mm256_loadu_pd(p + 2 * l), dl));
+      }
+    }
+  }
+}
+#endif
+
+template <bool Write>
+void diagonal_portable(double* a, unsigned low_bits, const double* high, const double* low,
+                       const std::vector<unsigned>& cross, std::uint64_t h0,
+                       std::uint64_t h1) noexcept {
+  const std::uint64_t width = std::uint64_t{1} << low_bits;
+  for (std::uint64_t h = h0; h < h1; ++h) {
+    const cd t(high[2 * h], high[2 * h + 1]);
+    const double* row = low + 2 * width * gather(h << low_bits, cross);
+    double* p = a + 2 * (h << low_bits);
+    for (std::uint64_t l = 0; l < width; ++l) {
+      const cd d = cmul(t, cd(row[2 * l], row[2 * l + 1]));
+      const cd y = Write ? d : cmul(cd(p[2 * l], p[2 * l + 1]), d);
+      p[2 * l] = y.real();
+      p[2 * l + 1] = y.imag();
+    }
+  }
+}
+
+// The phase a diagonal op multiplies basis state i by.
+cd diagonal_factor(const Op& op, int n, std::uint64_t i, double c, double s) noexcept {
+  const unsigned x0 = static_cast<unsigned>((i >> bit_of(n, op.qubit0)) & 1);
+  const unsigned x1 =
+      is_two_qubit(op.gate) ? static_cast<unsigned>((i >> bit_of(n, op.qubit1)) & 1) : 0u;
+  switch (op.gate) {
+    case Gate::rz:
+      return x0 ? cd(c, s) : cd(c, -s);
+    case Gate::z:
+      return x0 ? cd(-1.0, 0.0) : cd(1.0, 0.0);
+    case Gate::cz:
+      return (x0 & x1) ? cd(-1.0, 0.0) : cd(1.0, 0.0);
+    case Gate::rzz:
+      return (x0 ^ x1) ? cd(c, s) : cd(c, -s);
+    default:
+      return {1.0, 0.0};
+  }
+}
+
+}  // namespace
+
+// ---- the plan -------------------------------------------------------------------------
+
+EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedExecution execution)
+    : num_qubits_(circuit.num_qubits()),
+      max_block_qubits_(max_block_qubits),
+      low_bits_(static_cast<unsigned>((circuit.num_qubits() + 1) / 2)),
+      execution_(execution),
+      avx2_(execution.simd && has_avx2()) {
+  if (max_block_qubits < 2 || max_block_qubits > max_fusion_qubits) {
+    throw std::invalid_argument(fmt::format("fusion: blocks of {} qubits outside [2, {}]",
+                                            max_block_qubits, max_fusion_qubits));
+  }
+  if (execution.threads < 1) {
+    throw std::invalid_argument(
+        fmt::format("fusion: threads {} must be at least 1", execution.threads));
+  }
+  const int n = num_qubits_;
+  const auto nq = static_cast<std::size_t>(n);
+  // Items 0…n−1: the initial vector of each qubit (slot q), |0> unless a leading run sets it.
+  std::uint32_t factor_slots = static_cast<std::uint32_t>(n), rotation_slots = 0;
+  for (int q = 0; q < n; ++q)
+    items_.push_back({Item::Kind::factor, static_cast<std::uint32_t>(q), bit_of(n, q), -1});
+  std::vector<int> open(nq, -1);
+  std::vector<bool> entangled(nq, false);
+  const auto close = [&](int q) {
+    const auto qi = static_cast<std::size_t>(q);
+    if (open[qi] < 0) return;
+    Run& r = runs_[static_cast<std::size_t>(open[qi])];
+    open[qi] = -1;
+    if (r.leading) return;  // part of the initial vector
+    r.before = factor_slots++;
+    items_.push_back({Item::Kind::factor, r.before, r.bit, -1});
+    if (r.diagonal) return;
+    r.rotation = rotation_slots++;
+    r.after = factor_slots++;
+    items_.push_back({Item::Kind::rotation, r.rotation, r.bit, -1});
+    items_.push_back({Item::Kind::factor, r.after, r.bit, -1});
+  };
+  const auto& ops = circuit.ops();
+  for (std::size_t g = 0; g < ops.size(); ++g) {
+    const Op& op = ops[g];
+    if (!is_two_qubit(op.gate)) {
+      const auto q = static_cast<std::size_t>(op.qubit0);
+      if (open[q] < 0) {
+        open[q] = static_cast<int>(runs_.size());
+        const bool leading = !entangled[q];
+        runs_.push_back({{}, bit_of(n, op.qubit0), leading, true,
+                         leading ? static_cast<std::uint32_t>(q) : 0u, 0u, 0u});
+      }
+      Run& r = runs_[static_cast<std::size_t>(open[q])];
+      r.ops.push_back(static_cast<std::uint32_t>(g));
+      if (!is_diagonal(op.gate)) r.diagonal = false;
+      continue;
+    }
+    close(op.qubit0);
+    close(op.qubit1);
+    entangled[static_cast<std::size_t>(op.qubit0)] = true;
+    entangled[static_cast<std::size_t>(op.qubit1)] = true;
+    items_.push_back({Item::Kind::op, static_cast<std::uint32_t>(g), bit_of(n, op.qubit0),
+                      static_cast<int>(bit_of(n, op.qubit1))});
+  }
+  for (int q = 0; q < n; ++q) close(q);
+  factors_.assign(2 * factor_slots, cd(1.0, 0.0));
+  rotations_.assign(2 * rotation_slots, 0.0);
+
+  // Group the items into passes: an item joins the earliest pass after every pass that
+  // touches its bits (it commutes with the passes in between) that can take it.
+  Pass init;
+  init.kind = Pass::Kind::init;
+  for (std::uint32_t q = 0; q < nq; ++q) {
+    init.items.push_back(q);
+    add_bit(init.bits, bit_of(n, static_cast<int>(q)));
+  }
+  passes_.push_back(std::move(init));
+  std::vector<int> last(nq, 0);
+  const auto k = static_cast<std::size_t>(max_block_qubits);
+  for (std::size_t it = nq; it < items_.size(); ++it) {
+    const Item& item = items_[it];
+    std::vector<unsigned> q{item.bit0};
+    if (item.bit1 >= 0) q.push_back(static_cast<unsigned>(item.bit1));
+    int from = 0;
+    for (const unsigned b : q) from = std::max(from, last[b]);
+    const bool diagonal =
+        item.kind == Item::Kind::factor ||
+        (item.kind == Item::Kind::op && is_diagonal(ops[item.index].gate));
+    const auto cross_after = [&](const Pass& p) {
+      std::vector<unsigned> cross = p.cross_bits;
+      if (q.size() == 2 && ((q[0] < low_bits_) != (q[1] < low_bits_))) {
+        add_bit(cross, std::max(q[0], q[1]));
+      }
+      return cross;
+    };
+    int chosen = -1;
+    for (std::size_t j = static_cast<std::size_t>(from); j < passes_.size() && chosen < 0; ++j) {
+      const Pass& p = passes_[j];
+      if (diagonal && (p.kind == Pass::Kind::init || p.kind == Pass::Kind::diagonal) &&
+          cross_after(p).size() <= static_cast<std::size_t>(max_cross_bits)) {
+        chosen = static_cast<int>(j);
+      }
+      if (item.kind == Item::Kind::rotation && p.kind == Pass::Kind::real &&
+          p.bits.size() + (contains(p.bits, q[0]) ? 0 : 1) <= k) {
+        chosen = static_cast<int>(j);
+      }
+    }
+    if (chosen < 0) {
+      // A new pass goes right after the last one touching its bits, not at the end: the
+      // passes after that one commute with it, and an early pass leaves room for the
+      // items that must follow it (a run's a-factor after its rotation) to join the
+      // diagonal passes already there.
+      Pass p;
+      p.kind = diagonal ? Pass::Kind::diagonal
+                        : (item.kind == Item::Kind::rotation ? Pass::Kind::real : Pass::Kind::op);
+      chosen = from + 1;
+      passes_.insert(passes_.begin() + chosen, std::move(p));
+      for (int& l : last)
+        if (l >= chosen) ++l;
+    }
+    Pass& p = passes_[static_cast<std::size_t>(chosen)];
+    if (diagonal) p.cross_bits = cross_after(p);
+    for (const unsigned b : q) {
+      add_bit(p.bits, b);
+      last[b] = chosen;
+    }
+    p.items.push_back(p.kind == Pass::Kind::op ? item.index : static_cast<std::uint32_t>(it));
+  }
+
+  // Workspace.
+  std::size_t tables = 0, matrices = 0;
+  const std::size_t highs = std::size_t{1} << (static_cast<unsigned>(n) - low_bits_);
+  const std::size_t width = std::size_t{1} << low_bits_;
+  for (const Pass& p : passes_) {
+    Tables t{0, 0};
+    std::size_t m = 0;
+    std::vector<std::uint64_t> off;
+    if (p.kind == Pass::Kind::init || p.kind == Pass::Kind::diagonal) {
+      t.high = tables;
+      tables += 2 * highs;
+      t.low = tables;
+      tables += 2 * (width << p.cross_bits.size());
+    } else if (p.kind == Pass::Kind::real) {
+      const std::size_t d = std::size_t{1} << p.bits.size();
+      m = matrices;
+      matrices += d * d;
+      for (std::size_t r = 0; r < d; ++r) {
+        std::uint64_t o = 0;
+        for (std::size_t j = 0; j < p.bits.size(); ++j)
+          o |= static_cast<std::uint64_t>((r >> j) & 1) << p.bits[j];
+        off.push_back(o);
+      }
+    }
+    tables_at_.push_back(t);
+    matrix_at_.push_back(m);
+    offsets_.push_back(std::move(off));
+  }
+  tables_.assign(tables, 0.0);
+  matrices_.assign(matrices, 0.0);
+  scratch_.assign(width, cd(1.0, 0.0));
+}
+
+// ---- per run ---------------------------------------------------------------------------
+
+cd EulerProgram::item_factor(const Circuit& circuit, const Item& item, std::uint64_t i,
+                             std::span<const double> cos_half,
+                             std::span<const double> sin_half) const noexcept {
+  if (item.kind == Item::Kind::factor) return factors_[2 * item.index + ((i >> item.bit0) & 1)];
+  return diagonal_factor(circuit.ops()[item.index], num_qubits_, i, cos_half[item.index],
+                         sin_half[item.index]);
+}
+
+void EulerProgram::prepare(const Circuit& circuit, std::span<const double> cos_half,
+                           std::span<const double> sin_half) {
+  const auto& ops = circuit.ops();
+  const auto nq = static_cast<std::size_t>(num_qubits_);
+  for (std::size_t q = 0; q < nq; ++q) {
+    factors_[2 * q] = cd(1.0, 0.0);
+    factors_[2 * q + 1] = cd(0.0, 0.0);
+  }
+  // U of every run, column by column with the simulator's kernels on a 1-qubit vector.
+  for (const Run& r : runs_) {
+    alignas(16) double u[8] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
+    for (const std::uint32_t g : r.ops) {
+      kernels::apply_gate(u, 2, ops[g].gate, 0, 0, cos_half[g], sin_half[g]);
+      kernels::apply_gate(u + 4, 2, ops[g].gate, 0, 0, cos_half[g], sin_half[g]);
+    }
+    const cd u00(u[0], u[1]), u10(u[2], u[3]), u01(u[4], u[5]), u11(u[6], u[7]);
+    if (r.leading) {  // U|0>
+      factors_[2 * r.before] = u00;
+      factors_[2 * r.before + 1] = u10;
+    } else if (r.diagonal) {
+      factors_[2 * r.before] = u00;
+      factors_[2 * r.before + 1] = u11;
+    } else {
+      // U = diag(a0, a1)·Ry(β)·diag(1, b1) with cos(β/2) = |u00|, sin(β/2) = |u10|:
+      // a0 = u00/c, a1 = u10/s (a free phase when c or s is 0), and b1 from the larger
+      // of c and s (≥ 1/√2), so every factor keeps full relative precision.
+      const double c = std::abs(u00), s = std::abs(u10);
+      const cd a0 = c > 0.0 ? u00 / c : cd(1.0, 0.0);
+      const cd a1 = s > 0.0 ? u10 / s : cd(1.0, 0.0);
+      const cd b1 = c >= s ? u11 / (a1 * c) : -u01 / (a0 * s);
+      factors_[2 * r.before] = cd(1.0, 0.0);
+      factors_[2 * r.before + 1] = b1;
+      rotations_[2 * r.rotation] = c;
+      rotations_[2 * r.rotation + 1] = s;
+      factors_[2 * r.after] = a0;
+      factors_[2 * r.after + 1] = a1;
+    }
+  }
+  const int n = num_qubits_;
+  const unsigned low = low_bits_;
+  const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(n) - low);
+  const std::uint64_t width = std::uint64_t{1} << low;
+  for (std::size_t pi = 0; pi < passes_.size(); ++pi) {
+    const Pass& p = passes_[pi];
+    if (p.kind == Pass::Kind::init || p.kind == Pass::Kind::diagonal) {
+      // High table: the items on high bits only; low tables: the items on low bits only
+      // (computed once), times the crossing items for each pattern σ of the cross bits.
+      const auto place = [&](const Item& item) {  // 0 high, 1 low, 2 crossing
+        const bool h0 = item.bit0 >= low;
+        if (item.bit1 < 0) return h0 ? 0 : 1;
+        const bool h1 = static_cast<unsigned>(item.bit1) >= low;
+        return h0 && h1 ? 0 : (!h0 && !h1 ? 1 : 2);
+      };
+      double* high = tables_.data() + tables_at_[pi].high;
+      for (std::uint64_t h = 0; h < highs; ++h) {
+        cd t(1.0, 0.0);
+        for (const std::uint32_t it : p.items)
+          if (place(items_[it]) == 0)
+            t = cmul(t, item_factor(circuit, items_[it], h << low, cos_half, sin_half));
+        high[2 * h] = t.real();
+        high[2 * h + 1] = t.imag();
+      }
+      for (std::uint64_t l = 0; l < width; ++l) {
+        cd t(1.0, 0.0);
+        for (const std::uint32_t it : p.items)
+          if (place(items_[it]) == 1)
+            t = cmul(t, item_factor(circuit, items_[it], l, cos_half, sin_half));
+        scratch_[l] = t;
+      }
+      double* lows = tables_.data() + tables_at_[pi].low;
+      const std::uint64_t patterns = std::uint64_t{1} << p.cross_bits.size();
+      for (std::uint64_t sigma = 0; sigma < patterns; ++sigma) {
+        const std::uint64_t hb = spread(sigma, p.cross_bits);
+        for (std::uint64_t l = 0; l < width; ++l) {
+          cd t = scratch_[l];
+          for (const std::uint32_t it : p.items)
+            if (place(items_[it]) == 2)
+              t = cmul(t, item_factor(circuit, items_[it], hb | l, cos_half, sin_half));
+          lows[2 * (sigma * width + l)] = t.real();
+          lows[2 * (sigma * width + l) + 1] = t.imag();
+        }
+      }
+    } else if (p.kind == Pass::Kind::real) {
+      // ⊗ Ry(β) over the block's bits: M[r][c] = Π_j R_j[r_j][c_j], R = [[c, −s], [s, c]].
+      const std::size_t kb = p.bits.size();
+      const std::size_t d = std::size_t{1} << kb;
+      double cs[2 * max_fusion_qubits];
+      for (const std::uint32_t it : p.items) {
+        const auto j = static_cast<std::size_t>(
+            std::find(p.bits.begin(), p.bits.end(), items_[it].bit0) - p.bits.begin());
+        cs[2 * j] = rotations_[2 * items_[it].index];
+        cs[2 * j + 1] = rotations_[2 * items_[it].index + 1];
+      }
+      double* m = matrices_.data() + matrix_at_[pi];
+      for (std::size_t r = 0; r < d; ++r) {
+        for (std::size_t c = 0; c < d; ++c) {
+          double v = 1.0;
+          for (std::size_t j = 0; j < kb; ++j) {
+            const std::size_t rj = (r >> j) & 1, cj = (c >> j) & 1;
+            const double cj_ = cs[2 * j], sj = cs[2 * j + 1];
+            v *= rj == cj ? cj_ : (rj ? sj : -sj);
+          }
+          m[r * d + c] = v;
+        }
+      }
+    }
+  }
+}
+
+void EulerProgram::threaded(std::uint64_t count,
+                            const std::function<void(std::uint64_t, std::uint64_t)>& body) const {
+  const bool parallel = execution_.threads > 1 && num_qubits_ >= execution_.thread_min_qubits;
+  if (!parallel || count < 2) {
+    body(0, count);
+    return;
+  }
+  const auto c = std::min<std::uint64_t>(static_cast<std::uint64_t>(execution_.threads), count);
+  parallel_for(static_cast<std::size_t>(c), execution_.threads,
+               [&](std::size_t i, int) { body(count * i / c, count * (i + 1) / c); });
+}
+
+void EulerProgram::apply(const Circuit& circuit, double* a) const {
+  const int n = num_qubits_;
+  const unsigned low = low_bits_;
+  const std::uint64_t dim = std::uint64_t{1} << n;
+  const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(n) - low);
+  for (std::size_t pi = 0; pi < passes_.size(); ++pi) {
+    const Pass& p = passes_[pi];
+    switch (p.kind) {
+      case Pass::Kind::init:
+      case Pass::Kind::diagonal: {
+        const double* high = tables_.data() + tables_at_[pi].high;
+        const double* lows = tables_.data() + tables_at_[pi].low;
+        const bool write = p.kind == Pass::Kind::init;
+        threaded(highs, [&](std::uint64_t h0, std::uint64_t h1) {
+#ifdef PQRL_EULER_AVX2
+          if (avx2_) {
+            write ? diagonal_avx2<true>(a, low, high, lows, p.cross_bits, h0, h1)
+                  : diagonal_avx2<false>(a, low, high, lows, p.cross_bits, h0, h1);
+            return;
+          }
+#endif
+          write ? diagonal_portable<true>(a, low, high, lows, p.cross_bits, h0, h1)
+                : diagonal_portable<false>(a, low, high, lows, p.cross_bits, h0, h1);
+        });
+        break;
+      }
+      case Pass::Kind::real: {
+        const int k = static_cast<int>(p.bits.size());
+        const double* m = matrices_.data() + matrix_at_[pi];
+        const std::uint64_t* off = offsets_[pi].data();
+#ifdef PQRL_EULER_AVX2
+        if (avx2_ && k < n) {
+          unsigned f = 0;  // the lowest bit outside the block pairs two tiles in one register
+          while (contains(p.bits, f)) ++f;
+          std::vector<unsigned> zeros = p.bits;
+          add_bit(zeros, f);
+          const std::uint64_t pair = std::uint64_t{1} << f;
+          const unsigned* z = zeros.data();
+          const bool contiguous = f == 0;
+          threaded(dim >> (k + 1), [&](std::uint64_t t0, std::uint64_t t1) {
+#define PQRL_REAL_CASE(K)                                                 \
+  contiguous ? real_avx2<K, true>(a, off, pair, m, z, t0, t1) \
+             : real_avx2<K, false>(a, off, pair, m, z, t0, t1)
+            switch (k) {
+              case 1:
+                PQRL_REAL_CASE(1);
+                break;
+              case 2:
+                PQRL_REAL_CASE(2);
+                break;
+              case 3:
+                PQRL_REAL_CASE(3);
+                break;
+              default:
+                PQRL_REAL_CASE(4);
+                break;
+            }
+#undef PQRL_REAL_CASE
+          });
+          break;
+        }
+#endif
+        const unsigned* z = p.bits.data();
+        threaded(dim >> k, [&](std::uint64_t t0, std::uint64_t t1) {
+          switch (k) {
+            case 1:
+              real_portable<1>(a, off, m, z, t0, t1);
+              break;
+            case 2:
+              real_portable<2>(a, off, m, z, t0, t1);
+              break;
+            case 3:
+              real_portable<3>(a, off, m, z, t0, t1);
+              break;
+            default:
+              real_portable<4>(a, off, m, z, t0, t1);
+              break;
+          }
+        });
+        break;
+      }
+      case Pass::Kind::op: {
+        // Only non-diagonal two-qubit gates without an angle (cnot) come here.
+        const Op& op = circuit.ops()[p.items.front()];
+        kernels::apply_gate(a, dim, op.gate, bit_of(n, op.qubit0), bit_of(n, op.qubit1), 1.0, 0.0);
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace pqrl::quantum

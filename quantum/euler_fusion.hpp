@@ -1,0 +1,109 @@
+#pragma once
+/// \file
+/// The Euler forward pass: fewer floating-point operations per pass, not only fewer
+/// passes. Every run of one-qubit gates on a qubit (the gates between two two-qubit gates
+/// on it) multiplies to a 2×2 unitary U, and U = diag(a)·Ry(β)·diag(b) for some β and
+/// diagonal a, b (an Euler decomposition, recomputed from the bound angles every run).
+/// The diagonal factors join the diagonal passes around the run (with rz, z, cz and
+/// rzz), which leaves only real Ry rotations to dense blocks: a real 2^k × 2^k matrix
+/// costs half the multiply-adds of a complex one. The runs before any two-qubit gate act
+/// on |0…0> as a product state, which the first pass writes directly (merged with the
+/// first diagonal run), instead of starting from |0…0> and applying them.
+///
+/// Passes, in order: the first writes ψ(i) = H[h]·L[σ(h)][l] (i = (h, l) split at bit
+/// ⌈n/2⌉ as in FusionPlan's diagonal runs); then real blocks (⊗ Ry(β_q) on at most k
+/// qubits), diagonal passes (one phase per amplitude from the same two-table form), and
+/// any other two-qubit gate (cnot) as its own op-by-op pass. Results equal the op-by-op
+/// simulator to rounding (1e-12 in the tests), not bit for bit; the op-by-op path stays
+/// the default. The adjoint pass does not use this program (it walks FusedProgram's
+/// blocks back from the state this one computes).
+
+#include <complex>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "pqrl/quantum/circuit.hpp"
+#include "pqrl/quantum/fusion.hpp"
+
+namespace pqrl::quantum {
+
+/// A circuit as Euler passes, planned once per circuit structure; prepare() recomputes
+/// the Euler angles, block matrices and diagonal tables from bound sin/cos (no allocation).
+class EulerProgram {
+ public:
+  /// One pass over the state.
+  struct Pass {
+    /// The product-state write (first pass only), a phase pass, a real block, an op.
+    enum class Kind : std::uint8_t { init, diagonal, real, op };
+    Kind kind = Kind::diagonal;
+    /// Real: the block's bit positions, ascending. Diagonal/init: every bit touched.
+    std::vector<unsigned> bits;
+    /// Diagonal/init: the bits ≥ low_bits coupled to bits < low_bits, ascending.
+    std::vector<unsigned> cross_bits;
+    /// Items (see items()) in application order; for Kind::op the circuit op index.
+    std::vector<std::uint32_t> items;
+  };
+
+  /// Plans `circuit` with real blocks of at most `max_block_qubits` qubits (2…4, else
+  /// std::invalid_argument); threads as `execution` says (results do not depend on them).
+  EulerProgram(const Circuit& circuit, int max_block_qubits, FusedExecution execution = {});
+
+  /// The passes in application order.
+  const std::vector<Pass>& passes() const noexcept { return passes_; }
+  /// Where phase passes split an index into (high, low) parts: (n + 1) / 2.
+  unsigned low_bits() const noexcept { return low_bits_; }
+
+  /// Recomputes every run's decomposition and every pass from cos_half/sin_half (per
+  /// op, as Simulator binds them).
+  void prepare(const Circuit& circuit, std::span<const double> cos_half,
+               std::span<const double> sin_half);
+  /// Writes U|0…0> into 2^n interleaved amplitudes (16-byte aligned); needs prepare().
+  void apply(const Circuit& circuit, double* amplitudes) const;
+
+ private:
+  // What a pass multiplies or rotates by: a per-qubit diagonal (d0, d1) (slot of
+  // factors_), a circuit op (rz, z, cz, rzz), or a real rotation (slot of rotations_).
+  struct Item {
+    enum class Kind : std::uint8_t { factor, op, rotation };
+    Kind kind;
+    std::uint32_t index;  // slot or op index
+    unsigned bit0;
+    int bit1;  // -1 for one-bit items
+  };
+  // A run of one-qubit ops on one qubit: its product U is an initial vector (leading
+  // runs), a diagonal factor (all ops diagonal), or diag(a)·Ry(β)·diag(b).
+  struct Run {
+    std::vector<std::uint32_t> ops;
+    unsigned bit;
+    bool leading, diagonal;
+    std::uint32_t before, rotation, after;  // slots: b (or the diagonal, or the vector), β, a
+  };
+  struct Tables {
+    std::size_t high, low;  // offsets into tables_
+  };
+  std::complex<double> item_factor(const Circuit& circuit, const Item& item, std::uint64_t i,
+                                   std::span<const double> cos_half,
+                                   std::span<const double> sin_half) const noexcept;
+  void threaded(std::uint64_t count,
+                const std::function<void(std::uint64_t, std::uint64_t)>& body) const;
+
+  int num_qubits_;
+  int max_block_qubits_;
+  unsigned low_bits_;
+  FusedExecution execution_;
+  bool avx2_;
+  std::vector<Run> runs_;
+  std::vector<Item> items_;
+  std::vector<Pass> passes_;
+  std::vector<Tables> tables_at_;            // per pass (diagonal/init)
+  std::vector<std::size_t> matrix_at_;       // per pass (real): offset into matrices_
+  std::vector<std::vector<std::uint64_t>> offsets_;  // per pass (real): local index offsets
+  std::vector<std::complex<double>> factors_;        // two entries per factor slot
+  std::vector<double> rotations_;                    // (cos β/2, sin β/2) per rotation slot
+  std::vector<double> tables_, matrices_;
+  std::vector<std::complex<double>> scratch_;        // the low table without crossing items
+};
+
+}  // namespace pqrl::quantum
