@@ -93,35 +93,48 @@ void real_portable(double* a, const std::uint64_t* off, const double* m, const u
 
 #ifdef PQRL_EULER_AVX2
 // Two tiles per register (the tile at base and the one at base + 2^f, f the lowest bit
-// outside the block): a real matrix element scales both lanes, so a row is d FMAs for
-// two amplitudes, half the work of a complex block.
+// outside the block), one amplitude of each in a 256-bit lane pair.
+// A real block is ⊗_j Ry(β_j), so each local bit j rotates
+// the register pairs (x_r, x_{r+2^j}) by (c_j, s_j) in place: 2 multiplies and 2 FMAs per
+// pair and bit, K per amplitude instead of 2^(K−1), with the tile in registers throughout.
 template <int K, bool Contiguous>
-__attribute__((target("avx2,fma"))) void real_avx2(double* a, const std::uint64_t* off,
-                                                   std::uint64_t pair, const double* m,
-                                                   const unsigned* zeros, std::uint64_t t0,
-                                                   std::uint64_t t1) noexcept {
+__attribute__((target("avx2,fma"))) void product_avx2(double* a, const std::uint64_t* off,
+                                                      std::uint64_t pair, const double* cs,
+                                                      const unsigned* zeros, std::uint64_t t0,
+                                                      std::uint64_t t1) noexcept {
   constexpr int d = 1 << K;
+  __m256d c[K], s[K];
+  for (int j = 0; j < K; ++j) {
+    c[j] = _mm256_broadcast_sd(cs + 2 * j);
+    s[j] = _mm256_broadcast_sd(cs + 2 * j + 1);
+  }
   for (std::uint64_t t = t0; t < t1; ++t) {
     const std::uint64_t base = insert_zeros(t, zeros, K + 1);
     __m256d x[d];
-    for (int c = 0; c < d; ++c) {
-      const double* p = a + 2 * (base + off[c]);
+    for (int r = 0; r < d; ++r) {
+      const double* p = a + 2 * (base + off[r]);
       if constexpr (Contiguous) {
-        x[c] = _mm256_loadu_pd(p);
+        x[r] = _mm256_loadu_pd(p);
       } else {
-        x[c] = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(p)),
+        x[r] = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(p)),
                                     _mm_load_pd(p + 2 * pair), 1);
       }
     }
+    for (int j = 0; j < K; ++j) {
+      for (int r = 0; r < d; ++r) {
+        if (r & (1 << j)) continue;
+        const __m256d x0 = x[r], x1 = x[r | (1 << j)];
+        x[r] = _mm256_fnmadd_pd(s[j], x1, _mm256_mul_pd(c[j], x0));
+        x[r | (1 << j)] = _mm256_fmadd_pd(s[j], x0, _mm256_mul_pd(c[j], x1));
+      }
+    }
     for (int r = 0; r < d; ++r) {
-      __m256d y = _mm256_mul_pd(_mm256_broadcast_sd(m + r * d), x[0]);
-      for (int c = 1; c < d; ++c) y = _mm256_fmadd_pd(_mm256_broadcast_sd(m + r * d + c), x[c], y);
       double* p = a + 2 * (base + off[r]);
       if constexpr (Contiguous) {
-        _mm256_storeu_pd(p, y);
+        _mm256_storeu_pd(p, x[r]);
       } else {
-        _mm_store_pd(p, _mm256_castpd256_pd128(y));
-        _mm_store_pd(p + 2 * pair, _mm256_extractf128_pd(y, 1));
+        _mm_store_pd(p, _mm256_castpd256_pd128(x[r]));
+        _mm_store_pd(p + 2 * pair, _mm256_extractf128_pd(x[r], 1));
       }
     }
   }
@@ -212,6 +225,10 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
     throw std::invalid_argument(
         fmt::format("fusion: threads {} must be at least 1", execution.threads));
   }
+  if (execution.cache_qubits < 1 || execution.cache_qubits > 30) {
+    throw std::invalid_argument(fmt::format(
+        "fusion: cache chunks of 2^{} amplitudes outside [2^1, 2^30]", execution.cache_qubits));
+  }
   const int n = num_qubits_;
   const auto nq = static_cast<std::size_t>(n);
   // Items 0…n−1: the initial vector of each qubit (slot q), |0> unless a leading run sets it.
@@ -242,8 +259,13 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
       if (open[q] < 0) {
         open[q] = static_cast<int>(runs_.size());
         const bool leading = !entangled[q];
-        runs_.push_back({{}, bit_of(n, op.qubit0), leading, true,
-                         leading ? static_cast<std::uint32_t>(q) : 0u, 0u, 0u});
+        runs_.push_back({{},
+                         bit_of(n, op.qubit0),
+                         leading,
+                         true,
+                         leading ? static_cast<std::uint32_t>(q) : 0u,
+                         0u,
+                         0u});
       }
       Run& r = runs_[static_cast<std::size_t>(open[q])];
       r.ops.push_back(static_cast<std::uint32_t>(g));
@@ -278,9 +300,8 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
     if (item.bit1 >= 0) q.push_back(static_cast<unsigned>(item.bit1));
     int from = 0;
     for (const unsigned b : q) from = std::max(from, last[b]);
-    const bool diagonal =
-        item.kind == Item::Kind::factor ||
-        (item.kind == Item::Kind::op && is_diagonal(ops[item.index].gate));
+    const bool diagonal = item.kind == Item::Kind::factor ||
+                          (item.kind == Item::Kind::op && is_diagonal(ops[item.index].gate));
     const auto cross_after = [&](const Pass& p) {
       std::vector<unsigned> cross = p.cross_bits;
       if (q.size() == 2 && ((q[0] < low_bits_) != (q[1] < low_bits_))) {
@@ -329,7 +350,6 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
   for (const Pass& p : passes_) {
     Tables t{0, 0};
     std::size_t m = 0;
-    std::vector<std::uint64_t> off;
     if (p.kind == Pass::Kind::init || p.kind == Pass::Kind::diagonal) {
       t.high = tables;
       tables += 2 * highs;
@@ -338,21 +358,99 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
     } else if (p.kind == Pass::Kind::real) {
       const std::size_t d = std::size_t{1} << p.bits.size();
       m = matrices;
-      matrices += d * d;
-      for (std::size_t r = 0; r < d; ++r) {
-        std::uint64_t o = 0;
-        for (std::size_t j = 0; j < p.bits.size(); ++j)
-          o |= static_cast<std::uint64_t>((r >> j) & 1) << p.bits[j];
-        off.push_back(o);
-      }
+      matrices += d * d + 2 * p.bits.size();  // M, then (c_j, s_j) per local bit
     }
     tables_at_.push_back(t);
     matrix_at_.push_back(m);
-    offsets_.push_back(std::move(off));
+    layouts_.push_back(p.kind == Pass::Kind::real ? layout(p.bits, static_cast<unsigned>(n))
+                                                  : Layout{});
   }
   tables_.assign(tables, 0.0);
   matrices_.assign(matrices, 0.0);
   scratch_.assign(width, cd(1.0, 0.0));
+  plan_groups();
+}
+
+EulerProgram::Layout EulerProgram::layout(const std::vector<unsigned>& bits,
+                                          unsigned dim_bits) const {
+  Layout l;
+  const std::size_t d = std::size_t{1} << bits.size();
+  for (std::size_t r = 0; r < d; ++r) {
+    std::uint64_t o = 0;
+    for (std::size_t j = 0; j < bits.size(); ++j)
+      o |= static_cast<std::uint64_t>((r >> j) & 1) << bits[j];
+    l.off.push_back(o);
+  }
+  l.zeros = bits;
+  l.avx2 = avx2_ && bits.size() < dim_bits;
+  if (l.avx2) {
+    unsigned f = 0;
+    while (contains(bits, f)) ++f;
+    add_bit(l.zeros, f);
+    l.pair = std::uint64_t{1} << f;
+    l.contiguous = f == 0;
+  }
+  l.tiles = (std::uint64_t{1} << dim_bits) >> l.zeros.size();
+  return l;
+}
+
+// Groups for cache blocking. Between two diagonal (or op) passes the real passes act on
+// disjoint bits (a qubit's next rotation follows its run's a-factor, a two-qubit gate and
+// the next b-factor, all diagonal), so they commute and may be split freely: the ones on
+// bits below chunk_bits join the diagonal pass before them in a chunked group, the others
+// form one gathered group when their bits leave room for at least 2^3 contiguous
+// amplitudes per copied segment.
+void EulerProgram::plan_groups() {
+  const auto n = static_cast<unsigned>(num_qubits_);
+  chunk_bits_ = std::min(n, std::max(static_cast<unsigned>(execution_.cache_qubits), low_bits_));
+  std::size_t buffer = 0;
+  std::size_t i = 0;
+  while (i < passes_.size()) {
+    const Pass& p = passes_[i];
+    if (p.kind == Pass::Kind::op) {
+      groups_.push_back({Group::Kind::single, {i}, {}, 0, {}});
+      ++i;
+      continue;
+    }
+    Group low{Group::Kind::chunked, {}, {}, 0, {}};
+    Group high{Group::Kind::gathered, {}, {}, 0, {}};
+    if (p.kind != Pass::Kind::real) low.passes.push_back(i++);
+    std::vector<unsigned> high_bits;
+    for (; i < passes_.size() && passes_[i].kind == Pass::Kind::real; ++i) {
+      if (passes_[i].bits.back() < chunk_bits_) {
+        low.passes.push_back(i);
+      } else {
+        high.passes.push_back(i);
+        for (const unsigned b : passes_[i].bits) add_bit(high_bits, b);
+      }
+    }
+    groups_.push_back(std::move(low));
+    if (high.passes.empty()) continue;
+    // The chunk: the high passes' bits and the lowest bits below them up to chunk_bits.
+    unsigned c = 0;
+    while (c < n && high_bits.size() + 1 <= chunk_bits_ && !contains(high_bits, c)) {
+      add_bit(high_bits, c);
+      ++c;
+    }
+    if (c < 3) {
+      for (const std::size_t j : high.passes)
+        groups_.push_back({Group::Kind::single, {j}, {}, 0, {}});
+      continue;
+    }
+    high.bits = high_bits;
+    high.contiguous_bits = c;
+    const auto local = static_cast<unsigned>(high.bits.size());
+    for (const std::size_t j : high.passes) {
+      std::vector<unsigned> bits;
+      for (const unsigned b : passes_[j].bits)
+        bits.push_back(static_cast<unsigned>(std::find(high.bits.begin(), high.bits.end(), b) -
+                                             high.bits.begin()));
+      high.layouts.push_back(layout(bits, local));
+    }
+    buffer = std::max(buffer, std::size_t{2} << local);
+    groups_.push_back(std::move(high));
+  }
+  buffers_.assign(buffer * static_cast<std::size_t>(execution_.threads), 0.0);
 }
 
 // ---- per run ---------------------------------------------------------------------------
@@ -470,6 +568,7 @@ void EulerProgram::prepare(const Circuit& circuit, std::span<const double> cos_h
           m[r * d + c] = v;
         }
       }
+      std::copy(cs, cs + 2 * kb, m + d * d);
     }
   }
 }
@@ -486,91 +585,138 @@ void EulerProgram::threaded(std::uint64_t count,
                [&](std::size_t i, int) { body(count * i / c, count * (i + 1) / c); });
 }
 
+void EulerProgram::run_real(std::size_t pass, const Layout& l, double* a, std::uint64_t t0,
+                            std::uint64_t t1) const noexcept {
+  const int k = static_cast<int>(passes_[pass].bits.size());
+  const double* m = matrices_.data() + matrix_at_[pass];
+  const std::uint64_t* off = l.off.data();
+  const unsigned* z = l.zeros.data();
+#ifdef PQRL_EULER_AVX2
+  if (l.avx2) {
+    const std::uint64_t pair = l.pair;
+    const double* cs = m + (std::size_t{1} << (2 * k));
+#define PQRL_REAL_CASE(K)                                           \
+  l.contiguous ? product_avx2<K, true>(a, off, pair, cs, z, t0, t1) \
+               : product_avx2<K, false>(a, off, pair, cs, z, t0, t1)
+    switch (k) {
+      case 1:
+        PQRL_REAL_CASE(1);
+        break;
+      case 2:
+        PQRL_REAL_CASE(2);
+        break;
+      case 3:
+        PQRL_REAL_CASE(3);
+        break;
+      default:
+        PQRL_REAL_CASE(4);
+        break;
+    }
+#undef PQRL_REAL_CASE
+    return;
+  }
+#endif
+  switch (k) {
+    case 1:
+      real_portable<1>(a, off, m, z, t0, t1);
+      break;
+    case 2:
+      real_portable<2>(a, off, m, z, t0, t1);
+      break;
+    case 3:
+      real_portable<3>(a, off, m, z, t0, t1);
+      break;
+    default:
+      real_portable<4>(a, off, m, z, t0, t1);
+      break;
+  }
+}
+
+void EulerProgram::run_diagonal(std::size_t pass, double* a, std::uint64_t h0,
+                                std::uint64_t h1) const noexcept {
+  const Pass& p = passes_[pass];
+  const double* high = tables_.data() + tables_at_[pass].high;
+  const double* lows = tables_.data() + tables_at_[pass].low;
+  const bool write = p.kind == Pass::Kind::init;
+#ifdef PQRL_EULER_AVX2
+  if (avx2_) {
+    write ? diagonal_avx2<true>(a, low_bits_, high, lows, p.cross_bits, h0, h1)
+          : diagonal_avx2<false>(a, low_bits_, high, lows, p.cross_bits, h0, h1);
+    return;
+  }
+#endif
+  write ? diagonal_portable<true>(a, low_bits_, high, lows, p.cross_bits, h0, h1)
+        : diagonal_portable<false>(a, low_bits_, high, lows, p.cross_bits, h0, h1);
+}
+
 void EulerProgram::apply(const Circuit& circuit, double* a) const {
   const int n = num_qubits_;
-  const unsigned low = low_bits_;
   const std::uint64_t dim = std::uint64_t{1} << n;
-  const std::uint64_t highs = std::uint64_t{1} << (static_cast<unsigned>(n) - low);
-  for (std::size_t pi = 0; pi < passes_.size(); ++pi) {
-    const Pass& p = passes_[pi];
-    switch (p.kind) {
-      case Pass::Kind::init:
-      case Pass::Kind::diagonal: {
-        const double* high = tables_.data() + tables_at_[pi].high;
-        const double* lows = tables_.data() + tables_at_[pi].low;
-        const bool write = p.kind == Pass::Kind::init;
-        threaded(highs, [&](std::uint64_t h0, std::uint64_t h1) {
-#ifdef PQRL_EULER_AVX2
-          if (avx2_) {
-            write ? diagonal_avx2<true>(a, low, high, lows, p.cross_bits, h0, h1)
-                  : diagonal_avx2<false>(a, low, high, lows, p.cross_bits, h0, h1);
-            return;
-          }
-#endif
-          write ? diagonal_portable<true>(a, low, high, lows, p.cross_bits, h0, h1)
-                : diagonal_portable<false>(a, low, high, lows, p.cross_bits, h0, h1);
-        });
-        break;
-      }
-      case Pass::Kind::real: {
-        const int k = static_cast<int>(p.bits.size());
-        const double* m = matrices_.data() + matrix_at_[pi];
-        const std::uint64_t* off = offsets_[pi].data();
-#ifdef PQRL_EULER_AVX2
-        if (avx2_ && k < n) {
-          unsigned f = 0;  // the lowest bit outside the block pairs two tiles in one register
-          while (contains(p.bits, f)) ++f;
-          std::vector<unsigned> zeros = p.bits;
-          add_bit(zeros, f);
-          const std::uint64_t pair = std::uint64_t{1} << f;
-          const unsigned* z = zeros.data();
-          const bool contiguous = f == 0;
-          threaded(dim >> (k + 1), [&](std::uint64_t t0, std::uint64_t t1) {
-#define PQRL_REAL_CASE(K)                                                 \
-  contiguous ? real_avx2<K, true>(a, off, pair, m, z, t0, t1) \
-             : real_avx2<K, false>(a, off, pair, m, z, t0, t1)
-            switch (k) {
-              case 1:
-                PQRL_REAL_CASE(1);
-                break;
-              case 2:
-                PQRL_REAL_CASE(2);
-                break;
-              case 3:
-                PQRL_REAL_CASE(3);
-                break;
-              default:
-                PQRL_REAL_CASE(4);
-                break;
-            }
-#undef PQRL_REAL_CASE
+  for (const Group& g : groups_) {
+    switch (g.kind) {
+      case Group::Kind::single: {
+        const std::size_t pi = g.passes.front();
+        const Pass& p = passes_[pi];
+        if (p.kind == Pass::Kind::op) {
+          // Only non-diagonal two-qubit gates without an angle (cnot) come here.
+          const Op& op = circuit.ops()[p.items.front()];
+          kernels::apply_gate(a, dim, op.gate, bit_of(n, op.qubit0), bit_of(n, op.qubit1), 1.0,
+                              0.0);
+        } else {
+          threaded(layouts_[pi].tiles, [&](std::uint64_t t0, std::uint64_t t1) {
+            run_real(pi, layouts_[pi], a, t0, t1);
           });
-          break;
         }
-#endif
-        const unsigned* z = p.bits.data();
-        threaded(dim >> k, [&](std::uint64_t t0, std::uint64_t t1) {
-          switch (k) {
-            case 1:
-              real_portable<1>(a, off, m, z, t0, t1);
-              break;
-            case 2:
-              real_portable<2>(a, off, m, z, t0, t1);
-              break;
-            case 3:
-              real_portable<3>(a, off, m, z, t0, t1);
-              break;
-            default:
-              real_portable<4>(a, off, m, z, t0, t1);
-              break;
+        break;
+      }
+      case Group::Kind::chunked: {
+        // Every pass of the group on one chunk of 2^chunk_bits amplitudes, then the next.
+        const unsigned cb = chunk_bits_;
+        const std::uint64_t rows = std::uint64_t{1} << (cb - low_bits_);  // diagonal rows per chunk
+        threaded(dim >> cb, [&](std::uint64_t c0, std::uint64_t c1) {
+          for (std::uint64_t c = c0; c < c1; ++c) {
+            double* chunk = a + 2 * (c << cb);
+            for (const std::size_t pi : g.passes) {
+              if (passes_[pi].kind == Pass::Kind::real) {
+                const Layout& l = layouts_[pi];
+                run_real(pi, l, chunk, 0, l.tiles >> (static_cast<unsigned>(n) - cb));
+              } else {
+                run_diagonal(pi, a, c * rows, (c + 1) * rows);
+              }
+            }
           }
         });
         break;
       }
-      case Pass::Kind::op: {
-        // Only non-diagonal two-qubit gates without an angle (cnot) come here.
-        const Op& op = circuit.ops()[p.items.front()];
-        kernels::apply_gate(a, dim, op.gate, bit_of(n, op.qubit0), bit_of(n, op.qubit1), 1.0, 0.0);
+      case Group::Kind::gathered: {
+        // Chunks of the bits g.bits: 2^(|bits| − c) segments of 2^c contiguous amplitudes.
+        const auto local = static_cast<unsigned>(g.bits.size());
+        const unsigned c = g.contiguous_bits;
+        const std::vector<unsigned> far(g.bits.begin() + c, g.bits.end());
+        const std::uint64_t segments = std::uint64_t{1} << (local - c);
+        const std::size_t seg = std::size_t{2} << c;  // doubles per segment
+        const std::uint64_t chunks = dim >> local;
+        const std::uint64_t slices =
+            execution_.threads > 1 && n >= execution_.thread_min_qubits
+                ? std::min<std::uint64_t>(static_cast<std::uint64_t>(execution_.threads), chunks)
+                : 1;
+        const auto body = [&](std::size_t slice, int) {
+          double* buf = buffers_.data() + slice * (std::size_t{2} << local);
+          for (std::uint64_t o = chunks * slice / slices; o < chunks * (slice + 1) / slices; ++o) {
+            const std::uint64_t base = insert_zeros(o, g.bits.data(), static_cast<int>(local));
+            for (std::uint64_t u = 0; u < segments; ++u)
+              std::copy_n(a + 2 * (base + spread(u, far)), seg, buf + u * seg);
+            for (std::size_t j = 0; j < g.passes.size(); ++j)
+              run_real(g.passes[j], g.layouts[j], buf, 0, g.layouts[j].tiles);
+            for (std::uint64_t u = 0; u < segments; ++u)
+              std::copy_n(buf + u * seg, seg, a + 2 * (base + spread(u, far)));
+          }
+        };
+        if (slices > 1) {
+          parallel_for(static_cast<std::size_t>(slices), execution_.threads, body);
+        } else {
+          body(0, 0);
+        }
         break;
       }
     }

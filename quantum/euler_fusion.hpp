@@ -83,6 +83,34 @@ class EulerProgram {
   struct Tables {
     std::size_t high, low;  // offsets into tables_
   };
+  // Where a real block's tiles sit in a vector of 2^dim_bits amplitudes: the block's bits
+  // plus (AVX2) the lowest other bit f, whose two tiles share a register.
+  struct Layout {
+    std::vector<unsigned> zeros;     // ascending bits to insert into a tile index
+    std::vector<std::uint64_t> off;  // amplitude offset of each local index
+    std::uint64_t pair = 0;          // 2^f (AVX2)
+    std::uint64_t tiles = 0;         // tile (pair) count
+    bool avx2 = false, contiguous = false;
+  };
+  // Passes applied together, chunk by chunk, so the state crosses memory once for all of
+  // them (cache blocking): `chunked` runs diagonal passes and real blocks on bits below
+  // chunk_bits on each contiguous chunk of 2^chunk_bits amplitudes; `gathered` copies
+  // the amplitudes of each chunk of bits `bits` (the lowest bits and the blocks' high
+  // bits) into a buffer, applies the blocks there and copies them back; `single` is one
+  // pass over the whole state.
+  struct Group {
+    enum class Kind : std::uint8_t { single, chunked, gathered };
+    Kind kind = Kind::single;
+    std::vector<std::size_t> passes;
+    std::vector<unsigned> bits;    // gathered: the chunk's bits, ascending
+    unsigned contiguous_bits = 0;  // gathered: bits [0, c) are in every chunk
+    std::vector<Layout> layouts;   // gathered: per pass, in the buffer's local bits
+  };
+  Layout layout(const std::vector<unsigned>& bits, unsigned dim_bits) const;
+  void run_real(std::size_t pass, const Layout& layout, double* a, std::uint64_t t0,
+                std::uint64_t t1) const noexcept;
+  void run_diagonal(std::size_t pass, double* a, std::uint64_t h0, std::uint64_t h1) const noexcept;
+  void plan_groups();
   std::complex<double> item_factor(const Circuit& circuit, const Item& item, std::uint64_t i,
                                    std::span<const double> cos_half,
                                    std::span<const double> sin_half) const noexcept;
@@ -97,13 +125,16 @@ class EulerProgram {
   std::vector<Run> runs_;
   std::vector<Item> items_;
   std::vector<Pass> passes_;
-  std::vector<Tables> tables_at_;            // per pass (diagonal/init)
-  std::vector<std::size_t> matrix_at_;       // per pass (real): offset into matrices_
-  std::vector<std::vector<std::uint64_t>> offsets_;  // per pass (real): local index offsets
-  std::vector<std::complex<double>> factors_;        // two entries per factor slot
-  std::vector<double> rotations_;                    // (cos β/2, sin β/2) per rotation slot
+  std::vector<Tables> tables_at_;       // per pass (diagonal/init)
+  std::vector<std::size_t> matrix_at_;  // per pass (real): offset into matrices_
+  std::vector<Layout> layouts_;         // per pass (real): over the whole state
+  unsigned chunk_bits_;                 // a chunk of 2^chunk_bits amplitudes fits L2
+  std::vector<Group> groups_;
+  mutable std::vector<double> buffers_;        // gathered chunks, one per thread slice
+  std::vector<std::complex<double>> factors_;  // two entries per factor slot
+  std::vector<double> rotations_;              // (cos β/2, sin β/2) per rotation slot
   std::vector<double> tables_, matrices_;
-  std::vector<std::complex<double>> scratch_;        // the low table without crossing items
+  std::vector<std::complex<double>> scratch_;  // the low table without crossing items
 };
 
 }  // namespace pqrl::quantum

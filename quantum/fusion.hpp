@@ -85,6 +85,10 @@ struct FusedExecution {
   int thread_min_qubits = 16;
   /// Use the AVX2/FMA kernels when the processor has them (false: the portable kernels).
   bool simd = true;
+  /// The Euler forward pass's cache blocking: chunks of 2^cache_qubits amplitudes
+  /// (2^14 = 256 KiB, half a typical L2), at least ⌈n/2⌉; smaller values test the
+  /// blocking on small circuits.
+  int cache_qubits = 14;
 };
 
 /// A FusionPlan with its per-run workspace: the block matrices and diagonal tables,

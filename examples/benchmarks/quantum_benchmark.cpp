@@ -203,7 +203,7 @@ void BM_EulerAdjointGradient(benchmark::State& state) {
 
 void euler_args(benchmark::internal::Benchmark* b) {
   for (const int n : {4, 8, 12, 16, 20})
-    for (const int k : {2, 3}) b->Args({n, k, 1});
+    for (const int k : {2, 3, 4}) b->Args({n, k, 1});
   for (const int n : {12, 16, 20}) b->Args({n, 2, 2});
   b->ArgNames({"n", "k", "threads"});
 }

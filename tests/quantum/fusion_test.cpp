@@ -264,6 +264,42 @@ TEST(Euler, RandomCircuitsMatchTheDenseProduct) {
   }
 }
 
+// Cache blocking on small circuits: chunks of 2^2…2^5 amplitudes, so the real blocks on
+// high bits run in gathered chunks and the others chunk by chunk. The reference is the
+// dense product at 5 qubits and the op-by-op simulator (itself checked against the dense
+// product) above.
+TEST(Euler, CacheBlockingMatchesTheReference) {
+  pqrl::Rng rng(45);
+  for (const int n : {5, 7, 8}) {
+    for (int trial = 0; trial < 3; ++trial) {
+      const Circuit c = trial == 0 ? layered(n, 2) : random_circuit(n, 80, 6, rng);
+      const auto p = random_values(static_cast<std::size_t>(c.num_parameters()), 2.0, rng);
+      const auto x = random_values(static_cast<std::size_t>(n), 1.5, rng);
+      Simulator reference(c);
+      reference.bind_parameters(p);
+      reference.bind_input(x);
+      reference.run();
+      const Eigen::VectorXcd expected =
+          n == 5 ? pqrl::testing::dense_state(c, p, x) : reference.state().amplitudes();
+      for (const int cache : {2, 3, 4, 5}) {
+        for (const bool simd : {true, false}) {
+          for (const int threads : {1, 2}) {
+            SimulatorOptions o = euler(2, simd, threads);
+            o.execution.cache_qubits = cache;
+            Simulator sim(c, o);
+            sim.bind_parameters(p);
+            sim.bind_input(x);
+            sim.run();
+            EXPECT_LT((sim.state().amplitudes() - expected).norm(), 1e-12)
+                << n << " qubits, cache 2^" << cache << ", simd " << simd << "\n"
+                << c.to_string();
+          }
+        }
+      }
+    }
+  }
+}
+
 // Runs whose rotations are exactly 0 or π (c or s = 0: a free phase in the decomposition).
 TEST(Euler, DegenerateRunsMatchTheDenseProduct) {
   for (const double angle : {0.0, M_PI, -M_PI, 2 * M_PI}) {
@@ -289,7 +325,7 @@ TEST(Euler, DegenerateRunsMatchTheDenseProduct) {
 
 TEST(Euler, LayeredCircuitMatchesOpByOp) {
   pqrl::Rng rng(42);
-  for (const int n : {2, 3, 5, 8, 11}) {
+  for (const int n : {2, 3, 5, 8, 11, 16}) {
     const Circuit c = layered(n, 3);
     const auto p = random_values(static_cast<std::size_t>(c.num_parameters()), 2.0, rng);
     const auto x = random_values(static_cast<std::size_t>(n), 1.0, rng);
@@ -369,8 +405,8 @@ TEST(Euler, RebindingShiftsAndGradients) {
     EXPECT_LT((reused.state().amplitudes() - fresh.state().amplitudes()).norm(), 1e-12);
     // The adjoint pass after an Euler run walks the (lazily prepared) fused blocks.
     std::vector<double> got(5), expected(5);
-    EXPECT_NEAR(adjoint.gradient(reused, diagonal, got), adjoint.gradient(fresh, diagonal, expected),
-                1e-12);
+    EXPECT_NEAR(adjoint.gradient(reused, diagonal, got),
+                adjoint.gradient(fresh, diagonal, expected), 1e-12);
     for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(got[i], expected[i], 1e-10) << i;
     for (std::size_t op = 0; op < c.size(); ++op) {
       if (!is_rotation(c.ops()[op].gate)) continue;
@@ -400,7 +436,8 @@ TEST(Fusion, BadOptionsThrowNamingTheValue) {
     Simulator sim(c, euler(0, true));
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("Euler forward pass needs fusion into blocks of [2, 4] qubits, got 0"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("Euler forward pass needs fusion into blocks of [2, 4] qubits, got 0"));
   }
 }
 

@@ -11,16 +11,17 @@
 
 namespace {
 
-// Qulacs rotations are exp(+iθP/2): negate the angles.
+// Qulacs rotations are exp(+iθP/2): negate the angles. Qulacs' qubit 0 is the least
+// significant bit of an index, pqrl's the most: qubit q here is n − 1 − q there, so both
+// apply every gate to the same bit positions.
 QuantumCircuit* build(int n, double shift) {
   auto* c = new QuantumCircuit(static_cast<UINT>(n));
+  const auto bit = [n](int q) { return static_cast<UINT>(n - 1 - q); };
   for (const auto& g : peers::layered(n, shift)) {
-    if (g.name == "h") c->add_H_gate(g.q0);
-    if (g.name == "ry") c->add_RY_gate(g.q0, -g.angle);
-    if (g.name == "rz") c->add_RZ_gate(g.q0, -g.angle);
-    if (g.name == "rzz")
-      c->add_gate(gate::PauliRotation({static_cast<UINT>(g.q0), static_cast<UINT>(g.q1)}, {3, 3},
-                                      -g.angle));
+    if (g.name == "h") c->add_H_gate(bit(g.q0));
+    if (g.name == "ry") c->add_RY_gate(bit(g.q0), -g.angle);
+    if (g.name == "rz") c->add_RZ_gate(bit(g.q0), -g.angle);
+    if (g.name == "rzz") c->add_gate(gate::PauliRotation({bit(g.q0), bit(g.q1)}, {3, 3}, -g.angle));
   }
   return c;
 }
