@@ -1,9 +1,10 @@
 #pragma once
 // The circuits of bench_quantum, as plain gate lists a peer simulator can replay: the
 // paper's layered ansatz (H on every qubit; per layer Ry·Rz per qubit, trainable Rzz on
-// the circular ring, encoding Ry(λ s_q)·Rz(λ s_q); a final Ry·Rz layer), the same gate
-// order as learners/policies build_circuit() with circular topology. Angles follow
-// R_P(θ) = exp(-iθP/2); a peer with the opposite sign convention negates them.
+// the circular ring, or all-to-all at 4 qubits as in the CartPole preset, encoding
+// Ry(λ s_q)·Rz(λ s_q); a final Ry·Rz layer), the same gate order and gate count as
+// learners/policies build_circuit() (122 gates at 4 qubits, 336 at 12, 448 at 16, 560 at 20).
+// Angles follow R_P(θ) = exp(-iθP/2); a peer with the opposite sign convention negates them.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -30,7 +31,12 @@ inline std::vector<Gate> layered(int n, double shift) {
   };
   for (int layer = 0; layer < 5; ++layer) {
     variational();
-    for (int q = 0; q < n; ++q) g.push_back({"rzz", q, (q + 1) % n, p()});
+    if (n == 4) {  // the CartPole preset: all-to-all pairs (i, j), i < j, in that order
+      for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) g.push_back({"rzz", i, j, p()});
+    } else {
+      for (int q = 0; q < n; ++q) g.push_back({"rzz", q, (q + 1) % n, p()});
+    }
     for (int q = 0; q < n; ++q) {
       const double s = 0.1 * (q + 1) + shift;
       g.push_back({"ry", q, -1, p() * s});

@@ -26,28 +26,42 @@ QuantumCircuit* build(int n, double shift) {
   return c;
 }
 
-// mode 0: gate by gate; 1: optimize_light; k ≥ 2: optimize(circuit, k).
+// mode 0: gate by gate, the circuit built once (the gate application alone: a new input
+// needs new gates, which this mode does not time, so it flatters Qulacs); 1: rebuilt and
+// optimize_light per call; 2, 3: rebuilt and optimize(circuit, 2 | 3) per call, as a
+// user binding a new input must (merged matrices depend on the angles); 12, 13:
+// optimize(circuit, 2 | 3) once, application alone (Qulacs' best case).
 void BM_QulacsForward(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int mode = static_cast<int>(state.range(1));
   QuantumState psi(static_cast<UINT>(n));
   double shift = 0.0;
+  QuantumCircuit* once = nullptr;
+  if (mode == 0 || mode >= 12) {
+    once = build(n, shift);
+    QuantumCircuitOptimizer opt;
+    if (mode >= 12) opt.optimize(once, static_cast<UINT>(mode - 10));
+  }
   for (auto _ : state) {
     shift += 0.013;
-    QuantumCircuit* c = build(n, shift);
-    QuantumCircuitOptimizer opt;
-    if (mode == 1) opt.optimize_light(c);
-    if (mode >= 2) opt.optimize(c, static_cast<UINT>(mode));
+    QuantumCircuit* c = once;
+    if (c == nullptr) {
+      c = build(n, shift);
+      QuantumCircuitOptimizer opt;
+      if (mode == 1) opt.optimize_light(c);
+      if (mode >= 2) opt.optimize(c, static_cast<UINT>(mode));
+    }
     psi.set_zero_state();
     c->update_quantum_state(&psi);
     benchmark::DoNotOptimize(psi.data_c());
     state.counters["passes"] = static_cast<double>(c->gate_list.size());
-    delete c;
+    if (c != once) delete c;
   }
+  delete once;
 }
 
 BENCHMARK(BM_QulacsForward)
-    ->ArgsProduct({{4, 12, 16, 20}, {0, 1, 2, 3}})
+    ->ArgsProduct({{4, 12, 16, 20}, {0, 1, 2, 3, 12, 13}})
     ->ArgNames({"n", "mode"})
     ->Unit(benchmark::kMicrosecond);
 
