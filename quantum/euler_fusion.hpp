@@ -5,16 +5,19 @@
 /// on it) multiplies to a 2×2 unitary U, and U = diag(a)·Ry(β)·diag(b) for some β and
 /// diagonal a, b (an Euler decomposition, recomputed from the bound angles every run).
 /// The diagonal factors join the diagonal passes around the run (with rz, z, cz and
-/// rzz), which leaves only real Ry rotations to dense blocks: a real 2^k × 2^k matrix
-/// costs half the multiply-adds of a complex one. The runs before any two-qubit gate act
+/// rzz), which leaves only real Ry rotations to the blocks: a block of k of them is
+/// applied as k in-register rotations per tile, k multiply-adds per amplitude against
+/// 2^k complex ones for a dense k-qubit block. The runs before any two-qubit gate act
 /// on |0…0> as a product state, which the first pass writes directly (merged with the
 /// first diagonal run), instead of starting from |0…0> and applying them.
 ///
 /// Passes, in order: the first writes ψ(i) = H[h]·L[σ(h)][l] (i = (h, l) split at bit
 /// ⌈n/2⌉ as in FusionPlan's diagonal runs); then real blocks (⊗ Ry(β_q) on at most k
 /// qubits), diagonal passes (one phase per amplitude from the same two-table form), and
-/// any other two-qubit gate (cnot) as its own op-by-op pass. Results equal the op-by-op
-/// simulator to rounding (1e-12 in the tests), not bit for bit; the op-by-op path stays
+/// any other two-qubit gate (cnot) as its own op-by-op pass. Passes are applied in cache
+/// chunks (see FusedExecution::cache_qubits): a diagonal pass and the real blocks on low
+/// bits after it chunk by chunk, the real blocks on high bits on gathered chunks. Results equal the
+/// op-by-op simulator to rounding (1e-12 in the tests), not bit for bit; the op-by-op path stays
 /// the default. The adjoint pass does not use this program (it walks FusedProgram's
 /// blocks back from the state this one computes).
 
