@@ -1,0 +1,143 @@
+#pragma once
+/// \file
+/// The Euler forward pass: fewer floating-point operations per pass, not only fewer
+/// passes. Every run of one-qubit gates on a qubit (the gates between two two-qubit gates
+/// on it) multiplies to a 2×2 unitary U, and U = diag(a)·Ry(β)·diag(b) for some β and
+/// diagonal a, b (an Euler decomposition, recomputed from the bound angles every run).
+/// The diagonal factors join the diagonal passes around the run (with rz, z, cz and
+/// rzz), which leaves only real Ry rotations to the blocks: a block of k of them is
+/// applied as k in-register rotations per tile, k multiply-adds per amplitude against
+/// 2^k complex ones for a dense k-qubit block. The runs before any two-qubit gate act
+/// on |0…0> as a product state, which the first pass writes directly (merged with the
+/// first diagonal run), instead of starting from |0…0> and applying them.
+///
+/// Passes, in order: the first writes ψ(i) = H[h]·L[σ(h)][l] (i = (h, l) split at bit
+/// ⌈n/2⌉ as in FusionPlan's diagonal runs); then real blocks (⊗ Ry(β_q) on at most k
+/// qubits), diagonal passes (one phase per amplitude from the same two-table form), and
+/// any other two-qubit gate (cnot) as its own op-by-op pass. Passes are applied in cache
+/// chunks (see FusedExecution::cache_qubits): a diagonal pass and the real blocks on low
+/// bits after it chunk by chunk, the real blocks on high bits on gathered chunks. Results equal the
+/// op-by-op simulator to rounding (1e-12 in the tests), not bit for bit; the op-by-op path stays
+/// the default. The adjoint pass does not use this program (it walks FusedProgram's
+/// blocks back from the state this one computes).
+
+#include <complex>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "pqrl/quantum/circuit.hpp"
+#include "pqrl/quantum/fusion.hpp"
+
+namespace pqrl::quantum {
+
+/// A circuit as Euler passes, planned once per circuit structure; prepare() recomputes
+/// the Euler angles, block matrices and diagonal tables from bound sin/cos (no allocation).
+class EulerProgram {
+ public:
+  /// One pass over the state.
+  struct Pass {
+    /// The product-state write (first pass only), a phase pass, a real block, an op.
+    enum class Kind : std::uint8_t { init, diagonal, real, op };
+    Kind kind = Kind::diagonal;
+    /// Real: the block's bit positions, ascending. Diagonal/init: every bit touched.
+    std::vector<unsigned> bits;
+    /// Diagonal/init: the bits ≥ low_bits coupled to bits < low_bits, ascending.
+    std::vector<unsigned> cross_bits;
+    /// Items (see items()) in application order; for Kind::op the circuit op index.
+    std::vector<std::uint32_t> items;
+  };
+
+  /// Plans `circuit` with real blocks of at most `max_block_qubits` qubits (2…4, else
+  /// std::invalid_argument); threads as `execution` says (results do not depend on them).
+  EulerProgram(const Circuit& circuit, int max_block_qubits, FusedExecution execution = {});
+
+  /// The passes in application order.
+  const std::vector<Pass>& passes() const noexcept { return passes_; }
+  /// Where phase passes split an index into (high, low) parts: (n + 1) / 2.
+  unsigned low_bits() const noexcept { return low_bits_; }
+
+  /// Recomputes every run's decomposition and every pass from cos_half/sin_half (per
+  /// op, as Simulator binds them).
+  void prepare(const Circuit& circuit, std::span<const double> cos_half,
+               std::span<const double> sin_half);
+  /// Writes U|0…0> into 2^n interleaved amplitudes (16-byte aligned); needs prepare().
+  void apply(const Circuit& circuit, double* amplitudes) const;
+
+ private:
+  // What a pass multiplies or rotates by: a per-qubit diagonal (d0, d1) (slot of
+  // factors_), a circuit op (rz, z, cz, rzz), or a real rotation (slot of rotations_).
+  struct Item {
+    enum class Kind : std::uint8_t { factor, op, rotation };
+    Kind kind;
+    std::uint32_t index;  // slot or op index
+    unsigned bit0;
+    int bit1;  // -1 for one-bit items
+  };
+  // A run of one-qubit ops on one qubit: its product U is an initial vector (leading
+  // runs), a diagonal factor (all ops diagonal), or diag(a)·Ry(β)·diag(b).
+  struct Run {
+    std::vector<std::uint32_t> ops;
+    unsigned bit;
+    bool leading, diagonal;
+    std::uint32_t before, rotation, after;  // slots: b (or the diagonal, or the vector), β, a
+  };
+  struct Tables {
+    std::size_t high, low;  // offsets into tables_
+  };
+  // Where a real block's tiles sit in a vector of 2^dim_bits amplitudes: the block's bits
+  // plus (AVX2) the lowest other bit f, whose two tiles share a register.
+  struct Layout {
+    std::vector<unsigned> zeros;     // ascending bits to insert into a tile index
+    std::vector<std::uint64_t> off;  // amplitude offset of each local index
+    std::uint64_t pair = 0;          // 2^f (AVX2)
+    std::uint64_t tiles = 0;         // tile (pair) count
+    bool avx2 = false, contiguous = false;
+  };
+  // Passes applied together, chunk by chunk, so the state crosses memory once for all of
+  // them (cache blocking): `chunked` runs diagonal passes and real blocks on bits below
+  // chunk_bits on each contiguous chunk of 2^chunk_bits amplitudes; `gathered` copies
+  // the amplitudes of each chunk of bits `bits` (the lowest bits and the blocks' high
+  // bits) into a buffer, applies the blocks there and copies them back; `single` is one
+  // pass over the whole state.
+  struct Group {
+    enum class Kind : std::uint8_t { single, chunked, gathered };
+    Kind kind = Kind::single;
+    std::vector<std::size_t> passes;
+    std::vector<unsigned> bits;    // gathered: the chunk's bits, ascending
+    unsigned contiguous_bits = 0;  // gathered: bits [0, c) are in every chunk
+    std::vector<Layout> layouts;   // gathered: per pass, in the buffer's local bits
+  };
+  Layout layout(const std::vector<unsigned>& bits, unsigned dim_bits) const;
+  void run_real(std::size_t pass, const Layout& layout, double* a, std::uint64_t t0,
+                std::uint64_t t1) const noexcept;
+  void run_diagonal(std::size_t pass, double* a, std::uint64_t h0, std::uint64_t h1) const noexcept;
+  void plan_groups();
+  std::complex<double> item_factor(const Circuit& circuit, const Item& item, std::uint64_t i,
+                                   std::span<const double> cos_half,
+                                   std::span<const double> sin_half) const noexcept;
+  void threaded(std::uint64_t count,
+                const std::function<void(std::uint64_t, std::uint64_t)>& body) const;
+
+  int num_qubits_;
+  int max_block_qubits_;
+  unsigned low_bits_;
+  FusedExecution execution_;
+  bool avx2_;
+  std::vector<Run> runs_;
+  std::vector<Item> items_;
+  std::vector<Pass> passes_;
+  std::vector<Tables> tables_at_;       // per pass (diagonal/init)
+  std::vector<std::size_t> matrix_at_;  // per pass (real): offset into matrices_
+  std::vector<Layout> layouts_;         // per pass (real): over the whole state
+  unsigned chunk_bits_;                 // a chunk of 2^chunk_bits amplitudes fits L2
+  std::vector<Group> groups_;
+  mutable std::vector<double> buffers_;        // gathered chunks, one per thread slice
+  std::vector<std::complex<double>> factors_;  // two entries per factor slot
+  std::vector<double> rotations_;              // (cos β/2, sin β/2) per rotation slot
+  std::vector<double> tables_, matrices_;
+  std::vector<std::complex<double>> scratch_;  // the low table without crossing items
+};
+
+}  // namespace pqrl::quantum
