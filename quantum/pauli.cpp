@@ -17,13 +17,13 @@ PauliSum::PauliSum(int num_qubits, std::vector<PauliTerm> terms)
   for (std::size_t t = 0; t < terms_.size(); ++t) {
     const PauliTerm& term = terms_[t];
     if (!std::isfinite(term.coefficient)) {
-      throw std::invalid_argument(fmt::format("Pauli observable: term {} has coefficient {}", t,
-                                              term.coefficient));
+      throw std::invalid_argument(
+          fmt::format("Pauli observable: term {} has coefficient {}", t, term.coefficient));
     }
     if (term.paulis.size() != static_cast<std::size_t>(num_qubits)) {
-      throw std::invalid_argument(fmt::format(
-          "Pauli observable: term {} '{}' has {} letters for {} qubits", t, term.paulis,
-          term.paulis.size(), num_qubits));
+      throw std::invalid_argument(
+          fmt::format("Pauli observable: term {} '{}' has {} letters for {} qubits", t, term.paulis,
+                      term.paulis.size(), num_qubits));
     }
     Masks m;
     int ys = 0;
@@ -73,7 +73,8 @@ Eigen::VectorXcd PauliSum::apply(const StateVector& state) const {
   for (const Masks& m : masks_) {
     for (std::uint64_t b = 0; b < dim; ++b) {
       const double sign = (std::popcount(b & m.phase) & 1) ? -1.0 : 1.0;
-      out[static_cast<Eigen::Index>(b ^ m.flip)] += m.factor * sign * psi[static_cast<Eigen::Index>(b)];
+      out[static_cast<Eigen::Index>(b ^ m.flip)] +=
+          m.factor * sign * psi[static_cast<Eigen::Index>(b)];
     }
   }
   return out;

@@ -48,8 +48,8 @@ class PauliSum {
 
  private:
   struct Masks {
-    std::uint64_t flip = 0;   // X or Y
-    std::uint64_t phase = 0;  // Z or Y
+    std::uint64_t flip = 0;       // X or Y
+    std::uint64_t phase = 0;      // Z or Y
     std::complex<double> factor;  // c · i^{#Y}
   };
   int num_qubits_;

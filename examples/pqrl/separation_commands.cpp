@@ -312,7 +312,8 @@ void add_separation_commands(CLI::App& app) {
     const pqrl::ProcessGroup group;
     // Every rank reads and writes the same precomputation cache (atomic files), so a
     // worker never rebuilds a table another rank has already cached.
-    const auto factory = experiment::default_instance_factory(experiment::default_cache_dir(o->out));
+    const auto factory =
+        experiment::default_instance_factory(experiment::default_cache_dir(o->out));
     if (!group.is_root()) {
       pqrl::serve_tasks(group, o->jobs, experiment::cell_farm_compute(factory));
       return;
