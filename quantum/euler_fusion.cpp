@@ -213,7 +213,6 @@ cd diagonal_factor(const Op& op, int n, std::uint64_t i, double c, double s) noe
 
 EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedExecution execution)
     : num_qubits_(circuit.num_qubits()),
-      max_block_qubits_(max_block_qubits),
       low_bits_(static_cast<unsigned>((circuit.num_qubits() + 1) / 2)),
       execution_(execution),
       avx2_(execution.simd && has_avx2()) {

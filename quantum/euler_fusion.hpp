@@ -121,7 +121,6 @@ class EulerProgram {
                 const std::function<void(std::uint64_t, std::uint64_t)>& body) const;
 
   int num_qubits_;
-  int max_block_qubits_;
   unsigned low_bits_;
   FusedExecution execution_;
   bool avx2_;
