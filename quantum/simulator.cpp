@@ -77,6 +77,21 @@ Simulator::Simulator(Circuit circuit, SimulatorOptions options) : Simulator(std:
   }
 }
 
+SimulatorOptions fastest_options(int num_qubits, int threads) {
+  if (num_qubits < 1 || num_qubits > max_qubits) {
+    throw std::invalid_argument(
+        fmt::format("simulator options: {} qubits outside [1, {}]", num_qubits, max_qubits));
+  }
+  if (threads < 1)
+    throw std::invalid_argument(fmt::format("simulator options: {} threads (need >= 1)", threads));
+  SimulatorOptions options;
+  if (num_qubits < euler_min_qubits) return options;
+  options.fusion_qubits = 2;
+  options.euler = true;
+  options.execution.threads = threads;
+  return options;
+}
+
 const FusedProgram* Simulator::fused() const noexcept {
   if (!fused_) return nullptr;
   if (fused_stale_) {

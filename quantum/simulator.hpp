@@ -36,6 +36,19 @@ struct SimulatorOptions {
   bool euler = false;
 };
 
+/// Smallest circuit for which fastest_options() runs the Euler pass. Measured on the
+/// layered ansatz (bench_quantum, one core): the Euler forward + adjoint gradient is as
+/// fast as op by op at 6 qubits and faster from 7 (2.2× at 8, 4× at 10); the Euler forward
+/// alone breaks even at 8. Below, rebuilding its tables costs more than the passes save.
+constexpr int euler_min_qubits = 8;
+
+/// The fastest measured way to run an n-qubit circuit when results equal to rounding are
+/// enough (not the same bits as op by op): op by op below euler_min_qubits, else the
+/// Euler pass with blocks of 2 qubits (k = 3 and 4 were slower at every size, forward and
+/// gradient) and `threads` threads from FusedExecution's thread_min_qubits. Throws
+/// std::invalid_argument for num_qubits outside [1, 30] or threads < 1.
+SimulatorOptions fastest_options(int num_qubits, int threads = 1);
+
 /// Runs a circuit on |0…0> with bound parameters and input.
 class Simulator {
  public:

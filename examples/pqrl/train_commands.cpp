@@ -33,6 +33,7 @@
 #include "pqrl/learners/rl/run_extension.hpp"
 #include "pqrl/learners/rl/run_spec.hpp"
 #include "pqrl/quantum/noise.hpp"
+#include "pqrl/quantum/simulator.hpp"
 
 namespace pqrl::cli {
 
@@ -330,6 +331,8 @@ void run_train(TrainArgs& a, const CLI::App& cmd) {
                               {"best_mean_last_10", best},
                               {"wall_seconds", curve.back().wall_seconds},
                               {"num_parameters", trainer.policy().num_parameters()}};
+    if (spec.trainer.simulation != policies::CircuitSimulation::op_by_op)
+      summary["simulator"] = policies::circuit_simulation_name(spec.trainer.simulation);
     if (trainer.circuits_per_step() > 0) {
       // The measurement budget (curve.csv's "shots" column has it per episode).
       long long steps = 0;
@@ -471,6 +474,15 @@ void add_train_commands(CLI::App& app) {
          "PQC: adjoint (exact, the default without --shots/--noise) or parameter-shift (the "
          "default, and the only method, with --shots or --noise)")
       ->check(CLI::IsMember({"adjoint", "parameter-shift"}));
+  cmd->add_option_function<std::string>(
+         "--simulator",
+         [args](const std::string& v) {
+           args->request.simulation = policies::parse_circuit_simulation(v);
+         },
+         fmt::format("PQC: op-by-op (the default: the same bits everywhere) or fused (the "
+                     "Euler pass from {} qubits, faster; equal to rounding, not bit for bit)",
+                     quantum::euler_min_qubits))
+      ->check(CLI::IsMember({"op-by-op", "fused"}));
   cmd->add_option("--noise", args->noise,
                   "PQC: noise on every circuit, e.g. depolarizing:0.01 or "
                   "depolarizing1:0.01,amplitude-damping:0.02,readout:0.03, or a JSON file; "

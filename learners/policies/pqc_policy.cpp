@@ -48,6 +48,30 @@ PqcPolicy::PqcPolicy(const PqcModel& model, const Eigen::VectorXd& parameters,
   set_parameters(parameters);
 }
 
+std::string_view circuit_simulation_name(CircuitSimulation simulation) noexcept {
+  return simulation == CircuitSimulation::fused ? "fused" : "op-by-op";
+}
+
+CircuitSimulation parse_circuit_simulation(std::string_view name) {
+  if (name == "op-by-op") return CircuitSimulation::op_by_op;
+  if (name == "fused") return CircuitSimulation::fused;
+  throw std::invalid_argument(
+      fmt::format("circuit simulation '{}' is not one of op-by-op, fused", name));
+}
+
+void PqcPolicy::set_simulation(CircuitSimulation simulation) {
+  if (simulation == simulation_) return;
+  quantum::SimulatorOptions options;  // op by op
+  if (simulation == CircuitSimulation::fused) options = quantum::fastest_options(model_.qubits, 1);
+  quantum::Circuit circuit = simulator_.circuit();
+  simulator_ = quantum::Simulator(std::move(circuit), options);
+  simulator_.bind_parameters(
+      std::span<const double>(parameters_.data(), static_cast<std::size_t>(layout_.circuit_size)));
+  simulation_ = simulation;
+  cached_ = false;
+  estimated_ = false;
+}
+
 void check_estimation(const EstimationOptions& options, std::string_view what) {
   if (options.shots < 0)
     throw std::invalid_argument(fmt::format("{}: shots {} must be >= 0", what, options.shots));
@@ -118,6 +142,7 @@ void PqcPolicy::measure_state(int shots, Rng& rng, Eigen::VectorXd& values) {
 }
 
 std::unique_ptr<Policy> PqcPolicy::with_estimation(std::unique_ptr<PqcPolicy> clone) const {
+  clone->set_simulation(simulation_);
   if (!(estimation_ == EstimationOptions{})) clone->set_estimation(estimation_);
   return clone;
 }

@@ -80,6 +80,24 @@ struct EstimationOptions {
 /// a noise probability outside [0, 1].
 void check_estimation(const EstimationOptions& options, std::string_view what);
 
+/// How a PQC policy runs its noiseless circuit (the trajectory simulator under noise is
+/// unaffected).
+enum class CircuitSimulation {
+  /// Op by op, the default: the same bits on every machine and for every thread count;
+  /// every result pqrl promises bit for bit (training runs, the separation table) uses it.
+  op_by_op,
+  /// quantum::fastest_options(qubits, 1): op by op below quantum::euler_min_qubits, the
+  /// Euler pass from there (forward and adjoint). Equal to op_by_op to rounding (states
+  /// to 1e-12, gradients to 1e-10 in the tests), not bit for bit.
+  fused,
+};
+
+/// "op-by-op" or "fused".
+std::string_view circuit_simulation_name(CircuitSimulation simulation) noexcept;
+/// Inverse of circuit_simulation_name(); throws std::invalid_argument naming the value and
+/// the two names.
+CircuitSimulation parse_circuit_simulation(std::string_view name);
+
 /// Common part of both PQC policies: model, layout, circuit workspace, parameters.
 class PqcPolicy : public learners::Policy {
  public:
@@ -111,6 +129,12 @@ class PqcPolicy : public learners::Policy {
 
   /// The state U(p, s)|0…0> (runs the circuit unless cached).
   const quantum::StateVector& state(const Eigen::VectorXd& s);
+
+  /// Sets how the noiseless circuit is run (kept by clone()). Every later call uses it;
+  /// the parameters stay bound.
+  void set_simulation(CircuitSimulation simulation);
+  /// The current circuit simulation (default: op by op).
+  CircuitSimulation simulation() const noexcept { return simulation_; }
 
   /// Sets how the estimated_* methods measure (kept by clone()); throws as
   /// check_estimation().
@@ -148,7 +172,7 @@ class PqcPolicy : public learners::Policy {
   /// budget in a RAW-PQC domain error.
   virtual void combine(const Eigen::VectorXd& values, const Eigen::MatrixXd* jacobian, int action,
                        int shots, ShotEstimate& out) const = 0;
-  /// Copies the estimation options into a clone.
+  /// Copies the estimation options and the circuit simulation into a clone.
   std::unique_ptr<Policy> with_estimation(std::unique_ptr<PqcPolicy> clone) const;
   /// Estimates of base_observables() followed by the non-diagonal strings (if any) on
   /// the noiseless simulator's current state: exact for shots = 0, else R shots of the
@@ -184,6 +208,7 @@ class PqcPolicy : public learners::Policy {
   void estimate_base(std::size_t op, double shift, Rng& rng, Eigen::VectorXd& values);
 
   EstimationOptions estimation_;
+  CircuitSimulation simulation_ = CircuitSimulation::op_by_op;
   std::optional<quantum::NoisyTrajectorySimulator> noisy_;
   Eigen::VectorXd estimated_values_;  // of the last estimated_probabilities()
   Eigen::VectorXd estimated_input_;

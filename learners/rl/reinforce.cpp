@@ -138,6 +138,9 @@ nlohmann::json to_json(const TrainerConfig& c) {
   // Present only when some group is fixed: runs training every group keep their run.json,
   // settings hash and checkpoints.
   if (!c.fixed_groups.empty()) j["fixed_groups"] = c.fixed_groups;
+  // Likewise only when fused: op-by-op runs keep their run.json and settings hash.
+  if (c.simulation != policies::CircuitSimulation::op_by_op)
+    j["simulator"] = std::string(policies::circuit_simulation_name(c.simulation));
   return j;
 }
 
@@ -178,6 +181,15 @@ TrainerConfig trainer_config_from_json(const nlohmann::json& j, std::string_view
       if (!c.fixed_groups.insert(group).second)
         f.fail("fixed_groups", fmt::format("lists '{}' twice", group));
     }
+  }
+  std::string simulator;
+  if (f.read("simulator", simulator)) {
+    // Written only when fused, so "op-by-op" would not read back as written.
+    if (simulator == "op-by-op")
+      f.fail("simulator", "is 'op-by-op' (leave it out: that is the default)");
+    if (simulator != "fused")
+      f.fail("simulator", fmt::format("is '{}', not one of op-by-op, fused", simulator));
+    c.simulation = policies::CircuitSimulation::fused;
   }
   f.finish();
   with_json_context(where, [&] {
@@ -296,6 +308,15 @@ ReinforceTrainer::ReinforceTrainer(const envs::Env& env, const Policy& policy, T
       worker->pqc->set_estimation(config_.estimation);
       circuits_per_step_ = worker->pqc->circuits_per_step();
       settings_per_circuit_ = worker->pqc->measurement_settings();
+    }
+    if (config_.simulation != policies::CircuitSimulation::op_by_op) {
+      auto* pqc = dynamic_cast<policies::PqcPolicy*>(worker->policy);
+      if (pqc == nullptr) {
+        throw std::invalid_argument(fmt::format(
+            "REINFORCE: simulator '{}' needs a PQC policy; the DNN policy has no circuit",
+            policies::circuit_simulation_name(config_.simulation)));
+      }
+      pqc->set_simulation(config_.simulation);
     }
     worker->env = envs_.back().get();
     workers_.push_back(std::move(worker));

@@ -211,6 +211,11 @@ RunSpec paper_run_spec(const RunRequest& r) {
   config.estimation.shots = r.shots.value_or(0);
   if (r.noise) config.estimation.noise = *r.noise;
   config.estimation.trajectories = r.trajectories.value_or(1);
+  if (spec.model.dnn && r.simulation != policies::CircuitSimulation::op_by_op) {
+    bad_run(fmt::format("simulator '{}' applies to PQC models, not to the dnn",
+                        policies::circuit_simulation_name(r.simulation)));
+  }
+  config.simulation = r.simulation;
   // Child seeds of the run's seed: 0 initialises the policy, 1 drives the trainer.
   spec.seed = r.seed;
   spec.init_seed = derive_seed(r.seed, 0);

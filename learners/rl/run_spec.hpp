@@ -130,6 +130,9 @@ struct RunRequest {
   /// SOFTMAX-PQC: keep the observable weights w at their initial value 1 (Sec. 3.2); with
   /// `model` = "softmax" the environment's fixed_weights_preset is used.
   bool fixed_weights = false;
+  /// PQC: how the noiseless circuit is run (TrainerConfig::simulation): op by op (the
+  /// default, bit for bit) or fused (faster from 8 qubits, equal to rounding).
+  policies::CircuitSimulation simulation = policies::CircuitSimulation::op_by_op;
 };
 
 /// The environment of a run (the "env" object of the run description).

@@ -29,9 +29,12 @@ class PqcPolicy:
     initialisation of ``pqrl pqc eval --init-seed`` (``init_seed``, default 0), or are given
     flat (``parameters=``). Groups "phi", "theta", "lambda", "w" are the layouts of
     ``pqrl pqc eval``; :meth:`get_params` / :meth:`set_params` read and write them as arrays.
+    ``simulator="fused"`` runs circuits of 8 qubits and more as the Euler pass (faster; equal
+    to the default "op-by-op" to rounding, not bit for bit; `pqrl train --simulator`).
     """
 
-    def __init__(self, preset=None, *, depth=0, qubits=0, model=None, parameters=None, init_seed=0, beta=None):
+    def __init__(self, preset=None, *, depth=0, qubits=0, model=None, parameters=None, init_seed=0, beta=None,
+                 simulator="op-by-op"):
         if (preset is None) == (model is None):
             raise ValueError("PqcPolicy: give exactly one of a preset name or model=")
         if preset is not None:
@@ -50,6 +53,7 @@ class PqcPolicy:
             model_json = json.dumps(m)
         p = None if parameters is None else np.ascontiguousarray(parameters, dtype=np.float64)
         self._core = _pqrl.CorePqcPolicy(model_json, p, int(init_seed))
+        self._core.simulator = str(simulator)
         self._groups = {name: (offset, size) for name, offset, size in self._core._groups}
         # Bound C++ methods: no Python frame between the caller and the simulator.
         self.probabilities = self._core.probabilities
@@ -87,6 +91,15 @@ class PqcPolicy:
     @parameters.setter
     def parameters(self, value):
         self._core.parameters = np.ascontiguousarray(value, dtype=np.float64)
+
+    @property
+    def simulator(self):
+        """"op-by-op" (the default: the same bits everywhere) or "fused" (the Euler pass)."""
+        return self._core.simulator
+
+    @simulator.setter
+    def simulator(self, value):
+        self._core.simulator = str(value)
 
     @property
     def beta(self):
@@ -141,15 +154,18 @@ class PqcPolicy:
         return self._core._sample(obs, rng)
 
     def __reduce__(self):
-        return (_rebuild_policy, (self._core.model_json, self._core.parameters, self._core.beta))
+        return (
+            _rebuild_policy,
+            (self._core.model_json, self._core.parameters, self._core.beta, self._core.simulator),
+        )
 
     def __repr__(self):
         m = self.model
         return f"PqcPolicy({m['kind']}, qubits={m['qubits']}, depth={m['depth']}, parameters={self.num_parameters})"
 
 
-def _rebuild_policy(model_json, parameters, beta):
-    policy = PqcPolicy(model=json.loads(model_json), parameters=parameters)
+def _rebuild_policy(model_json, parameters, beta, simulator="op-by-op"):
+    policy = PqcPolicy(model=json.loads(model_json), parameters=parameters, simulator=simulator)
     if policy._core.is_softmax:
         policy.beta = beta
     return policy

@@ -141,6 +141,7 @@ def run_spec(
     gradient: str | None = None,
     fixed_lambda: bool = False,
     fixed_weights: bool = False,
+    simulator: str = "op-by-op",
 ) -> RunSpec:
     """The :class:`RunSpec` of the paper's settings for `env` and `model` (learners/rl's
     paper_run_spec, as `pqrl train` resolves its flags), with these overrides.
@@ -158,6 +159,8 @@ def run_spec(
     and ``fixed_weights`` (SOFTMAX-PQC) keep the encoding weights lambda or the observable
     weights w at their initial value 1 (Sec. 3.2, `pqrl train --fixed-lambda/--fixed-weights`;
     on Acrobot-v1 "softmax" with fixed weights is the preset acrobot-softmax-fixed-w).
+    ``simulator="fused"`` (PQC) runs the circuits of 8 qubits and more as the Euler pass
+    (`pqrl train --simulator fused`: faster, equal to "op-by-op" to rounding, not bit for bit).
     Raises ValueError naming
     a bad value (unknown environment or model, an option for another environment).
 
@@ -195,6 +198,7 @@ def run_spec(
         "gradient": gradient,
         "fixed_lambda": bool(fixed_lambda),
         "fixed_weights": bool(fixed_weights),
+        "simulator": str(simulator),
     }
     if isinstance(model, dict):
         request["pqc_model"] = model

@@ -49,6 +49,12 @@ class CorePqcPolicy {
   void set_parameters(const InputArray& p) { policy_->set_parameters(from_numpy(p, "parameters")); }
   double beta() const { return policy_->beta(); }
   void set_beta(double beta) { policy_->set_beta(beta); }
+  std::string simulator() const {
+    return std::string(pol::circuit_simulation_name(policy_->simulation()));
+  }
+  void set_simulator(const std::string& name) {
+    policy_->set_simulation(pol::parse_circuit_simulation(name));
+  }
 
   py::array_t<double> probabilities(const InputArray& s) {
     policy_->probabilities(from_numpy(s, "observation"), buffer_);
@@ -179,6 +185,9 @@ void bind_policies(py::module_& m) {
                     "The flat parameter vector (groups phi, theta, lambda, w in order).")
       .def_property("beta", &CorePqcPolicy::beta, &CorePqcPolicy::set_beta,
                     "Inverse temperature of SOFTMAX-PQC (1 for RAW-PQC, which has none).")
+      .def_property("simulator", &CorePqcPolicy::simulator, &CorePqcPolicy::set_simulator,
+                    "How the circuit runs: 'op-by-op' (the default, the same bits everywhere) "
+                    "or 'fused' (the Euler pass from 8 qubits; equal to rounding).")
       .def("probabilities", &CorePqcPolicy::probabilities, py::arg("obs"), "π(·|obs) as an array.")
       .def("expectations", &CorePqcPolicy::expectations, py::arg("obs"),
            "<O_a> (SOFTMAX) or <P_a> (RAW) for every action.")

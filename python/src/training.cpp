@@ -81,6 +81,11 @@ rl::RunRequest request_from_json(const nlohmann::json& j) {
     get("gradient", name);
     r.gradient = rl::parse_gradient_method(name);
   }
+  if (has("simulator")) {
+    std::string name;
+    get("simulator", name);
+    r.simulation = pol::parse_circuit_simulation(name);
+  }
   if (has("noise")) {
     const auto& noise = j.at("noise");
     if (noise.is_string()) {

@@ -145,3 +145,35 @@ def test_torch_autograd_function_recipe():
     loss.backward()
     _, grads = policy.grad_log_prob_batch(inputs.numpy(), actions.numpy())
     np.testing.assert_allclose(params.grad.numpy(), grads.sum(axis=0), atol=1e-12)
+
+
+def _layered_model(qubits):
+    return {
+        "qubits": qubits,
+        "depth": 2,
+        "topology": "circular",
+        "trainable_entanglement": True,
+        "kind": "softmax",
+        "observables": [[{"z": [0, 1], "weight": 0}], [{"z": [0, 1], "coefficient": -1, "weight": 0}]],
+    }
+
+
+def test_fused_simulator_equals_op_by_op_to_rounding_and_survives_pickling():
+    import pickle
+
+    model = _layered_model(9)
+    exact = pqrl.PqcPolicy(model=model, init_seed=3)
+    fused = pqrl.PqcPolicy(model=model, init_seed=3, simulator="fused")
+    assert exact.simulator == "op-by-op" and fused.simulator == "fused"
+    s = np.linspace(-1.0, 1.0, 9)
+    assert np.max(np.abs(exact.probabilities(s) - fused.probabilities(s))) < 1e-12
+    grad_e, grad_f = exact.grad_log_prob(s, 1), fused.grad_log_prob(s, 1)
+    assert np.max(np.abs(grad_e)) > 1e-3
+    assert np.max(np.abs(grad_e - grad_f)) < 1e-10
+    copy = pickle.loads(pickle.dumps(fused))
+    assert copy.simulator == "fused"
+    assert copy.grad_log_prob(s, 1).tobytes() == grad_f.tobytes()
+    fused.simulator = "op-by-op"
+    assert fused.grad_log_prob(s, 1).tobytes() == grad_e.tobytes()
+    with pytest.raises(ValueError, match="'euler' is not one of op-by-op, fused"):
+        fused.simulator = "euler"

@@ -212,3 +212,21 @@ def test_fixed_lambda_keeps_the_encoding_weights_at_one():
     assert result["parameters_by_group"]["w"] != [1.0]
     with pytest.raises(ValueError, match="a RAW-PQC has no weights w"):
         pqrl.run_spec("CartPole-v1", "raw", fixed_weights=True)
+
+
+def test_fused_simulator_is_recorded_and_trains_like_op_by_op():
+    model = {
+        "qubits": 8,
+        "depth": 2,
+        "topology": "circular",
+        "trainable_entanglement": True,
+        "kind": "softmax",
+        "observables": [[{"z": [q], "weight": q}] for q in range(8)],
+    }
+    exact = pqrl.run_spec("CognitiveRadio", model, channels=8, episodes=10, seed=2)
+    fused = pqrl.run_spec("CognitiveRadio", model, channels=8, episodes=10, seed=2, simulator="fused")
+    assert "simulator" not in exact.trainer and fused.trainer["simulator"] == "fused"
+    a, b = pqrl.train(exact), pqrl.train(fused)
+    assert np.max(np.abs(np.array(a["parameters"]) - np.array(b["parameters"]))) < 1e-8
+    with pytest.raises(ValueError, match="not to the dnn"):
+        pqrl.run_spec("CognitiveRadio", "dnn", simulator="fused")

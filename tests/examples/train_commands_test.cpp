@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -605,3 +606,40 @@ TEST(TrainCli, FixedGroupBadValuesAreExitTwoWithOneLine) {
 }
 
 }  // namespace
+
+// Issue 16: `--simulator fused` trains an 8-channel CognitiveRadio agent (8 qubits: the
+// Euler pass) to the op-by-op run's curve, records the choice in run.json and the JSON
+// summary, and a bad name or a DNN model is a usage error naming it.
+TEST(TrainCli, FusedSimulatorTrainsToTheOpByOpCurveAndIsRecorded) {
+  Scratch s("fused");
+  std::string observables;
+  for (int q = 0; q < 8; ++q)
+    observables += fmt::format("{}[{{\"z\": [{}], \"weight\": {}}}]", q ? ", " : "", q, q);
+  pqrl::write_file_atomically(s.dir / "radio8.json",
+                              fmt::format(R"({{"qubits": 8, "depth": 2, "topology": "circular",
+        "trainable_entanglement": true, "kind": "softmax", "observables": [{}]}})",
+                                          observables));
+  const std::string common = "train --env CognitiveRadio --channels 8 --model " +
+                             s / "radio8.json" + " --episodes 10 --seed 2 --json --quiet --out ";
+  const auto exact = run_pqrl(common + s / "a");
+  ASSERT_EQ(exact.exit_code, 0) << exact.err;
+  const auto fused = run_pqrl(common + s / "b --simulator fused");
+  ASSERT_EQ(fused.exit_code, 0) << fused.err;
+  EXPECT_FALSE(nlohmann::json::parse(exact.out).contains("simulator"));
+  EXPECT_EQ(nlohmann::json::parse(fused.out).at("simulator"), "fused");
+  EXPECT_FALSE(read_json(s / "a/run.json").at("trainer").contains("simulator"));
+  EXPECT_EQ(read_json(s / "b/run.json").at("trainer").at("simulator"), "fused");
+  // Episode returns are the same (rounding never flips an action in 10 episodes here).
+  const auto a = read_csv(s / "a/curve.csv");
+  const auto b = read_csv(s / "b/curve.csv");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 1; i < a.size(); ++i) EXPECT_EQ(a[i].cells.at(1), b[i].cells.at(1)) << i;
+  const auto bad = run_pqrl(common + s / "c --simulator euler");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("euler"));
+  const auto dnn = run_pqrl(
+      "train --env CognitiveRadio --model dnn --episodes 2 --quiet --simulator fused --out " +
+      s / "d");
+  EXPECT_EQ(dnn.exit_code, 2);
+  EXPECT_THAT(dnn.err, HasSubstr("not to the dnn"));
+}
