@@ -314,6 +314,26 @@ BENCHMARK(BM_EulerAdjointGradient)->Apply(euler_args)->Unit(benchmark::kMicrosec
 BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SingleForwardExpectations)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
+// ---- a policy step at scale: SOFTMAX-PQC ∇log π (forward, softmax, adjoint pass) on the
+// layered ansatz of n qubits, op by op (args n, 0) or with the fused circuit simulation
+// users choose with `pqrl train --simulator fused` (args n, 1).
+void BM_PolicyGradLogProbAt(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  pqrl::Rng rng(3);
+  auto policy = policies::make_pqc_policy(ansatz_model(n), rng);
+  auto* pqc = dynamic_cast<policies::PqcPolicy*>(policy.get());
+  if (state.range(1) == 1) pqc->set_simulation(policies::CircuitSimulation::fused);
+  Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(n, 0.1, 0.1 * n), g;
+  for (auto _ : state) {
+    s[0] += 1e-6;
+    benchmark::DoNotOptimize(policy->grad_log_prob(s, 1, g));
+  }
+}
+BENCHMARK(BM_PolicyGradLogProbAt)
+    ->ArgsProduct({{8, 12, 16, 20}, {0, 1}})
+    ->ArgNames({"n", "fused"})
+    ->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
