@@ -56,7 +56,7 @@ load() { echo "-- load: $(uptime | sed 's/.*load average/load average/')"; }
 echo "== pqrl (bench_quantum), one core"
 load
 build/examples/bench_quantum "${flags[@]}" \
-  --benchmark_filter='BM_StreamStatePerGate(At)?/|BM_ForwardExpectation/(4|16|20)$|BM_ForwardAdjointGradient/4$|BM_FusedForwardExpectation/n:(12|16|20)/k:2/threads:1|BM_EulerForwardExpectation/n:(4|12|16|20)/k:2/threads:1|BM_EulerAdjointGradient/n:(12|16|20)/k:2/threads:1|BM_FusedAdjointGradient/n:(12|16|20)/k:2/threads:1' "$@"
+  --benchmark_filter='BM_StreamStatePerGate(At)?/|BM_ForwardExpectation/(4|16|20)$|BM_ForwardAdjointGradient/(4|16)$|BM_PolicyGradLogProb$|BM_FusedForwardExpectation/n:(12|16|20)/k:2/threads:1|BM_EulerForwardExpectation/n:(4|12|16|20)/k:2/threads:1|BM_EulerForwardExpectationSingle/n:(12|16|20)/k:2/threads:1|BM_EulerAdjointGradient/n:(12|16|20)/k:2/threads:1|BM_FusedAdjointGradient/n:(12|16|20)/k:2/threads:1|BM_(Batch|Single)(ForwardExpectations?|AdjointGradients?)/|BM_PolicyGradLogProbAt/' "$@"
 load
 for peer in "${built[@]}"; do
   echo "== $peer, one core (OMP_NUM_THREADS=1)"
@@ -68,7 +68,7 @@ done
 echo "== 20 qubits, two threads"
 load
 build/examples/bench_quantum "${flags[@]}" \
-  --benchmark_filter='BM_StreamStatePerGate/20|BM_EulerForwardExpectation/n:20/k:2/threads:(1|2)' "$@"
+  --benchmark_filter='BM_StreamStatePerGate/20|BM_EulerForwardExpectation(Single)?/n:20/k:2/threads:(1|2)|BM_EulerAdjointGradient/n:20/k:2/threads:(1|2)' "$@"
 for peer in "${built[@]}"; do
   OMP_NUM_THREADS=2 "$build_dir/bench_$peer" "${flags[@]}" --benchmark_filter='/(n:)?20(/|$)' "$@"
 done
