@@ -312,6 +312,7 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
   q_low_.assign(2 * init_low, 0.0);
   back_buffers_.assign(2 * buffers_.size(), 0.0);
   back_scratch_.assign(width, cd(1.0, 0.0));
+  plan_single();
 }
 
 EulerProgram::Layout EulerProgram::layout(const std::vector<unsigned>& bits,

@@ -76,6 +76,17 @@ class EulerProgram {
   void backward(const Circuit& circuit, double* phi, double* lambda,
                 std::span<double> per_op) const;
 
+  /// Single precision (euler_single.cpp): prepare(), then every table, rotation and block
+  /// matrix rounded once to float for apply(circuit, float*). Planning and the per-run
+  /// small tables stay in double, so both precisions run the same plan on the same angles.
+  void prepare_single(const Circuit& circuit, std::span<const double> cos_half,
+                      std::span<const double> sin_half);
+  /// As apply(), on 2^n interleaved complex<float> amplitudes (no alignment needed), with
+  /// the float tables of the last prepare_single(): the same passes, cache chunks and thread
+  /// slices, 4 amplitudes per AVX2 register. No pass reduces, so the bits do not depend on
+  /// the thread count.
+  void apply(const Circuit& circuit, float* amplitudes) const;
+
  private:
   // What a pass multiplies or rotates by: a per-qubit diagonal (d0, d1) (slot of
   // factors_), a circuit op (rz, z, cz, rzz), or a real rotation (slot of rotations_).
@@ -179,6 +190,26 @@ class EulerProgram {
   mutable std::vector<double> d_tables_, e_high_, q_low_, back_buffers_;
   mutable std::vector<std::complex<double>> back_scratch_;
   std::size_t w_stride_ = 0, f_stride_ = 0;
+  // Single precision (euler_single.cpp): where a real block's tiles sit when a register
+  // holds 4 amplitudes, the block's bits plus the two lowest other bits f1 < f2 (mode:
+  // 0 portable, 1 the 4 amplitudes contiguous, 2 two contiguous pairs, 3 four singles).
+  struct SingleLayout {
+    std::vector<unsigned> zeros;
+    std::vector<std::uint64_t> off;
+    std::uint64_t p1 = 0, p2 = 0, tiles = 0;
+    int mode = 0;
+  };
+  SingleLayout single_layout(const std::vector<unsigned>& bits, unsigned dim_bits,
+                             unsigned limit) const;
+  void plan_single();
+  void run_real_single(std::size_t pass, const SingleLayout& layout, float* a, std::uint64_t t0,
+                       std::uint64_t t1) const noexcept;
+  void run_diagonal_single(std::size_t pass, float* a, std::uint64_t h0,
+                           std::uint64_t h1) const noexcept;
+  std::vector<SingleLayout> single_layouts_;                // per pass (real), chunked or single
+  std::vector<std::vector<SingleLayout>> single_gathered_;  // per group (gathered), per pass
+  std::vector<float> single_tables_, single_matrices_;      // tables_, matrices_ rounded
+  mutable std::vector<float> single_buffers_;               // gathered chunks, per thread slice
 };
 
 }  // namespace pqrl::quantum
