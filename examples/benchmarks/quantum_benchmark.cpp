@@ -5,12 +5,15 @@
 // these (unchanged, so old and new figures compare): the fused circuits
 // (BM_FusedForwardExpectation / BM_FusedAdjointGradient, args n, k, threads), the stream
 // baseline at 12 and 16 qubits (BM_StreamStatePerGateAt), and 1,000 CartPole inputs in
-// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations).
+// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations),
+// and the Euler pass in single precision with its error against double as counters
+// (BM_EulerForwardExpectationSingle).
 // Peers on the same circuits: examples/benchmarks/peers/run_peers.sh.
 // Run: build/examples/bench_quantum --benchmark_min_time=0.2 --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -21,6 +24,7 @@
 #include "pqrl/quantum/observable.hpp"
 #include "pqrl/quantum/parameter_shift.hpp"
 #include "pqrl/quantum/simulator.hpp"
+#include "pqrl/quantum/single_precision.hpp"
 
 namespace {
 
@@ -217,6 +221,36 @@ void BM_EulerAdjointGradient(benchmark::State& state) {
   }
 }
 
+// The Euler forward pass on a single-precision state (single_precision.hpp), the same
+// circuits, observable and inputs; after the timed loop the counters compare the last run
+// with the double Euler pass on the same input: the largest amplitude error, the state's
+// 2-norm error, the ⟨Z0 Z1⟩ error and the norm drift |Σ|ψ_i|² − 1|.
+void BM_EulerForwardExpectationSingle(benchmark::State& state) {
+  FusedFixture f(state, true);
+  quantum::SinglePrecisionOptions o;
+  o.fusion_qubits = static_cast<int>(state.range(1));
+  o.execution = fused_options(state, true).execution;
+  quantum::SinglePrecisionSimulator single(f.simulator.circuit(), o);
+  single.bind_parameters(f.simulator.parameters());
+  for (auto _ : state) {
+    next_input(f.input);
+    single.bind_input(f.input);
+    single.run();
+    benchmark::DoNotOptimize(single.expectation(f.observable));
+  }
+  f.fused.bind_input(f.input);
+  f.fused.run();
+  const quantum::StateVector converted = single.state();
+  const Eigen::VectorXcd diff = converted.amplitudes() - f.fused.state().amplitudes();
+  state.counters["gates"] = static_cast<double>(single.circuit().size());
+  state.counters["passes"] = static_cast<double>(single.program().passes().size());
+  state.counters["max_amp_err"] = diff.cwiseAbs().maxCoeff();
+  state.counters["l2_err"] = diff.norm();
+  state.counters["zz_err"] =
+      std::abs(single.expectation(f.observable) - f.observable.expectation(f.fused.state()));
+  state.counters["norm_drift"] = std::abs(single.norm_squared() - 1.0);
+}
+
 void euler_args(benchmark::internal::Benchmark* b) {
   for (const int n : {4, 8, 12, 16, 20})
     for (const int k : {2, 3, 4}) b->Args({n, k, 1});
@@ -311,6 +345,10 @@ BENCHMARK(BM_FusedForwardExpectation)->Apply(fused_args)->Unit(benchmark::kMicro
 BENCHMARK(BM_FusedAdjointGradient)->Apply(fused_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EulerForwardExpectation)->Apply(euler_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EulerAdjointGradient)->Apply(euler_args)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EulerForwardExpectationSingle)
+    ->ArgsProduct({{12, 16, 20}, {2}, {1, 2}})
+    ->ArgNames({"n", "k", "threads"})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SingleForwardExpectations)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
