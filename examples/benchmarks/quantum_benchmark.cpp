@@ -347,6 +347,7 @@ BENCHMARK(BM_EulerForwardExpectation)->Apply(euler_args)->Unit(benchmark::kMicro
 BENCHMARK(BM_EulerAdjointGradient)->Apply(euler_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EulerForwardExpectationSingle)
     ->ArgsProduct({{12, 16, 20}, {2}, {1, 2}})
+    ->Args({20, 3, 1})
     ->ArgNames({"n", "k", "threads"})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
