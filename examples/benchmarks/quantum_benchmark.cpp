@@ -222,9 +222,9 @@ void BM_EulerAdjointGradient(benchmark::State& state) {
 }
 
 // The Euler forward pass on a single-precision state (single_precision.hpp), the same
-// circuits, observable and inputs; after the timed loop the counters compare the last run
-// with the double Euler pass on the same input: the largest amplitude error, the state's
-// 2-norm error, the ⟨Z0 Z1⟩ error and the norm drift |Σ|ψ_i|² − 1|.
+// circuits, observable and inputs; the counters compare its first run with the double
+// Euler pass on the same input: the largest amplitude error, the state's 2-norm error,
+// the ⟨Z0 Z1⟩ error and the norm drift |Σ|ψ_i|² − 1|.
 void BM_EulerForwardExpectationSingle(benchmark::State& state) {
   FusedFixture f(state, true);
   quantum::SinglePrecisionOptions o;
@@ -232,23 +232,26 @@ void BM_EulerForwardExpectationSingle(benchmark::State& state) {
   o.execution = fused_options(state, true).execution;
   quantum::SinglePrecisionSimulator single(f.simulator.circuit(), o);
   single.bind_parameters(f.simulator.parameters());
+  // The error on the fixture's first input (the same in every run and repetition).
+  single.bind_input(f.input);
+  single.run();
+  f.fused.bind_input(f.input);
+  f.fused.run();
+  const quantum::StateVector converted = single.state();
+  const Eigen::VectorXcd diff = converted.amplitudes() - f.fused.state().amplitudes();
+  state.counters["max_amp_err"] = diff.cwiseAbs().maxCoeff();
+  state.counters["l2_err"] = diff.norm();
+  state.counters["zz_err"] =
+      std::abs(single.expectation(f.observable) - f.observable.expectation(f.fused.state()));
+  state.counters["norm_drift"] = std::abs(single.norm_squared() - 1.0);
   for (auto _ : state) {
     next_input(f.input);
     single.bind_input(f.input);
     single.run();
     benchmark::DoNotOptimize(single.expectation(f.observable));
   }
-  f.fused.bind_input(f.input);
-  f.fused.run();
-  const quantum::StateVector converted = single.state();
-  const Eigen::VectorXcd diff = converted.amplitudes() - f.fused.state().amplitudes();
   state.counters["gates"] = static_cast<double>(single.circuit().size());
   state.counters["passes"] = static_cast<double>(single.program().passes().size());
-  state.counters["max_amp_err"] = diff.cwiseAbs().maxCoeff();
-  state.counters["l2_err"] = diff.norm();
-  state.counters["zz_err"] =
-      std::abs(single.expectation(f.observable) - f.observable.expectation(f.fused.state()));
-  state.counters["norm_drift"] = std::abs(single.norm_squared() - 1.0);
 }
 
 void euler_args(benchmark::internal::Benchmark* b) {
