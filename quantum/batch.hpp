@@ -12,6 +12,7 @@
 #include <complex>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "pqrl/quantum/circuit.hpp"
@@ -57,11 +58,31 @@ class BatchSimulator {
   /// on a size mismatch.
   void expectations(std::span<const double> diagonal, std::span<double> out) const;
 
+  /// ∂<ψ_b|M|ψ_b>/∂p_k for every state b of the last run() and every parameter k, with
+  /// M = diag(diagonal) (length 2^n): `gradients` holds batch() rows of
+  /// circuit().num_parameters() values (row-major); `values` receives <M> per state
+  /// (batch() entries, or empty to skip). Row b equals AdjointDifferentiator::gradient()
+  /// on a Simulator run on input row b bit for bit. Throws std::invalid_argument on a
+  /// size mismatch, std::logic_error when parameters were bound after the last run().
+  void gradients(std::span<const double> diagonal, std::span<double> gradients,
+                 std::span<double> values);
+  /// As gradients(), with one observable per state: `diagonals` holds batch() rows of
+  /// 2^n values, row b the diagonal of M_b (SOFTMAX-PQC's β(O_a - Σ π(a') O_a') per
+  /// (s, a) row: one adjoint pass per state for any number of observables).
+  void gradients_per_state(std::span<const double> diagonals, std::span<double> gradients,
+                           std::span<double> values);
+
  private:
   std::size_t offset(std::size_t b, std::uint64_t i) const noexcept {
     return (b / lanes) * (dim_ * lanes) + i * lanes + b % lanes;
   }
   void run_block(std::size_t block);
+  void check_gradient_sizes(std::size_t diagonal_size, std::size_t gradients_size,
+                            std::size_t values_size) const;
+  // The backward pass over every block; `diagonals` has a row of 2^n values per state
+  // (per_state) or one row shared by all.
+  void backward(std::span<const double> diagonals, bool per_state, std::span<double> gradients,
+                std::span<double> values);
 
   Circuit circuit_;
   std::uint64_t dim_;
@@ -69,8 +90,18 @@ class BatchSimulator {
   std::vector<double> lane_cos_, lane_sin_;  // per op × lane (encoding angles of one block)
   std::vector<double> parameters_, inputs_;
   std::vector<double> re_, im_;
+  // The passes of the forward run (op, fused Ry·Rz pair), as Simulator::steps().
+  std::vector<std::pair<std::uint32_t, bool>> steps_;
+  std::vector<std::uint32_t> scaled_ops_;  // ops with encoding angles, in order
+  // Encoding cos/sin of the last run, per block × scaled op × lane, for the backward pass
+  // (recomputing them would cost a sin and a cos per encoding gate and input).
+  std::vector<double> block_cos_, block_sin_;
+  // Backward workspace of one block: φ, λ (re and im planes), M lane by lane, and the
+  // angle derivative of every op lane by lane.
+  std::vector<double> phi_re_, phi_im_, lam_re_, lam_im_, lane_m_, lane_d_;
   std::size_t batch_ = 0;
   bool parameters_bound_;
+  bool parameters_since_run_ = false;  // bound after the last run(): no gradient
 };
 
 }  // namespace pqrl::quantum

@@ -200,3 +200,222 @@ void apply_all(const std::vector<Op>& ops, int n, std::uint64_t dim, double* re,
     apply(ops[k], n, dim, re, im, lane_cos + k * w, lane_sin + k * w);
   }
 }
+
+// ---- the adjoint walk (AdjointDifferentiator's, lane by lane) ----------------------
+// Each step adds Im<λ|P|φ> to the lane accumulators `d`, pair by pair in the order of
+// kernels::adjoint_*, then un-applies the rotation (s → -s) on φ and λ. The formulas are
+// the per-component forms of those kernels: im_conj_dot(l, p) = l.re·p.im - l.im·p.re,
+// re_conj_dot(l, p) = l.re·p.re + l.im·p.im, and c·x ∓ times_minus_i(y, (s, -s)) =
+// (c·x.re ∓ y.im·s, c·x.im ± y.re·s) (subtracting y.re·(-s) is adding y.re·s bit for bit).
+
+inline vec imdot(vec yr, vec yi, vec xr, vec xi) { return yr * xi - yi * xr; }
+inline vec redot(vec yr, vec yi, vec xr, vec xi) { return yr * xr + yi * xi; }
+
+void adjoint_rx(std::uint64_t dim, unsigned b, double* pr, double* pi, double* lr, double* li,
+                const double* c, const double* s, double* d) {
+  pairs(dim, b, [&](std::uint64_t i, std::uint64_t j) {
+    const std::size_t u = i * w, v = j * w;
+    for (std::size_t l = 0; l < w; l += step) {
+      const vec x0r = ld(pr + u + l), x0i = ld(pi + u + l), x1r = ld(pr + v + l),
+                x1i = ld(pi + v + l);
+      const vec y0r = ld(lr + u + l), y0i = ld(li + u + l), y1r = ld(lr + v + l),
+                y1i = ld(li + v + l);
+      const vec cv = ld(c + l), sv = ld(s + l);
+      st(d + l, ld(d + l) + (imdot(y0r, y0i, x1r, x1i) + imdot(y1r, y1i, x0r, x0i)));
+      st(pr + u + l, cv * x0r - x1i * sv);
+      st(pi + u + l, cv * x0i + x1r * sv);
+      st(pr + v + l, cv * x1r - x0i * sv);
+      st(pi + v + l, cv * x1i + x0r * sv);
+      st(lr + u + l, cv * y0r - y1i * sv);
+      st(li + u + l, cv * y0i + y1r * sv);
+      st(lr + v + l, cv * y1r - y0i * sv);
+      st(li + v + l, cv * y1i + y0r * sv);
+    }
+  });
+}
+
+void adjoint_ry(std::uint64_t dim, unsigned b, double* pr, double* pi, double* lr, double* li,
+                const double* c, const double* s, double* d) {
+  pairs(dim, b, [&](std::uint64_t i, std::uint64_t j) {
+    const std::size_t u = i * w, v = j * w;
+    for (std::size_t l = 0; l < w; l += step) {
+      const vec x0r = ld(pr + u + l), x0i = ld(pi + u + l), x1r = ld(pr + v + l),
+                x1i = ld(pi + v + l);
+      const vec y0r = ld(lr + u + l), y0i = ld(li + u + l), y1r = ld(lr + v + l),
+                y1i = ld(li + v + l);
+      const vec cv = ld(c + l), sv = ld(s + l);
+      st(d + l, ld(d + l) + (redot(y1r, y1i, x0r, x0i) - redot(y0r, y0i, x1r, x1i)));
+      st(pr + u + l, cv * x0r + sv * x1r);
+      st(pi + u + l, cv * x0i + sv * x1i);
+      st(pr + v + l, cv * x1r - sv * x0r);
+      st(pi + v + l, cv * x1i - sv * x0i);
+      st(lr + u + l, cv * y0r + sv * y1r);
+      st(li + u + l, cv * y0i + sv * y1i);
+      st(lr + v + l, cv * y1r - sv * y0r);
+      st(li + v + l, cv * y1i - sv * y0i);
+    }
+  });
+}
+
+// Un-applies Rz (c, s) on one row pair of a plane pair: the 0 row by c + is, the 1 row
+// by c - is (kernels::adjoint_rz's stores).
+inline void unrz(vec& x0r, vec& x0i, vec& x1r, vec& x1i, vec cv, vec sv) {
+  const vec a0r = cv * x0r - x0i * sv, a0i = cv * x0i + x0r * sv;
+  const vec a1r = cv * x1r + x1i * sv, a1i = cv * x1i - x1r * sv;
+  x0r = a0r;
+  x0i = a0i;
+  x1r = a1r;
+  x1i = a1i;
+}
+
+void adjoint_rz(std::uint64_t dim, unsigned b, double* pr, double* pi, double* lr, double* li,
+                const double* c, const double* s, double* d) {
+  pairs(dim, b, [&](std::uint64_t i, std::uint64_t j) {
+    const std::size_t u = i * w, v = j * w;
+    for (std::size_t l = 0; l < w; l += step) {
+      vec x0r = ld(pr + u + l), x0i = ld(pi + u + l), x1r = ld(pr + v + l), x1i = ld(pi + v + l);
+      vec y0r = ld(lr + u + l), y0i = ld(li + u + l), y1r = ld(lr + v + l), y1i = ld(li + v + l);
+      const vec cv = ld(c + l), sv = ld(s + l);
+      st(d + l, ld(d + l) + (imdot(y0r, y0i, x0r, x0i) - imdot(y1r, y1i, x1r, x1i)));
+      unrz(x0r, x0i, x1r, x1i, cv, sv);
+      unrz(y0r, y0i, y1r, y1i, cv, sv);
+      st(pr + u + l, x0r);
+      st(pi + u + l, x0i);
+      st(pr + v + l, x1r);
+      st(pi + v + l, x1i);
+      st(lr + u + l, y0r);
+      st(li + u + l, y0i);
+      st(lr + v + l, y1r);
+      st(li + v + l, y1i);
+    }
+  });
+}
+
+// A fused Ry (c1, s1; derivative d1) · Rz (c2, s2; d2) pair: kernels::adjoint_ry_rz.
+void adjoint_ry_rz(std::uint64_t dim, unsigned b, double* pr, double* pi, double* lr, double* li,
+                   const double* c1, const double* s1, const double* c2, const double* s2,
+                   double* d1, double* d2) {
+  pairs(dim, b, [&](std::uint64_t i, std::uint64_t j) {
+    const std::size_t u = i * w, v = j * w;
+    for (std::size_t l = 0; l < w; l += step) {
+      vec x0r = ld(pr + u + l), x0i = ld(pi + u + l), x1r = ld(pr + v + l), x1i = ld(pi + v + l);
+      vec y0r = ld(lr + u + l), y0i = ld(li + u + l), y1r = ld(lr + v + l), y1i = ld(li + v + l);
+      st(d2 + l, ld(d2 + l) + (imdot(y0r, y0i, x0r, x0i) - imdot(y1r, y1i, x1r, x1i)));
+      const vec cz = ld(c2 + l), sz = ld(s2 + l);
+      unrz(x0r, x0i, x1r, x1i, cz, sz);
+      unrz(y0r, y0i, y1r, y1i, cz, sz);
+      st(d1 + l, ld(d1 + l) + (redot(y1r, y1i, x0r, x0i) - redot(y0r, y0i, x1r, x1i)));
+      const vec cv = ld(c1 + l), sv = ld(s1 + l);
+      st(pr + u + l, cv * x0r + sv * x1r);
+      st(pi + u + l, cv * x0i + sv * x1i);
+      st(pr + v + l, cv * x1r - sv * x0r);
+      st(pi + v + l, cv * x1i - sv * x0i);
+      st(lr + u + l, cv * y0r + sv * y1r);
+      st(li + u + l, cv * y0i + sv * y1i);
+      st(lr + v + l, cv * y1r - sv * y0r);
+      st(li + v + l, cv * y1i - sv * y0i);
+    }
+  });
+}
+
+// Rzz step on one row of φ and λ: even = bits equal (add, un-apply c - is), else odd.
+inline void rzz_row(double* pr, double* pi, double* lr, double* li, const double* c,
+                    const double* s, double* d, bool even) {
+  for (std::size_t l = 0; l < w; l += step) {
+    const vec xr = ld(pr + l), xi = ld(pi + l), yr = ld(lr + l), yi = ld(li + l);
+    const vec cv = ld(c + l), sv = ld(s + l);
+    const vec t = imdot(yr, yi, xr, xi);
+    if (even) {
+      st(d + l, ld(d + l) + t);
+      st(pr + l, cv * xr - xi * sv);
+      st(pi + l, cv * xi + xr * sv);
+      st(lr + l, cv * yr - yi * sv);
+      st(li + l, cv * yi + yr * sv);
+    } else {
+      st(d + l, ld(d + l) - t);
+      st(pr + l, cv * xr + xi * sv);
+      st(pi + l, cv * xi - xr * sv);
+      st(lr + l, cv * yr + yi * sv);
+      st(li + l, cv * yi - yr * sv);
+    }
+  }
+}
+
+void adjoint_rzz(std::uint64_t dim, unsigned b0, unsigned b1, double* pr, double* pi, double* lr,
+                 double* li, const double* c, const double* s, double* d) {
+  const unsigned lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
+  const std::uint64_t mlo = std::uint64_t{1} << lo, mhi = std::uint64_t{1} << hi;
+  const auto row = [&](std::uint64_t i, bool even) {
+    rzz_row(pr + i * w, pi + i * w, lr + i * w, li + i * w, c, s, d, even);
+  };
+  quads(dim, lo, hi, [&](std::uint64_t i) {
+    row(i, true);
+    row(i | mlo, false);
+    row(i | mhi, false);
+    row(i | mlo | mhi, true);
+  });
+}
+
+// The backward walk of one block, as AdjointDifferentiator::walk on an op-by-op
+// Simulator: from the last step down to the one holding the first trainable op, each
+// trainable op writes its angle derivative lane by lane into d[k·w …] (zeroed first),
+// each fixed op is un-applied on φ and λ by the forward kernel with s → -s.
+void backward_all(const std::vector<Op>& ops,
+                  const std::vector<std::pair<std::uint32_t, bool>>& steps, int n,
+                  std::uint64_t dim, double* pr, double* pi, double* lr, double* li,
+                  const double* lane_cos, const double* lane_sin, double* d) {
+  const auto trainable = [&](std::size_t k) {
+    const AngleSource src = ops[k].angle.source;
+    return src == AngleSource::parameter || src == AngleSource::scaled_input;
+  };
+  std::size_t first_step = steps.size();
+  for (std::size_t j = 0; j < steps.size() && first_step == steps.size(); ++j) {
+    if (trainable(steps[j].first) || (steps[j].second && trainable(steps[j].first + 1)))
+      first_step = j;
+  }
+  const auto step_back = [&](std::size_t k) {
+    const Op& op = ops[k];
+    const double* c = lane_cos + k * w;
+    const double* s = lane_sin + k * w;
+    if (!trainable(k)) {
+      double minus_s[w];
+      for (std::size_t l = 0; l < w; ++l) minus_s[l] = -s[l];
+      apply(op, n, dim, pr, pi, c, minus_s);
+      apply(op, n, dim, lr, li, c, minus_s);
+      return;
+    }
+    const unsigned b0 = bit_of(n, op.qubit0);
+    double* dk = d + k * w;
+    std::fill(dk, dk + w, 0.0);
+    switch (op.gate) {
+      case Gate::rx:
+        adjoint_rx(dim, b0, pr, pi, lr, li, c, s, dk);
+        break;
+      case Gate::ry:
+        adjoint_ry(dim, b0, pr, pi, lr, li, c, s, dk);
+        break;
+      case Gate::rz:
+        adjoint_rz(dim, b0, pr, pi, lr, li, c, s, dk);
+        break;
+      case Gate::rzz:
+        adjoint_rzz(dim, b0, bit_of(n, op.qubit1), pr, pi, lr, li, c, s, dk);
+        break;
+      default:
+        break;
+    }
+  };
+  for (std::size_t j = steps.size(); j-- > first_step;) {
+    const std::size_t k = steps[j].first;
+    if (steps[j].second && trainable(k) && trainable(k + 1)) {
+      double* d1 = d + k * w;
+      double* d2 = d + (k + 1) * w;
+      std::fill(d1, d1 + w, 0.0);
+      std::fill(d2, d2 + w, 0.0);
+      adjoint_ry_rz(dim, bit_of(n, ops[k].qubit0), pr, pi, lr, li, lane_cos + k * w,
+                    lane_sin + k * w, lane_cos + (k + 1) * w, lane_sin + (k + 1) * w, d1, d2);
+    } else {
+      if (steps[j].second) step_back(k + 1);
+      step_back(k);
+    }
+  }
+}
