@@ -5,7 +5,8 @@
 // these (unchanged, so old and new figures compare): the fused circuits
 // (BM_FusedForwardExpectation / BM_FusedAdjointGradient, args n, k, threads), the stream
 // baseline at 12 and 16 qubits (BM_StreamStatePerGateAt), and 1,000 CartPole inputs in
-// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations).
+// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations;
+// forward + adjoint gradient: BM_BatchAdjointGradient, BM_SingleAdjointGradients).
 // Peers on the same circuits: examples/benchmarks/peers/run_peers.sh.
 // Run: build/examples/bench_quantum --benchmark_min_time=0.2 --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
@@ -276,6 +277,46 @@ void BM_SingleForwardExpectations(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// Forward + full adjoint gradient of the same observable for every input.
+void BM_BatchAdjointGradient(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  Fixture f(4);
+  quantum::BatchSimulator batch(f.simulator.circuit());
+  batch.bind_parameters(f.simulator.parameters());
+  const auto inputs = cartpole_inputs(count);
+  std::vector<double> values(count), gradients(count * f.gradient.size());
+  for (auto _ : state) {
+    batch.run(inputs, count);
+    batch.gradients(f.observable.span(), gradients, values);
+    benchmark::DoNotOptimize(gradients.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_input"] =
+      benchmark::Counter(static_cast<double>(count) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_SingleAdjointGradients(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  Fixture f(4);
+  const auto inputs = cartpole_inputs(count);
+  const std::size_t np = f.gradient.size();
+  std::vector<double> values(count), gradients(count * np);
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < count; ++b) {
+      f.simulator.bind_input(std::span<const double>(inputs).subspan(4 * b, 4));
+      f.simulator.run();
+      values[b] = f.adjoint.gradient(f.simulator, f.observable.span(),
+                                     std::span<double>(gradients).subspan(b * np, np));
+    }
+    benchmark::DoNotOptimize(gradients.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_input"] =
+      benchmark::Counter(static_cast<double>(count) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 BENCHMARK(BM_ForwardExpectation)
     ->Arg(4)
     ->Arg(2)
@@ -313,6 +354,8 @@ BENCHMARK(BM_EulerForwardExpectation)->Apply(euler_args)->Unit(benchmark::kMicro
 BENCHMARK(BM_EulerAdjointGradient)->Apply(euler_args)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SingleForwardExpectations)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BatchAdjointGradient)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SingleAdjointGradients)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -43,7 +43,8 @@ Circuit layered_circuit() {
 
 std::vector<Circuit> test_circuits(pqrl::Rng& rng) {
   std::vector<Circuit> circuits;
-  for (int n = 1; n <= 6; ++n) circuits.push_back(pqrl::testing::random_circuit(n, 60, params, rng));
+  for (int n = 1; n <= 6; ++n)
+    circuits.push_back(pqrl::testing::random_circuit(n, 60, params, rng));
   circuits.push_back(layered_circuit());
   return circuits;
 }
@@ -66,8 +67,8 @@ TEST(BatchGradient, EveryRowEqualsAdjointDifferentiatorBitForBit) {
     Simulator single(c);
     single.bind_parameters(p);
     AdjointDifferentiator adjoint(n);
-    for (const std::size_t batch : {std::size_t{1}, std::size_t{31}, std::size_t{32},
-                                    std::size_t{33}, std::size_t{77}}) {
+    for (const std::size_t batch :
+         {std::size_t{1}, std::size_t{31}, std::size_t{32}, std::size_t{33}, std::size_t{77}}) {
       const auto inputs = random_values(batch * d, -1.5, 1.5, rng);
       const auto shared = random_values(dim, -1.0, 1.0, rng);
       const auto per_state = random_values(batch * dim, -1.0, 1.0, rng);
