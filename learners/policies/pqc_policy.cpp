@@ -291,6 +291,10 @@ void SoftmaxPqcPolicy::compute_expectations() {
                    std::span<double>(z_values_.data() + count,
                                      static_cast<std::size_t>(z_values_.size() - count)));
   }
+  o_from_z();
+}
+
+void SoftmaxPqcPolicy::o_from_z() {
   o_values_.setZero();
   for (const Term& t : terms_) {
     const double w = t.weight >= 0 ? parameters_[layout_.w(t.weight)] : 1.0;
@@ -327,6 +331,26 @@ double SoftmaxPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action,
   check_action(action, "grad_log_prob");
   forward(s, "grad_log_prob");
   compute_expectations();
+  const double log_prob = prepare_backward(action, gradient);
+  if (!paulis_) {
+    adjoint_.gradient(simulator_, diagonal_, circuit_part(gradient));
+    return log_prob;
+  }
+  // Non-diagonal M: λ = M|ψ> = diag·ψ + Σ_j alpha_j P_j|ψ>, then the same adjoint walk.
+  const auto psi = simulator_.state().span();
+  const auto lam = m_psi_->span();
+  for (std::size_t i = 0; i < lam.size(); ++i) lam[i] = diagonal_[i] * psi[i];
+  const auto count = static_cast<Eigen::Index>(z_strings_.size());
+  const auto& strings = paulis_->observables();
+  for (std::size_t j = 0; j < strings.size(); ++j) {
+    const double aj = alpha_[count + static_cast<Eigen::Index>(j)];
+    if (aj != 0.0) strings[j].apply_add(simulator_.state(), aj, *m_psi_);
+  }
+  adjoint_.gradient_from_lambda(simulator_, *m_psi_, circuit_part(gradient));
+  return log_prob;
+}
+
+double SoftmaxPqcPolicy::prepare_backward(int action, Eigen::VectorXd& gradient) {
   softmax_from_o(probabilities_);
   const double beta = model_.beta;
   // log π(a) = β<O_a> - log Σ exp(β<O_a'>)
@@ -351,22 +375,109 @@ double SoftmaxPqcPolicy::grad_log_prob(const Eigen::VectorXd& s, int action,
     const double* z = z_strings_[k].diagonal().data();
     for (std::size_t i = 0; i < diagonal_.size(); ++i) diagonal_[i] += ak * z[i];
   }
-  if (!paulis_) {
-    adjoint_.gradient(simulator_, diagonal_, circuit_part(gradient));
-    return log_prob;
-  }
-  // Non-diagonal M: λ = M|ψ> = diag·ψ + Σ_j alpha_j P_j|ψ>, then the same adjoint walk.
-  const auto psi = simulator_.state().span();
-  const auto lam = m_psi_->span();
-  for (std::size_t i = 0; i < lam.size(); ++i) lam[i] = diagonal_[i] * psi[i];
-  const auto count = static_cast<Eigen::Index>(z_strings_.size());
-  const auto& strings = paulis_->observables();
-  for (std::size_t j = 0; j < strings.size(); ++j) {
-    const double aj = alpha_[count + static_cast<Eigen::Index>(j)];
-    if (aj != 0.0) strings[j].apply_add(simulator_.state(), aj, *m_psi_);
-  }
-  adjoint_.gradient_from_lambda(simulator_, *m_psi_, circuit_part(gradient));
   return log_prob;
+}
+
+bool SoftmaxPqcPolicy::batchable() const noexcept {
+  return !paulis_ && model_.qubits <= quantum::max_batch_qubits;
+}
+
+void SoftmaxPqcPolicy::run_batch(std::span<const double> inputs, std::size_t batch,
+                                 const char* where) {
+  const auto d = static_cast<std::size_t>(model_.qubits);
+  if (inputs.size() != batch * d) {
+    throw std::invalid_argument(fmt::format("{}: {}: {} input values for {} inputs of length {}",
+                                            class_name_, where, inputs.size(), batch, d));
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (!std::isfinite(inputs[i])) {
+      throw std::invalid_argument(fmt::format("{}: {}: input {} [{}] = {} is not a finite number",
+                                              class_name_, where, i / d, i % d, inputs[i]));
+    }
+  }
+  if (!batchable()) return;
+  if (!batch_) batch_.emplace(simulator_.circuit());
+  // Bound on every call (a few sines and cosines): the parameters may have changed.
+  batch_->bind_parameters(simulator_.parameters());
+  batch_->run(inputs, batch);
+  const std::size_t z = z_strings_.size();
+  batch_z_.resize(batch * z);
+  batch_values_.resize(batch);
+  for (std::size_t k = 0; k < z; ++k) {
+    batch_->expectations(z_strings_[k].span(), batch_values_);
+    for (std::size_t b = 0; b < batch; ++b) batch_z_[b * z + k] = batch_values_[b];
+  }
+}
+
+void SoftmaxPqcPolicy::probabilities_batch(std::span<const double> inputs, std::size_t batch,
+                                           std::span<double> probabilities) {
+  const auto a = static_cast<std::size_t>(num_actions());
+  if (probabilities.size() != batch * a) {
+    throw std::invalid_argument(
+        fmt::format("{}: probabilities_batch: output of length {}, expected {} inputs × {} actions",
+                    class_name_, probabilities.size(), batch, a));
+  }
+  run_batch(inputs, batch, "probabilities_batch");
+  const auto d = static_cast<std::size_t>(model_.qubits);
+  const std::size_t z = z_strings_.size();
+  for (std::size_t b = 0; b < batch; ++b) {
+    if (batchable()) {
+      // The same arithmetic as probabilities(): Z values (bit for bit from the batch),
+      // then o_from_z() and softmax_from_o() on the same members.
+      for (std::size_t k = 0; k < z; ++k)
+        z_values_[static_cast<Eigen::Index>(k)] = batch_z_[b * z + k];
+      o_from_z();
+      softmax_from_o(probabilities_);
+    } else {
+      row_input_ =
+          Eigen::Map<const Eigen::VectorXd>(inputs.data() + b * d, static_cast<Eigen::Index>(d));
+      this->probabilities(row_input_, probabilities_);
+    }
+    std::copy_n(probabilities_.data(), a, probabilities.data() + b * a);
+  }
+}
+
+void SoftmaxPqcPolicy::grad_log_prob_batch(std::span<const double> inputs,
+                                           std::span<const int> actions,
+                                           std::span<double> log_probs,
+                                           std::span<double> gradients) {
+  const std::size_t batch = actions.size();
+  const auto np = static_cast<std::size_t>(layout_.total);
+  if (log_probs.size() != batch || gradients.size() != batch * np) {
+    throw std::invalid_argument(fmt::format(
+        "{}: grad_log_prob_batch: {} log-probabilities and {} gradient values for {} actions "
+        "(expected {} and {})",
+        class_name_, log_probs.size(), gradients.size(), batch, batch, batch * np));
+  }
+  for (const int action : actions) check_action(action, "grad_log_prob_batch");
+  run_batch(inputs, batch, "grad_log_prob_batch");
+  const auto d = static_cast<std::size_t>(model_.qubits);
+  if (!batchable()) {
+    for (std::size_t b = 0; b < batch; ++b) {
+      row_input_ =
+          Eigen::Map<const Eigen::VectorXd>(inputs.data() + b * d, static_cast<Eigen::Index>(d));
+      log_probs[b] = grad_log_prob(row_input_, actions[b], row_gradient_);
+      std::copy_n(row_gradient_.data(), np, gradients.data() + b * np);
+    }
+    return;
+  }
+  // Per row, grad_log_prob()'s arithmetic up to the observable M_b; then one adjoint
+  // pass for all rows, each with its own M_b.
+  const std::size_t z = z_strings_.size(), dim = diagonal_.size();
+  const auto nc = static_cast<std::size_t>(layout_.circuit_size);
+  batch_diagonals_.resize(batch * dim);
+  for (std::size_t b = 0; b < batch; ++b) {
+    for (std::size_t k = 0; k < z; ++k)
+      z_values_[static_cast<Eigen::Index>(k)] = batch_z_[b * z + k];
+    o_from_z();
+    log_probs[b] = prepare_backward(actions[b], row_gradient_);
+    std::copy_n(row_gradient_.data(), np, gradients.data() + b * np);
+    std::copy(diagonal_.begin(), diagonal_.end(), batch_diagonals_.begin() + b * dim);
+  }
+  batch_gradients_.resize(batch * nc);
+  batch_->gradients_per_state(batch_diagonals_, batch_gradients_, {});
+  for (std::size_t b = 0; b < batch; ++b)
+    std::copy_n(batch_gradients_.data() + b * nc, nc, gradients.data() + b * np);
 }
 
 void SoftmaxPqcPolicy::set_beta(double beta) {

@@ -33,6 +33,7 @@
 #include "pqrl/learners/policies/presets.hpp"
 #include "pqrl/learners/policy.hpp"
 #include "pqrl/quantum/adjoint.hpp"
+#include "pqrl/quantum/batch.hpp"
 #include "pqrl/quantum/noise.hpp"
 #include "pqrl/quantum/observable.hpp"
 #include "pqrl/quantum/pauli_measurement.hpp"
@@ -208,6 +209,21 @@ class SoftmaxPqcPolicy final : public PqcPolicy {
   ShotEstimate estimate_with_shots(const Eigen::VectorXd& s, int action, int shots,
                                    Rng& rng) override;
 
+  /// π(·|s_b) for `batch` inputs (`inputs`: batch rows of input_dim() values) into
+  /// `probabilities` (batch rows of num_actions()): one vectorised run
+  /// (quantum::BatchSimulator) for diagonal observables on at most
+  /// quantum::max_batch_qubits qubits, else row by row; row b equals probabilities(s_b)
+  /// bit for bit. Throws std::invalid_argument on a size mismatch or a non-finite input.
+  void probabilities_batch(std::span<const double> inputs, std::size_t batch,
+                           std::span<double> probabilities);
+  /// log π(a_b|s_b) into `log_probs` and ∇log π(a_b|s_b) into `gradients` (rows of
+  /// num_parameters()) for every row b of `inputs` (actions.size() rows): one batched
+  /// forward and one batched adjoint pass, λ_b = M_b|ψ_b> with M_b = β(O_a - Σ π O_a')
+  /// per row, as probabilities_batch() chooses; row b equals grad_log_prob(s_b, a_b)
+  /// bit for bit. Throws as probabilities_batch(), std::out_of_range for a bad action.
+  void grad_log_prob_batch(std::span<const double> inputs, std::span<const int> actions,
+                           std::span<double> log_probs, std::span<double> gradients);
+
  protected:
   std::span<const quantum::DiagonalObservable> base_observables() const noexcept override {
     return z_strings_;
@@ -221,6 +237,18 @@ class SoftmaxPqcPolicy final : public PqcPolicy {
     double coefficient;
   };
   void compute_expectations();  // from the current state into z_values_ and o_values_
+  void o_from_z();              // o_values_ from z_values_ and the weights
+  // After compute_expectations(): π into probabilities_, ∂/∂w into `gradient` (resized,
+  // circuit part left to the adjoint pass), M's Z coefficients into alpha_ and its
+  // diagonal into diagonal_; returns log π(action).
+  double prepare_backward(int action, Eigen::VectorXd& gradient);
+  // Checks `inputs` (batch rows), runs them all on batch_ and writes every row's Z-string
+  // values into batch_z_ (row-major); `where` names the method in messages.
+  void run_batch(std::span<const double> inputs, std::size_t batch, const char* where);
+  bool batchable() const noexcept;
+  std::optional<quantum::BatchSimulator> batch_;  // built on first batched use
+  std::vector<double> batch_z_, batch_values_, batch_diagonals_, batch_gradients_;
+  Eigen::VectorXd row_input_, row_gradient_;
   void softmax_from_o(Eigen::VectorXd& probabilities) const;
   std::vector<quantum::DiagonalObservable> z_strings_;  // one per distinct Z string
   std::vector<Term> terms_;  // mask: index into [Z strings…, paulis_ strings…]
