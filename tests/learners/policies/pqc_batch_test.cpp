@@ -38,11 +38,13 @@ void expect_rows_equal_single_calls(const PqcModel& model, std::size_t batch, pq
     for (std::size_t i = 0; i < d; ++i) s[static_cast<Eigen::Index>(i)] = inputs[b * d + i];
     policy.probabilities(s, p);
     for (std::size_t k = 0; k < a; ++k)
-      ASSERT_EQ(probs[b * a + k], p[static_cast<Eigen::Index>(k)]) << "row " << b << " action " << k;
+      ASSERT_EQ(probs[b * a + k], p[static_cast<Eigen::Index>(k)])
+          << "row " << b << " action " << k;
     const double lp = policy.grad_log_prob(s, actions[b], g);
     ASSERT_EQ(log_probs[b], lp) << "row " << b;
     for (std::size_t k = 0; k < np; ++k)
-      ASSERT_EQ(grads[b * np + k], g[static_cast<Eigen::Index>(k)]) << "row " << b << " entry " << k;
+      ASSERT_EQ(grads[b * np + k], g[static_cast<Eigen::Index>(k)])
+          << "row " << b << " entry " << k;
   }
 }
 
