@@ -72,7 +72,13 @@ class CorePqcPolicy {
     py::array_t<double> out({b, static_cast<py::ssize_t>(a)});
     double* o = out.mutable_data();
     const double* in = inputs.data();
-    {
+    if (auto* softmax = dynamic_cast<pol::SoftmaxPqcPolicy*>(policy_.get())) {
+      // One vectorised run for all rows (the same bits as row by row).
+      py::gil_scoped_release release;
+      softmax->probabilities_batch(std::span<const double>(in, static_cast<std::size_t>(b * n)),
+                                   static_cast<std::size_t>(b),
+                                   std::span<double>(o, static_cast<std::size_t>(b * a)));
+    } else {
       py::gil_scoped_release release;
       for (py::ssize_t i = 0; i < b; ++i) {
         input_ = Eigen::Map<const Eigen::VectorXd>(in + i * n, n);
@@ -98,6 +104,25 @@ class CorePqcPolicy {
     double* g = grads.mutable_data();
     const double* in = inputs.data();
     const long long* act = actions.data();
+    if (auto* softmax = dynamic_cast<pol::SoftmaxPqcPolicy*>(policy_.get())) {
+      // One batched forward and adjoint pass for all rows (the same bits as row by row).
+      std::vector<int> a(static_cast<std::size_t>(b));
+      for (py::ssize_t i = 0; i < b; ++i) {
+        if (act[i] < 0 || act[i] >= policy_->num_actions()) {
+          throw py::index_error(
+              fmt::format("grad_log_prob_batch: action {} (row {}) outside [0, {})", act[i], i,
+                          policy_->num_actions()));
+        }
+        a[static_cast<std::size_t>(i)] = static_cast<int>(act[i]);
+      }
+      {
+        py::gil_scoped_release release;
+        softmax->grad_log_prob_batch(std::span<const double>(in, static_cast<std::size_t>(b * n)),
+                                     a, std::span<double>(lp, static_cast<std::size_t>(b)),
+                                     std::span<double>(g, static_cast<std::size_t>(b * p)));
+      }
+      return py::make_tuple(log_probs, grads);
+    }
     {
       py::gil_scoped_release release;
       for (py::ssize_t i = 0; i < b; ++i) {

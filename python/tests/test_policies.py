@@ -79,6 +79,24 @@ def test_batched_evaluations_equal_the_single_ones():
         policy.probabilities_batch(np.zeros((3, 5)))
 
 
+def test_grad_log_prob_batch_runs_every_softmax_row_batched_with_the_same_bits():
+    # 77 rows: two full blocks of 32 lanes of the batched simulator and a partial one.
+    for name in ("cartpole-softmax", "mountaincar-softmax"):
+        policy = pqrl.PqcPolicy(name, init_seed=3)
+        policy.beta = 1.7
+        rng = np.random.default_rng(1)
+        inputs = rng.uniform(-2, 2, (77, policy.input_dim))
+        actions = rng.integers(0, policy.num_actions, 77)
+        log_probs, grads = policy.grad_log_prob_batch(inputs, actions)
+        probs = policy.probabilities_batch(inputs)
+        for i in range(77):
+            lp, g = policy.log_prob_and_grad(inputs[i], actions[i])
+            assert log_probs[i] == lp and grads[i].tobytes() == g.tobytes()
+            assert probs[i].tobytes() == policy.probabilities(inputs[i]).tobytes()
+    with pytest.raises(IndexError, match="action 5 \\(row 1\\) outside"):
+        policy.grad_log_prob_batch(inputs[:2], np.array([0, 5]))
+
+
 def test_gradient_matches_finite_differences():
     policy = pqrl.PqcPolicy("mountaincar-softmax", depth=4, init_seed=1)
     s, a = np.array([-0.3, 0.02]), 1
