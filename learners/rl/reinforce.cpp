@@ -332,8 +332,7 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
   Eigen::VectorXd obs = env.reset(slot.env_seed);
   const bool scaled = config_.observation_scale.size() != 0;
   // ∇ log π(a_t|s_t) is taken right after sampling a_t, while the policy still holds
-  // the forward pass of s_t (PQC policies cache it), and kept until the returns are known;
-  // an exact SOFTMAX-PQC policy takes them all after the episode, batched (below).
+  // the forward pass of s_t (PQC policies cache it), and kept until the returns are known.
   std::size_t t = 0;
   for (; t < static_cast<std::size_t>(config_.max_episode_steps); ++t) {
     Eigen::VectorXd s =
