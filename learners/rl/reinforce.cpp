@@ -228,10 +228,6 @@ struct ReinforceTrainer::Worker {
   Policy* policy = nullptr;
   // The same policy as a PQC policy on the parameter-shift path, else null.
   policies::PqcPolicy* pqc = nullptr;
-  // The same policy as a SOFTMAX-PQC policy on the exact path, else null: its gradients
-  // are taken for the whole episode in one batched call (the same bits as step by step).
-  policies::SoftmaxPqcPolicy* softmax = nullptr;
-  std::vector<double> batch_inputs, batch_log_probs, batch_gradients;
   envs::Env* env = nullptr;
   Eigen::VectorXd probabilities;
   std::vector<Eigen::VectorXd> step_gradients;  // ∇ log π(a_t|s_t), reused across episodes
@@ -300,8 +296,6 @@ ReinforceTrainer::ReinforceTrainer(const envs::Env& env, const Policy& policy, T
       worker->pqc->set_estimation(config_.estimation);
       circuits_per_step_ = worker->pqc->circuits_per_step();
       settings_per_circuit_ = worker->pqc->measurement_settings();
-    } else {
-      worker->softmax = dynamic_cast<policies::SoftmaxPqcPolicy*>(worker->policy);
     }
     worker->env = envs_.back().get();
     workers_.push_back(std::move(worker));
@@ -349,7 +343,7 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
       slot.actions.push_back(action);
     } else {
       const int action = sample_action(policy, s, rng, worker.probabilities);
-      if (worker.softmax == nullptr) policy.grad_log_prob(s, action, worker.step_gradients[t]);
+      policy.grad_log_prob(s, action, worker.step_gradients[t]);
       slot.actions.push_back(action);
     }
     const int action = slot.actions.back();
@@ -363,22 +357,6 @@ void ReinforceTrainer::run_episode(Worker& worker, EpisodeSlot& slot) {
     obs = std::move(step.observation);
   }
 
-  if (worker.softmax != nullptr && t > 0) {
-    // ∇ log π(a_k|s_k) of every step in one batched forward and adjoint pass.
-    const auto d = static_cast<std::size_t>(policy.input_dim());
-    const auto np = static_cast<std::size_t>(policy.num_parameters());
-    worker.batch_inputs.resize(t * d);
-    for (std::size_t k = 0; k < t; ++k)
-      std::copy_n(slot.states[k].data(), d, worker.batch_inputs.data() + k * d);
-    worker.batch_log_probs.resize(t);
-    worker.batch_gradients.resize(t * np);
-    worker.softmax->grad_log_prob_batch(worker.batch_inputs, slot.actions, worker.batch_log_probs,
-                                        worker.batch_gradients);
-    for (std::size_t k = 0; k < t; ++k) {
-      worker.step_gradients[k] = Eigen::Map<const Eigen::VectorXd>(
-          worker.batch_gradients.data() + k * np, static_cast<Eigen::Index>(np));
-    }
-  }
   std::vector<double> g = discounted_returns(slot.rewards, config_.gamma);
   if (config_.standardize_returns && !g.empty()) {
     double mean = 0.0;
