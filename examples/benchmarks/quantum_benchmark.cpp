@@ -5,9 +5,11 @@
 // these (unchanged, so old and new figures compare): the fused circuits
 // (BM_FusedForwardExpectation / BM_FusedAdjointGradient, args n, k, threads), the stream
 // baseline at 12 and 16 qubits (BM_StreamStatePerGateAt), and 1,000 CartPole inputs in
-// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations),
-// and the Euler pass in single precision with its error against double as counters
-// (BM_EulerForwardExpectationSingle).
+// one batch against 1,000 single calls (BM_BatchForwardExpectation, BM_SingleForwardExpectations;
+// forward + adjoint gradient: BM_BatchAdjointGradient, BM_SingleAdjointGradients), the Euler
+// pass in single precision with its error against double as counters
+// (BM_EulerForwardExpectationSingle), and a SOFTMAX-PQC step at 8–20 qubits op by op and
+// fused (BM_PolicyGradLogProbAt).
 // Peers on the same circuits: examples/benchmarks/peers/run_peers.sh.
 // Run: build/examples/bench_quantum --benchmark_min_time=0.2 --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
@@ -313,6 +315,46 @@ void BM_SingleForwardExpectations(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// Forward + full adjoint gradient of the same observable for every input.
+void BM_BatchAdjointGradient(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  Fixture f(4);
+  quantum::BatchSimulator batch(f.simulator.circuit());
+  batch.bind_parameters(f.simulator.parameters());
+  const auto inputs = cartpole_inputs(count);
+  std::vector<double> values(count), gradients(count * f.gradient.size());
+  for (auto _ : state) {
+    batch.run(inputs, count);
+    batch.gradients(f.observable.span(), gradients, values);
+    benchmark::DoNotOptimize(gradients.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_input"] =
+      benchmark::Counter(static_cast<double>(count) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_SingleAdjointGradients(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  Fixture f(4);
+  const auto inputs = cartpole_inputs(count);
+  const std::size_t np = f.gradient.size();
+  std::vector<double> values(count), gradients(count * np);
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < count; ++b) {
+      f.simulator.bind_input(std::span<const double>(inputs).subspan(4 * b, 4));
+      f.simulator.run();
+      values[b] = f.adjoint.gradient(f.simulator, f.observable.span(),
+                                     std::span<double>(gradients).subspan(b * np, np));
+    }
+    benchmark::DoNotOptimize(gradients.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_input"] =
+      benchmark::Counter(static_cast<double>(count) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 BENCHMARK(BM_ForwardExpectation)
     ->Arg(4)
     ->Arg(2)
@@ -355,6 +397,8 @@ BENCHMARK(BM_EulerForwardExpectationSingle)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchForwardExpectation)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SingleForwardExpectations)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BatchAdjointGradient)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SingleAdjointGradients)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 // ---- a policy step at scale: SOFTMAX-PQC ∇log π (forward, softmax, adjoint pass) on the
 // layered ansatz of n qubits, op by op (args n, 0) or with the fused circuit simulation
