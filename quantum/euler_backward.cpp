@@ -108,11 +108,30 @@ void real_backward_portable(double* phi, double* lam, const std::uint64_t* off, 
 }
 
 #ifdef PQRL_FUSED_AVX2
-// Two tiles per register as in the forward kernel; per bit and register pair six FMAs for
-// the sums (lanes: re/im of two amplitudes; k_z, k_x = even − odd lanes, k_y = all lanes)
-// and eight operations for Ry(−β) on φ and λ.
+// Tiles [t0, t1) come in runs of consecutive tile indices whose bases step by a constant
+// (the index bits below the first zero insert_zeros puts above them), so the kernels call
+// insert_zeros once per run, not once per tile: `mask` selects the bits of t inside a run,
+// 2^`shift` is the step of the base.
+struct TileRuns {
+  std::uint64_t mask;
+  unsigned shift;
+};
+inline TileRuns tile_runs(const unsigned* zeros, int count) noexcept {
+  int m = 0;
+  while (m < count && zeros[m] == static_cast<unsigned>(m)) ++m;
+  const unsigned bits = m < count ? zeros[m] - static_cast<unsigned>(m) : 62u;
+  return {(std::uint64_t{1} << std::min(bits, 62u)) - 1, static_cast<unsigned>(m)};
+}
+
+// Two tiles per register as in the forward kernel. Ry(−β) on another bit of the block acts
+// on φ and λ alike and commutes with σ_a on bit j, so every bit's sums may be taken from the
+// tile as loaded, before any rotation. For K = 2 the z sums of both bits come from two
+// accumulators (k_z0 = B1 − B2, k_z1 = B1 + B2 with B1 = A0 − A3, B2 = A1 − A2, A_r the
+// Im(conj(y_r)x_r) lanes), four FMAs where per-bit sums take eight, and each x_r is
+// permuted once; the x, y sums take four FMAs per pair; Ry(−β) eight operations per pair
+// on φ and λ. Larger K: six FMAs per bit and pair, between the rotations.
 template <int K, bool Contiguous>
-__attribute__((target("avx2,fma"))) void real_backward_avx2(
+__attribute__((target("avx2,fma"), always_inline)) inline void real_backward_body(
     double* phi, double* lam, const std::uint64_t* off, std::uint64_t pair, const double* cs,
     const unsigned* zeros, std::uint64_t t0, std::uint64_t t1, double* sums) noexcept {
   constexpr int d = 1 << K;
@@ -122,32 +141,57 @@ __attribute__((target("avx2,fma"))) void real_backward_avx2(
     s[j] = _mm256_broadcast_sd(cs + 2 * j + 1);
     az[j] = ax[j] = ay[j] = _mm256_setzero_pd();
   }
-  for (std::uint64_t t = t0; t < t1; ++t) {
-    const std::uint64_t base = insert_zeros(t, zeros, K + 1);
-    __m256d x[d], y[d];
-    for (int r = 0; r < d; ++r) {
-      x[r] = load2<Contiguous>(phi + 2 * (base + off[r]), pair);
-      y[r] = load2<Contiguous>(lam + 2 * (base + off[r]), pair);
-    }
-    for (int j = 0; j < K; ++j) {
+  const TileRuns runs = tile_runs(zeros, K + 1);
+  for (std::uint64_t t = t0; t < t1;) {
+    std::uint64_t base = insert_zeros(t, zeros, K + 1);
+    const std::uint64_t end = std::min(t1, (t | runs.mask) + 1);
+    for (; t < end; ++t, base += std::uint64_t{1} << runs.shift) {
+      __m256d x[d], y[d];
       for (int r = 0; r < d; ++r) {
-        if (r & (1 << j)) continue;
-        const int u = r | (1 << j);
-        const __m256d x0 = x[r], x1 = x[u], y0 = y[r], y1 = y[u];
-        const __m256d sx0 = _mm256_permute_pd(x0, 0x5), sx1 = _mm256_permute_pd(x1, 0x5);
-        az[j] = _mm256_fnmadd_pd(y1, sx1, _mm256_fmadd_pd(y0, sx0, az[j]));
-        ax[j] = _mm256_fmadd_pd(y1, sx0, _mm256_fmadd_pd(y0, sx1, ax[j]));
-        ay[j] = _mm256_fnmadd_pd(y0, x1, _mm256_fmadd_pd(y1, x0, ay[j]));
-        x[r] = _mm256_fmadd_pd(s[j], x1, _mm256_mul_pd(c[j], x0));
-        x[u] = _mm256_fnmadd_pd(s[j], x0, _mm256_mul_pd(c[j], x1));
-        y[r] = _mm256_fmadd_pd(s[j], y1, _mm256_mul_pd(c[j], y0));
-        y[u] = _mm256_fnmadd_pd(s[j], y0, _mm256_mul_pd(c[j], y1));
+        x[r] = load2<Contiguous>(phi + 2 * (base + off[r]), pair);
+        y[r] = load2<Contiguous>(lam + 2 * (base + off[r]), pair);
+      }
+      if constexpr (K == 2) {
+        __m256d sx[d];
+        for (int r = 0; r < d; ++r) sx[r] = _mm256_permute_pd(x[r], 0x5);
+        az[0] = _mm256_fnmadd_pd(y[3], sx[3], _mm256_fmadd_pd(y[0], sx[0], az[0]));
+        az[1] = _mm256_fnmadd_pd(y[2], sx[2], _mm256_fmadd_pd(y[1], sx[1], az[1]));
+        constexpr int pairs[2][2][2] = {{{0, 1}, {2, 3}}, {{0, 2}, {1, 3}}};
+        for (int j = 0; j < 2; ++j) {
+          for (const auto& ru : pairs[j]) {
+            const int r = ru[0], u = ru[1];
+            ax[j] = _mm256_fmadd_pd(y[u], sx[r], _mm256_fmadd_pd(y[r], sx[u], ax[j]));
+            ay[j] = _mm256_fnmadd_pd(y[r], x[u], _mm256_fmadd_pd(y[u], x[r], ay[j]));
+          }
+        }
+      }
+      for (int j = 0; j < K; ++j) {
+        for (int r = 0; r < d; ++r) {
+          if (r & (1 << j)) continue;
+          const int u = r | (1 << j);
+          const __m256d x0 = x[r], x1 = x[u], y0 = y[r], y1 = y[u];
+          if constexpr (K != 2) {
+            const __m256d sx0 = _mm256_permute_pd(x0, 0x5), sx1 = _mm256_permute_pd(x1, 0x5);
+            az[j] = _mm256_fnmadd_pd(y1, sx1, _mm256_fmadd_pd(y0, sx0, az[j]));
+            ax[j] = _mm256_fmadd_pd(y1, sx0, _mm256_fmadd_pd(y0, sx1, ax[j]));
+            ay[j] = _mm256_fnmadd_pd(y0, x1, _mm256_fmadd_pd(y1, x0, ay[j]));
+          }
+          x[r] = _mm256_fmadd_pd(s[j], x1, _mm256_mul_pd(c[j], x0));
+          x[u] = _mm256_fnmadd_pd(s[j], x0, _mm256_mul_pd(c[j], x1));
+          y[r] = _mm256_fmadd_pd(s[j], y1, _mm256_mul_pd(c[j], y0));
+          y[u] = _mm256_fnmadd_pd(s[j], y0, _mm256_mul_pd(c[j], y1));
+        }
+      }
+      for (int r = 0; r < d; ++r) {
+        store2<Contiguous>(phi + 2 * (base + off[r]), pair, x[r]);
+        store2<Contiguous>(lam + 2 * (base + off[r]), pair, y[r]);
       }
     }
-    for (int r = 0; r < d; ++r) {
-      store2<Contiguous>(phi + 2 * (base + off[r]), pair, x[r]);
-      store2<Contiguous>(lam + 2 * (base + off[r]), pair, y[r]);
-    }
+  }
+  if constexpr (K == 2) {
+    const __m256d b1 = az[0], b2 = az[1];
+    az[0] = _mm256_sub_pd(b1, b2);
+    az[1] = _mm256_add_pd(b1, b2);
   }
   for (int j = 0; j < K; ++j) {
     alignas(32) double z[4], xv[4], yv[4];
@@ -158,6 +202,15 @@ __attribute__((target("avx2,fma"))) void real_backward_avx2(
     sums[3 * j + 1] += (xv[0] - xv[1]) + (xv[2] - xv[3]);
     sums[3 * j + 2] += (yv[0] + yv[1]) + (yv[2] + yv[3]);
   }
+}
+
+// sums[3j..3j+2] += (k_z, k_x, k_y) of local bit j over tiles [t0, t1), then Ry(−β) on
+// φ and λ (see real_backward_body).
+template <int K, bool Contiguous>
+__attribute__((target("avx2,fma"))) void real_backward_avx2(
+    double* phi, double* lam, const std::uint64_t* off, std::uint64_t pair, const double* cs,
+    const unsigned* zeros, std::uint64_t t0, std::uint64_t t1, double* sums) noexcept {
+  real_backward_body<K, Contiguous>(phi, lam, off, pair, cs, zeros, t0, t1, sums);
 }
 
 // Rows [h0, h1) of the init pass backwards (see back_init), two amplitudes per register.
