@@ -669,30 +669,37 @@ void EulerProgram::backward(const Circuit& circuit, double* phi, double* lam,
         break;
       }
       case Group::Kind::gathered: {
-        const auto local = static_cast<unsigned>(g.bits.size());
+        // In place, chunk by chunk: the forward copies a chunk into a buffer and back, which
+        // for two vectors costs more than the blocks themselves; here each pass runs on the
+        // chunk's segments where they lie (2^c contiguous amplitudes each, every block bit
+        // above them), and the chunk of φ and λ (2 · 2^chunk_bits amplitudes) stays in L2
+        // from the group's first pass to its last.
+        const auto local = static_cast<int>(g.bits.size());
         const unsigned c = g.contiguous_bits;
-        const std::vector<unsigned> far(g.bits.begin() + c, g.bits.end());
-        const std::uint64_t segments = std::uint64_t{1} << (local - c);
-        const std::size_t seg = std::size_t{2} << c;
-        const std::size_t size = std::size_t{2} << local;
-        slices = sliced(
-            dim >> local, [&](std::size_t s, int worker, std::uint64_t o0, std::uint64_t o1) {
-              double* bp = back_buffers_.data() + 2 * static_cast<std::size_t>(worker) * size;
-              double* bl = bp + size;
-              for (std::uint64_t o = o0; o < o1; ++o) {
-                const std::uint64_t base = insert_zeros(o, g.bits.data(), static_cast<int>(local));
-                for (std::uint64_t u = 0; u < segments; ++u) {
-                  std::copy_n(phi + 2 * (base + spread(u, far)), seg, bp + u * seg);
-                  std::copy_n(lam + 2 * (base + spread(u, far)), seg, bl + u * seg);
-                }
-                for (std::size_t j = g.passes.size(); j-- > 0;)
-                  back_real(g.passes[j], g.layouts[j], bp, bl, 0, g.layouts[j].tiles, sums(s));
-                for (std::uint64_t u = 0; u < segments; ++u) {
-                  std::copy_n(bp + u * seg, seg, phi + 2 * (base + spread(u, far)));
-                  std::copy_n(bl + u * seg, seg, lam + 2 * (base + spread(u, far)));
-                }
+        slices = sliced(dim >> local, [&](std::size_t s, int, std::uint64_t o0, std::uint64_t o1) {
+          for (std::uint64_t o = o0; o < o1; ++o) {
+            const std::uint64_t base = insert_zeros(o, g.bits.data(), local);
+            for (std::size_t j = g.passes.size(); j-- > 0;) {
+              const std::size_t pi = g.passes[j];
+              const Layout& l = layouts_[pi];
+              const std::vector<unsigned>& block = passes_[pi].bits;
+              // The chunk's far bits outside the block: one segment run per pattern.
+              unsigned rest[64];
+              std::size_t count = 0;
+              for (std::size_t b = c; b < g.bits.size(); ++b)
+                if (std::find(block.begin(), block.end(), g.bits[b]) == block.end())
+                  rest[count++] = g.bits[b];
+              // Every block bit is ≥ c, so tiles below 2^c (2^(c−1) register pairs with the
+              // AVX2 pair bit 0) map to the segment's first 2^c amplitudes unchanged.
+              const std::uint64_t tiles = std::uint64_t{1} << (l.avx2 ? c - 1 : c);
+              for (std::uint64_t v = 0; v < (std::uint64_t{1} << count); ++v) {
+                std::uint64_t at = base;
+                for (std::size_t b = 0; b < count; ++b) at |= ((v >> b) & 1) << rest[b];
+                back_real(pi, l, phi + 2 * at, lam + 2 * at, 0, tiles, sums(s));
               }
-            });
+            }
+          }
+        });
         break;
       }
     }

@@ -310,7 +310,6 @@ EulerProgram::EulerProgram(const Circuit& circuit, int max_block_qubits, FusedEx
   d_tables_.assign(2 * highs + 2 * init_low, 0.0);
   e_high_.assign(2 * highs, 0.0);
   q_low_.assign(2 * init_low, 0.0);
-  back_buffers_.assign(2 * buffers_.size(), 0.0);
   back_scratch_.assign(width, cd(1.0, 0.0));
 }
 

@@ -174,9 +174,9 @@ class EulerProgram {
   // Backward workspace (mutable: backward() is const, as apply() is): per slice, the 2×2
   // cross-term sums (kz, kx, ky per rotation slot), the low w tables, the init pass's F
   // tables; per row the high w table and G; the init pass's tables without its initial
-  // vectors (D), and conj(D·product) split into high and low parts; gathered chunks.
+  // vectors (D), and conj(D·product) split into high and low parts.
   mutable std::vector<double> k_sums_, w_low_, w_high_, f_sums_, g_rows_;
-  mutable std::vector<double> d_tables_, e_high_, q_low_, back_buffers_;
+  mutable std::vector<double> d_tables_, e_high_, q_low_;
   mutable std::vector<std::complex<double>> back_scratch_;
   std::size_t w_stride_ = 0, f_stride_ = 0;
 };

@@ -535,6 +535,39 @@ TEST(EulerAdjoint, ThreadsGiveTheSameBits) {
   }
 }
 
+// The backward sweep runs the real blocks on high bits in place, chunk by chunk (not on
+// copied chunks as the forward does): at 12 qubits with chunks of 2^7 amplitudes the blocks
+// on bits 7…11 form gathered groups. Gradients match the op-by-op pass, and 1, 2 or 3
+// threads give the same bits.
+TEST(EulerAdjoint, InPlaceGatheredChunksMatchAndThreadsGiveTheSameBits) {
+  pqrl::Rng rng(54);
+  const int n = 12;
+  const Circuit c = layered(n, 2);
+  const auto p = random_values(static_cast<std::size_t>(c.num_parameters()), 2.0, rng);
+  const auto x = random_values(static_cast<std::size_t>(n), 1.0, rng);
+  const auto diagonal = random_values(std::size_t{1} << n, 1.0, rng);
+  AdjointDifferentiator adjoint(n);
+  for (const bool simd : {true, false}) {
+    for (const int cache : {7, 8}) {
+      std::vector<std::vector<double>> gradients;
+      for (const int threads : {1, 2, 3}) {
+        SimulatorOptions o = euler(2, simd, threads);
+        o.execution.cache_qubits = cache;
+        expect_euler_gradients_match(c, o, p, x, diagonal);
+        Simulator sim(c, o);
+        sim.bind_parameters(p);
+        sim.bind_input(x);
+        sim.run();
+        std::vector<double> g(p.size());
+        adjoint.gradient(sim, diagonal, g);
+        gradients.push_back(g);
+      }
+      EXPECT_EQ(gradients[0], gradients[1]) << "simd " << simd << ", cache 2^" << cache;
+      EXPECT_EQ(gradients[0], gradients[2]) << "simd " << simd << ", cache 2^" << cache;
+    }
+  }
+}
+
 TEST(Fusion, BadOptionsThrowNamingTheValue) {
   const Circuit c = layered(3, 1);
   try {
