@@ -66,11 +66,11 @@ class EulerProgram {
   /// The adjoint pass over the passes of the last prepare(): `phi` = the state apply()
   /// wrote, `lambda` = M|ψ> (both 2^n interleaved amplitudes, 16-byte aligned, overwritten);
   /// writes ∂<M>/∂θ_k into per_op[k] for every trainable op k (others untouched). The passes
-  /// are un-applied in reverse, in the cache chunks of apply(): a real block by Ry(−β), a
-  /// diagonal pass by conj(D). Derivatives come from the passes' own structure: a diagonal
-  /// op's from Im(conj(λ)φ) summed into the pass's two tables, a run's from the 2×2 cross
-  /// term of its qubit at its rotation (or, for a run before any two-qubit gate, from λ
-  /// contracted with the product state), walked back through the run's gates. Sums run
+  /// are un-applied in reverse, in the cache chunks of apply() (the gathered ones in place,
+  /// not copied): a real block by Ry(−β), a diagonal pass by conj(D). Derivatives come from the
+  /// passes' own structure: a diagonal op's from Im(conj(λ)φ) summed into the pass's two tables, a
+  /// run's from the 2×2 cross term of its qubit at its rotation (or, for a run before any two-qubit
+  /// gate, from λ contracted with the product state), walked back through the run's gates. Sums run
   /// over fixed slices in a fixed order: the bits do not depend on the thread count. Uses
   /// this program's workspace: one backward pass at a time per program.
   void backward(const Circuit& circuit, double* phi, double* lambda,
