@@ -66,11 +66,11 @@ class EulerProgram {
   /// The adjoint pass over the passes of the last prepare(): `phi` = the state apply()
   /// wrote, `lambda` = M|ψ> (both 2^n interleaved amplitudes, 16-byte aligned, overwritten);
   /// writes ∂<M>/∂θ_k into per_op[k] for every trainable op k (others untouched). The passes
-  /// are un-applied in reverse, in the cache chunks of apply(): a real block by Ry(−β), a
-  /// diagonal pass by conj(D). Derivatives come from the passes' own structure: a diagonal
-  /// op's from Im(conj(λ)φ) summed into the pass's two tables, a run's from the 2×2 cross
-  /// term of its qubit at its rotation (or, for a run before any two-qubit gate, from λ
-  /// contracted with the product state), walked back through the run's gates. Sums run
+  /// are un-applied in reverse, in the cache chunks of apply() (the gathered ones in place,
+  /// not copied): a real block by Ry(−β), a diagonal pass by conj(D). Derivatives come from the
+  /// passes' own structure: a diagonal op's from Im(conj(λ)φ) summed into the pass's two tables, a
+  /// run's from the 2×2 cross term of its qubit at its rotation (or, for a run before any two-qubit
+  /// gate, from λ contracted with the product state), walked back through the run's gates. Sums run
   /// over fixed slices in a fixed order: the bits do not depend on the thread count. Uses
   /// this program's workspace: one backward pass at a time per program.
   void backward(const Circuit& circuit, double* phi, double* lambda,
@@ -185,9 +185,9 @@ class EulerProgram {
   // Backward workspace (mutable: backward() is const, as apply() is): per slice, the 2×2
   // cross-term sums (kz, kx, ky per rotation slot), the low w tables, the init pass's F
   // tables; per row the high w table and G; the init pass's tables without its initial
-  // vectors (D), and conj(D·product) split into high and low parts; gathered chunks.
+  // vectors (D), and conj(D·product) split into high and low parts.
   mutable std::vector<double> k_sums_, w_low_, w_high_, f_sums_, g_rows_;
-  mutable std::vector<double> d_tables_, e_high_, q_low_, back_buffers_;
+  mutable std::vector<double> d_tables_, e_high_, q_low_;
   mutable std::vector<std::complex<double>> back_scratch_;
   std::size_t w_stride_ = 0, f_stride_ = 0;
   // Single precision (euler_single.cpp): where a real block's tiles sit when a register
