@@ -404,7 +404,10 @@ double SoftmaxPqcPolicy::prepare_backward(int action, Eigen::VectorXd& gradient)
 }
 
 bool SoftmaxPqcPolicy::batchable() const noexcept {
-  return !paulis_ && model_.qubits <= quantum::max_batch_qubits;
+  // BatchSimulator applies op by op's operations; a fused policy's rows go one by one so
+  // that they equal its own single calls bit for bit.
+  return !paulis_ && model_.qubits <= quantum::max_batch_qubits &&
+         simulation() == CircuitSimulation::op_by_op;
 }
 
 void SoftmaxPqcPolicy::run_batch(std::span<const double> inputs, std::size_t batch,

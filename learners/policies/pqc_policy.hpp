@@ -237,8 +237,9 @@ class SoftmaxPqcPolicy final : public PqcPolicy {
   /// π(·|s_b) for `batch` inputs (`inputs`: batch rows of input_dim() values) into
   /// `probabilities` (batch rows of num_actions()): one vectorised run
   /// (quantum::BatchSimulator) for diagonal observables on at most
-  /// quantum::max_batch_qubits qubits, else row by row; row b equals probabilities(s_b)
-  /// bit for bit. Throws std::invalid_argument on a size mismatch or a non-finite input.
+  /// quantum::max_batch_qubits qubits simulated op by op, else row by row; row b equals
+  /// probabilities(s_b) bit for bit. Throws std::invalid_argument on a size mismatch or a
+  /// non-finite input.
   void probabilities_batch(std::span<const double> inputs, std::size_t batch,
                            std::span<double> probabilities);
   /// log π(a_b|s_b) into `log_probs` and ∇log π(a_b|s_b) into `gradients` (rows of

@@ -157,6 +157,36 @@ TEST(CircuitSimulation, ClonesAndParameterUpdatesKeepTheChoice) {
   for (Eigen::Index k = 0; k < ge.size(); ++k) EXPECT_EQ(ge[k], gf[k]) << k;
 }
 
+// Batched calls of a fused policy run row by row on its own simulator: every row equals
+// its single calls bit for bit (BatchSimulator would give op by op's bits instead).
+TEST(CircuitSimulation, BatchedCallsOfAFusedPolicyEqualItsSingleCalls) {
+  const PqcModel m = layered(9, PolicyKind::softmax);
+  auto policy = std::make_unique<SoftmaxPqcPolicy>(m, parameters_for(m, 8));
+  policy->set_simulation(CircuitSimulation::fused);
+  const std::size_t rows = 5;
+  std::vector<double> inputs;
+  std::vector<int> actions;
+  for (std::size_t b = 0; b < rows; ++b) {
+    const Eigen::VectorXd s = input_for(9, 40 + b);
+    inputs.insert(inputs.end(), s.data(), s.data() + s.size());
+    actions.push_back(static_cast<int>(b % 2));
+  }
+  const auto np = static_cast<std::size_t>(policy->num_parameters());
+  std::vector<double> probabilities(rows * 2), log_probs(rows), gradients(rows * np);
+  policy->probabilities_batch(inputs, rows, probabilities);
+  policy->grad_log_prob_batch(inputs, actions, log_probs, gradients);
+  for (std::size_t b = 0; b < rows; ++b) {
+    const Eigen::VectorXd s = Eigen::Map<const Eigen::VectorXd>(inputs.data() + 9 * b, 9);
+    Eigen::VectorXd p, g;
+    policy->probabilities(s, p);
+    for (Eigen::Index a = 0; a < p.size(); ++a)
+      EXPECT_EQ(probabilities[b * 2 + static_cast<std::size_t>(a)], p[a]) << b;
+    EXPECT_EQ(log_probs[b], policy->grad_log_prob(s, actions[b], g)) << b;
+    for (std::size_t k = 0; k < np; ++k)
+      EXPECT_EQ(gradients[b * np + k], g[static_cast<Eigen::Index>(k)]) << b << " " << k;
+  }
+}
+
 // The estimated (parameter-shift) path runs its shifted circuits on the same simulator:
 // exact shifts on the fused policy equal the adjoint gradient to rounding.
 TEST(CircuitSimulation, ParameterShiftOnTheFusedPolicyMatchesItsAdjointGradient) {
