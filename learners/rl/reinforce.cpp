@@ -309,14 +309,14 @@ ReinforceTrainer::ReinforceTrainer(const envs::Env& env, const Policy& policy, T
       circuits_per_step_ = worker->pqc->circuits_per_step();
       settings_per_circuit_ = worker->pqc->measurement_settings();
     }
-    if (config_.simulation != policies::CircuitSimulation::op_by_op) {
-      auto* pqc = dynamic_cast<policies::PqcPolicy*>(worker->policy);
-      if (pqc == nullptr) {
-        throw std::invalid_argument(fmt::format(
-            "REINFORCE: simulator '{}' needs a PQC policy; the DNN policy has no circuit",
-            policies::circuit_simulation_name(config_.simulation)));
-      }
+    // The configuration decides how the clones simulate (it is what run.json and the
+    // checkpoints record), whatever the policy handed in was set to.
+    if (auto* pqc = dynamic_cast<policies::PqcPolicy*>(worker->policy)) {
       pqc->set_simulation(config_.simulation);
+    } else if (config_.simulation != policies::CircuitSimulation::op_by_op) {
+      throw std::invalid_argument(
+          fmt::format("REINFORCE: simulator '{}' needs a PQC policy; the DNN policy has no circuit",
+                      policies::circuit_simulation_name(config_.simulation)));
     }
     worker->env = envs_.back().get();
     workers_.push_back(std::move(worker));

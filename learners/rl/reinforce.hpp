@@ -101,7 +101,8 @@ struct TrainerConfig {
   /// How PQC policies run their noiseless circuits (policies::CircuitSimulation): op by
   /// op (the default: bit for bit, absent from to_json) or fused (the Euler pass from
   /// quantum::euler_min_qubits; equal to rounding, so a different run: part of the run's
-  /// identity). Refused for a DNN policy.
+  /// identity). The trainer sets it on its clones of a PQC policy, whatever the policy
+  /// handed in was set to. Refused for a DNN policy.
   policies::CircuitSimulation simulation = policies::CircuitSimulation::op_by_op;
   /// Parameter groups kept at their initial values ("lambda": Sec. 3.2's fixed λ; "w":
   /// fixed observable weights). Their entries of every batch gradient are set to 0 before

@@ -60,6 +60,27 @@ TEST(TrainingCircuitSimulation, FusedTrainsToOpByOpsParametersUpToRounding) {
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-8);
 }
 
+// The configuration decides: a policy handed in fused trains op by op under a default
+// configuration (the same bits as a policy never switched), and the other way round.
+TEST(TrainingCircuitSimulation, TheConfigurationDecidesHowTheClonesSimulate) {
+  const RunSpec exact = paper_run_spec(radio(policies::CircuitSimulation::op_by_op));
+  auto env = make_env(exact);
+  auto plain = make_policy(exact, *env);
+  auto switched = plain->clone();
+  dynamic_cast<policies::PqcPolicy&>(*switched).set_simulation(policies::CircuitSimulation::fused);
+  ReinforceTrainer a(*env, *plain, exact.trainer);
+  ReinforceTrainer b(*env, *switched, exact.trainer);
+  a.run();
+  b.run();
+  EXPECT_EQ(a.policy().parameters(), b.policy().parameters());
+  EXPECT_EQ(dynamic_cast<const policies::PqcPolicy&>(b.policy()).simulation(),
+            policies::CircuitSimulation::op_by_op);
+  const RunSpec fused = paper_run_spec(radio(policies::CircuitSimulation::fused));
+  ReinforceTrainer c(*env, *plain, fused.trainer);
+  EXPECT_EQ(dynamic_cast<const policies::PqcPolicy&>(c.policy()).simulation(),
+            policies::CircuitSimulation::fused);
+}
+
 TEST(TrainingCircuitSimulation, OnlyAFusedRunRecordsItAndTheDescriptionRoundTrips) {
   const RunSpec exact = paper_run_spec(radio(policies::CircuitSimulation::op_by_op));
   EXPECT_FALSE(to_json(exact).at("trainer").contains("simulator"));
