@@ -16,11 +16,22 @@
 /// contiguous. Lane-wise IEEE arithmetic with no contraction: results are the
 /// same bit for bit as the scalar formulas.
 
+#include <cmath>
 #include <cstdint>
 
 #include "pqrl/quantum/circuit.hpp"
 
 namespace pqrl::quantum::kernels {
+
+/// cos(θ/2) and sin(θ/2) from locals, so the compiler fuses them into one sincos call.
+/// Every simulator binding angles calls this one, so all start from the same doubles.
+inline void half_angle_cos_sin(double theta, double& c, double& s) noexcept {
+  const double half = 0.5 * theta;
+  const double cv = std::cos(half);
+  const double sv = std::sin(half);
+  c = cv;
+  s = sv;
+}
 
 /// One amplitude (re, im) as a 2-lane vector.
 typedef double v2d __attribute__((vector_size(16), may_alias));

@@ -10,17 +10,6 @@
 
 namespace pqrl::quantum {
 
-namespace detail {
-// cos and sin of θ/2 from locals, so the compiler fuses them into one sincos call.
-inline void half_angle_cos_sin(double theta, double& c, double& s) noexcept {
-  const double half = 0.5 * theta;
-  const double cv = std::cos(half);
-  const double sv = std::sin(half);
-  c = cv;
-  s = sv;
-}
-}  // namespace detail
-
 Simulator::Simulator(Circuit circuit)
     : circuit_(std::move(circuit)),
       state_(circuit_.num_qubits()),
@@ -111,7 +100,7 @@ void Simulator::bind_parameters(std::span<const double> parameters) {
   for (const std::uint32_t k : parameter_ops_) {
     const double theta = parameters_[static_cast<std::size_t>(ops[k].angle.parameter)];
     angle_[k] = theta;
-    detail::half_angle_cos_sin(theta, cos_[k], sin_[k]);
+    kernels::half_angle_cos_sin(theta, cos_[k], sin_[k]);
   }
   parameters_bound_ = true;
   if (input_bound_) bind_input(input_);
@@ -130,7 +119,7 @@ void Simulator::bind_input(std::span<const double> input) {
     const double theta = parameters_[static_cast<std::size_t>(a.parameter)] *
                          input_[static_cast<std::size_t>(a.input)];
     angle_[k] = theta;
-    detail::half_angle_cos_sin(theta, cos_[k], sin_[k]);
+    kernels::half_angle_cos_sin(theta, cos_[k], sin_[k]);
   }
 }
 
@@ -197,7 +186,7 @@ void Simulator::run_shifted(std::size_t op, double shift) {
   }
   // Swap in the shifted sin/cos for one run, then restore the bound ones.
   const double c = cos_[op], s = sin_[op];
-  detail::half_angle_cos_sin(angle_[op] + shift, cos_[op], sin_[op]);
+  kernels::half_angle_cos_sin(angle_[op] + shift, cos_[op], sin_[op]);
   run_steps();
   cos_[op] = c;
   sin_[op] = s;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "pqrl/core/parallel.hpp"
+#include "pqrl/quantum/kernels.hpp"
 
 namespace pqrl::quantum {
 
@@ -31,16 +32,6 @@ int checked_block_size(const SinglePrecisionOptions& o) {
                     o.execution.cache_qubits));
   }
   return o.fusion_qubits;
-}
-
-// cos and sin of θ/2 as Simulator computes them, so both precisions start from the same
-// doubles.
-void half_angle_cos_sin(double theta, double& c, double& s) noexcept {
-  const double half = 0.5 * theta;
-  const double cv = std::cos(half);
-  const double sv = std::sin(half);
-  c = cv;
-  s = sv;
 }
 
 }  // namespace
@@ -87,7 +78,7 @@ void SinglePrecisionSimulator::bind_parameters(std::span<const double> parameter
   const auto& ops = circuit_.ops();
   for (const std::uint32_t k : parameter_ops_) {
     angle_[k] = parameters_[static_cast<std::size_t>(ops[k].angle.parameter)];
-    half_angle_cos_sin(angle_[k], cos_[k], sin_[k]);
+    kernels::half_angle_cos_sin(angle_[k], cos_[k], sin_[k]);
   }
   parameters_bound_ = true;
   if (input_bound_) bind_input(input_);
@@ -106,7 +97,7 @@ void SinglePrecisionSimulator::bind_input(std::span<const double> input) {
     const Angle& a = ops[k].angle;
     angle_[k] = parameters_[static_cast<std::size_t>(a.parameter)] *
                 input_[static_cast<std::size_t>(a.input)];
-    half_angle_cos_sin(angle_[k], cos_[k], sin_[k]);
+    kernels::half_angle_cos_sin(angle_[k], cos_[k], sin_[k]);
   }
 }
 
